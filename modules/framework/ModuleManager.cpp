@@ -98,6 +98,7 @@ void ModuleManager::build(const toml::table& config, const std::set<std::string>
                         joinNames(info->provides) + ")");
     }
     choice[rep] = Choice{moduleName, at};
+    provided_.insert(rep);
     if(std::find(moduleOrder.begin(), moduleOrder.end(), moduleName) == moduleOrder.end())
       moduleOrder.push_back(moduleName);
   }

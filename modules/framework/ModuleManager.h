@@ -43,6 +43,8 @@ public:
 
   Blackboard& blackboard() { return blackboard_; }
   const FrameTiming& timing() const { return *timing_; }
+  /// Whether the config chose a provider for this representation.
+  bool hasProvider(const std::string& representation) const { return provided_.count(representation) != 0; }
   /// Module names in execution order.
   std::vector<std::string> order() const;
   /// Human-readable graph: order, what each module requires and provides, parameters.
@@ -60,6 +62,7 @@ private:
   std::string file_;
   Blackboard blackboard_;
   std::vector<Instance> instances_;  ///< in execution order
+  std::set<std::string> provided_;
   FrameTiming* timing_ = nullptr;
 };
 } // namespace framework

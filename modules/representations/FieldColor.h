@@ -30,8 +30,9 @@ struct FieldColor
   float support = 0.f;     ///< share of the samples (below the horizon) that matched the field colour
   int samples = 0;         ///< samples used for the estimate
 
-  /// Colour class per (y >> 3, u >> 3, v >> 3); filled by FieldColorProvider.
-  std::array<uint8_t, 1 << (yBits + uBits + vBits)> lut{};
+  /// Colour class (ColorClass values) per (y >> 3, u >> 3, v >> 3); filled by FieldColorProvider.
+  using Lut = std::array<uint8_t, 1 << (yBits + uBits + vBits)>;
+  Lut lut{};
 
   static int lutIndex(uint8_t y, uint8_t u, uint8_t v)
   {

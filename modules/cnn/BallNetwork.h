@@ -1,0 +1,122 @@
+#pragma once
+// Early-exit ball CNN inference engine (the paper's network, see docs/cnn.md).
+//
+//   auto net = cnn::BallNetwork::load("config/models/ball_stage1.eenn",
+//                                     "config/models/ball_stage2.eenn");   // throws cnn::ModelError
+//   cnn::Scratch scratch;                       // one per caller/thread, reused
+//   float exitConf = net.stage1(patch, scratch); // patch: 32x32 RGB uint8, HWC row-major
+//   if(!net.exitRejects(exitConf)) {
+//     cnn::Result r = net.stage2(scratch);     // uses the features stage1 left in scratch
+//     if(net.accepts(r.confidence)) ...         // r.x, r.y: ball centre in patch pixels
+//   }
+//
+// A loaded BallNetwork is immutable: share it between threads, give each its own Scratch.
+// No heap allocation happens in stage1/stage2/full.
+#include <cstdint>
+#include <memory>
+#include <stdexcept>
+#include <string>
+
+namespace cnn
+{
+/// A missing, truncated, corrupt or mismatched model file; what() names the file and the problem.
+class ModelError : public std::runtime_error
+{
+public:
+  using std::runtime_error::runtime_error;
+};
+
+/// Implementation levels. Scalar is the plain reference every SIMD kernel is tested against.
+enum class Level
+{
+  scalar = 0,
+  sse42 = 1,
+  avx2 = 2,
+};
+
+const char* levelName(Level level);                 ///< "scalar", "sse42", "avx2"
+bool levelFromName(const std::string& name, Level& level);
+bool levelCompiled(Level level);                    ///< built into this binary (CMake EEBALL_SIMD_LEVEL)
+bool levelSupported(Level level);                   ///< compiled and the CPU can run it
+Level bestAvailableLevel();                         ///< highest supported level
+
+struct Result
+{
+  float confidence = 0.f; ///< sigmoid of the ball logit, 0..1
+  float x = 0.f;          ///< ball centre in patch pixel coordinates (0..32, pixel centres at +0.5)
+  float y = 0.f;
+};
+
+struct PackedWeights;
+struct FoldedWeights;
+namespace detail
+{
+struct Buffers;
+}
+
+/// Per-caller working memory (aligned, allocated once). Holds the stage-1 features between
+/// stage1() and stage2(). Not shareable between concurrent callers.
+class Scratch
+{
+public:
+  Scratch();
+  ~Scratch();
+  Scratch(const Scratch&) = delete;
+  Scratch& operator=(const Scratch&) = delete;
+  Scratch(Scratch&&) noexcept;
+  Scratch& operator=(Scratch&&) noexcept;
+
+  detail::Buffers& buffers() const { return *buffers_; } ///< internal layouts (src/Layout.h)
+  int featuresLevel = -1; ///< level whose stage1 filled the features, -1: none
+
+private:
+  detail::Buffers* buffers_ = nullptr;
+};
+
+class BallNetwork
+{
+public:
+  /// Loads both stage files; BatchNorm and the input scale are folded here.
+  /// Throws ModelError naming the file and the problem.
+  static BallNetwork load(const std::string& stage1Path, const std::string& stage2Path,
+                          Level level = bestAvailableLevel());
+
+  BallNetwork(BallNetwork&&) noexcept;
+  BallNetwork& operator=(BallNetwork&&) noexcept;
+  ~BallNetwork();
+
+  /// Patch -> 16x16x8 features (kept in scratch) and the early-exit confidence.
+  float stage1(const std::uint8_t* patch32x32rgb, Scratch& scratch) const;
+  /// Features of the last stage1() on this scratch -> {confidence, x, y}. No copy of the features.
+  Result stage2(Scratch& scratch) const;
+  /// The full CNN in one pass (no exit head), for comparison.
+  Result full(const std::uint8_t* patch32x32rgb, Scratch& scratch) const;
+  /// Early-exit pipeline: stage1, and stage2 only when the exit does not reject.
+  /// Returns false when rejected early (result untouched); exitConfidence is always set.
+  bool detect(const std::uint8_t* patch32x32rgb, Scratch& scratch, Result& result,
+              float* exitConfidence = nullptr) const;
+
+  float exitThreshold() const;   ///< stage 1 rejects when exit confidence < this
+  float acceptThreshold() const; ///< a ball when stage-2 confidence >= this
+  float leakyAlpha() const;
+  bool exitRejects(float exitConfidence) const { return exitConfidence < exitThreshold(); }
+  bool accepts(float confidence) const { return confidence >= acceptThreshold(); }
+
+  Level level() const { return level_; }
+  /// Same weights, another level (throws std::invalid_argument if the level is not supported).
+  BallNetwork withLevel(Level level) const;
+
+  // --- for tests and tools (these copy) ---
+  /// Copies the features of the last stage1() on this scratch as NHWC [16][16][8].
+  void copyFeatures(const Scratch& scratch, float* nhwc16x16x8) const;
+  /// Loads NHWC [16][16][8] features into the scratch (as if stage1 had produced them).
+  void setFeatures(const float* nhwc16x16x8, Scratch& scratch) const;
+  const FoldedWeights& folded() const;
+
+private:
+  BallNetwork() = default;
+  std::shared_ptr<const FoldedWeights> folded_;
+  std::shared_ptr<const PackedWeights> packed_;
+  Level level_ = Level::scalar;
+};
+} // namespace cnn

@@ -1,0 +1,306 @@
+#pragma once
+// SIMD kernels, templated on the vector type and on every layer shape (unrolled at compile
+// time, no run-time graph). Included only by translation units compiled for one level
+// (Level_sse42.cpp with -march=silvermont, Level_avx2.cpp with -mavx2 -mfma) and by the
+// kernel tests compiled the same way. No std:: inline code is used here, so no SIMD-compiled
+// copy of a shared inline function can leak into baseline code.
+#include <cstdint>
+#include <immintrin.h>
+
+#include "Layout.h"
+
+#define EEB_INLINE inline __attribute__((always_inline))
+#define EEB_UNROLL _Pragma("GCC unroll 16")
+
+namespace cnn::kernels
+{
+// ---------------------------------------------------------------- vector types
+/// 4-wide SSE (no FMA: Silvermont has none).
+struct VSse
+{
+  using T = __m128;
+  static constexpr int W = 4;
+  static EEB_INLINE T zero() { return _mm_setzero_ps(); }
+  static EEB_INLINE T set1(float v) { return _mm_set1_ps(v); }
+  static EEB_INLINE T load(const float* p) { return _mm_loadu_ps(p); }
+  static EEB_INLINE T bcast(const float* p) { return _mm_set1_ps(*p); }
+  static EEB_INLINE T bcast4(const float* p) { return _mm_loadu_ps(p); }
+  static EEB_INLINE void store(float* p, T v) { _mm_storeu_ps(p, v); }
+  static EEB_INLINE T fma(T a, T b, T c) { return _mm_add_ps(_mm_mul_ps(a, b), c); }
+  static EEB_INLINE T max(T a, T b) { return _mm_max_ps(a, b); }
+  static EEB_INLINE T add(T a, T b) { return _mm_add_ps(a, b); }
+  static EEB_INLINE T leaky(T x, T alpha) { return _mm_max_ps(x, _mm_mul_ps(x, alpha)); } // 0 <= alpha <= 1
+  static EEB_INLINE float hsum(T v)
+  {
+    v = _mm_add_ps(v, _mm_movehl_ps(v, v));
+    v = _mm_add_ss(v, _mm_shuffle_ps(v, v, 1));
+    return _mm_cvtss_f32(v);
+  }
+};
+
+#if defined(__AVX2__) && defined(__FMA__)
+/// 4-wide with FMA (AVX2 level, for 4-channel layers).
+struct VSseFma : VSse
+{
+  static EEB_INLINE T fma(T a, T b, T c) { return _mm_fmadd_ps(a, b, c); }
+  static EEB_INLINE T bcast(const float* p) { return _mm_broadcast_ss(p); }
+};
+
+/// 8-wide AVX2 + FMA.
+struct VAvx
+{
+  using T = __m256;
+  static constexpr int W = 8;
+  static EEB_INLINE T zero() { return _mm256_setzero_ps(); }
+  static EEB_INLINE T set1(float v) { return _mm256_set1_ps(v); }
+  static EEB_INLINE T load(const float* p) { return _mm256_loadu_ps(p); }
+  static EEB_INLINE T bcast(const float* p) { return _mm256_broadcast_ss(p); }
+  static EEB_INLINE T bcast4(const float* p) { return _mm256_broadcast_ps(reinterpret_cast<const __m128*>(p)); }
+  static EEB_INLINE void store(float* p, T v) { _mm256_storeu_ps(p, v); }
+  static EEB_INLINE T fma(T a, T b, T c) { return _mm256_fmadd_ps(a, b, c); }
+  static EEB_INLINE T max(T a, T b) { return _mm256_max_ps(a, b); }
+  static EEB_INLINE T add(T a, T b) { return _mm256_add_ps(a, b); }
+  static EEB_INLINE T leaky(T x, T alpha) { return _mm256_max_ps(x, _mm256_mul_ps(x, alpha)); }
+  static EEB_INLINE float hsum(T v)
+  {
+    return VSse::hsum(_mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1)));
+  }
+};
+#endif
+
+constexpr int pixelBlock(int vectorsPerPixel, int pixels)
+{
+  int pb = 1;
+  while(pb * 2 * vectorsPerPixel <= 8 && pb * 2 <= pixels && pb < 8)
+    pb *= 2;
+  return pb;
+}
+
+// ---------------------------------------------------------------- input conversion
+/// uint8 RGB 32x32 HWC -> float, layout detail::Buffers::x (pixel-parity split, RGB0).
+template <class V>
+EEB_INLINE void convertInput(const std::uint8_t* patch, float* x)
+{
+  // 16 bytes at 12k hold cols 4k..4k+3 (+4 spare): E gets cols 4k, 4k+2, O gets 4k+1, 4k+3
+  const __m128i mask = _mm_setr_epi8(0, 1, 2, -1, 6, 7, 8, -1, 3, 4, 5, -1, 9, 10, 11, -1);
+  alignas(16) std::uint8_t last[112];
+  for(int r = 0; r < 32; ++r)
+  {
+    const std::uint8_t* row = patch + r * 96;
+    if(r == 31) // the last group would read 4 bytes past the patch
+    {
+      for(int i = 0; i < 96; ++i)
+        last[i] = row[i];
+      row = last;
+    }
+    float* e = x + r * detail::kXRowStride + detail::kXRowE;
+    float* o = x + r * detail::kXRowStride + detail::kXRowO;
+    EEB_UNROLL
+    for(int k = 0; k < 8; ++k)
+    {
+      const __m128i v = _mm_shuffle_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + 12 * k)), mask);
+      if constexpr(V::W == 8)
+      {
+        _mm256_storeu_ps(e + 8 * k, _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(v)));
+        _mm256_storeu_ps(o + 8 * k, _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_srli_si128(v, 8))));
+      }
+      else
+      {
+        _mm_storeu_ps(e + 8 * k, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(v)));
+        _mm_storeu_ps(e + 8 * k + 4, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_srli_si128(v, 4))));
+        _mm_storeu_ps(o + 8 * k, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_srli_si128(v, 8))));
+        _mm_storeu_ps(o + 8 * k + 4, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_srli_si128(v, 12))));
+      }
+    }
+  }
+}
+
+// ---------------------------------------------------------------- first depthwise (3 -> 3, pixel pairs)
+/// Depthwise 3x3 s2 on the converted input. w: [9][8] taps x (RGB0 duplicated). out: [16*16][4].
+template <class V>
+EEB_INLINE void depthwiseInput(const float* x, const float* w, float* out)
+{
+  constexpr int PPV = V::W / 4;         // output pixels per vector
+  constexpr int NV = 16 / PPV;          // vectors per output row
+  constexpr int PB = NV > 8 ? 8 : NV;   // vectors in flight
+  for(int y = 0; y < 16; ++y)
+    for(int v0 = 0; v0 < NV; v0 += PB)
+    {
+      typename V::T acc[PB];
+      EEB_UNROLL
+      for(int b = 0; b < PB; ++b)
+        acc[b] = V::zero();
+      EEB_UNROLL
+      for(int dy = 0; dy < 3; ++dy)
+      {
+        const float* row = x + (2 * y + dy) * detail::kXRowStride;
+        const typename V::T w0 = V::load(w + (dy * 3 + 0) * 8), w1 = V::load(w + (dy * 3 + 1) * 8),
+                            w2 = V::load(w + (dy * 3 + 2) * 8);
+        EEB_UNROLL
+        for(int b = 0; b < PB; ++b)
+        {
+          const int j = (v0 + b) * PPV; // first output column of this vector
+          acc[b] = V::fma(V::load(row + detail::kXRowE + j * 4), w0, acc[b]);
+          acc[b] = V::fma(V::load(row + detail::kXRowO + j * 4), w1, acc[b]);
+          acc[b] = V::fma(V::load(row + detail::kXRowE + (j + 1) * 4), w2, acc[b]);
+        }
+      }
+      EEB_UNROLL
+      for(int b = 0; b < PB; ++b)
+        V::store(out + (y * 16 + (v0 + b) * PPV) * 4, acc[b]);
+    }
+}
+
+// ---------------------------------------------------------------- depthwise 3x3 stride 2
+/// in: [(HI+1)][(HI+1)][CS] channels-last with zero last row/col; w: [9][CIN*DM] engine order;
+/// out: [(HI/2)^2][CIN*DM] engine order d = (q*DM+m)*4+l.
+template <class V, int HI, int CIN, int CS, int DM>
+EEB_INLINE void depthwise(const float* in, const float* w, float* out)
+{
+  static_assert(CIN % 4 == 0 && (DM * 4) % V::W == 0, "depthwise: chunks of 4 channels must fill vectors");
+  constexpr int HO = HI / 2, NPIX = HO * HO, ND = CIN * DM, NQ = CIN / 4, KQ = DM * 4 / V::W;
+  constexpr int PB = pixelBlock(KQ, NPIX);
+  for(int p0 = 0; p0 < NPIX; p0 += PB)
+    EEB_UNROLL
+    for(int q = 0; q < NQ; ++q)
+    {
+      typename V::T acc[PB][KQ];
+      EEB_UNROLL
+      for(int b = 0; b < PB; ++b)
+        EEB_UNROLL
+        for(int k = 0; k < KQ; ++k)
+          acc[b][k] = V::zero();
+      EEB_UNROLL
+      for(int tap = 0; tap < 9; ++tap)
+      {
+        const int dy = tap / 3, dx = tap % 3;
+        EEB_UNROLL
+        for(int b = 0; b < PB; ++b)
+        {
+          const int p = p0 + b, y = p / HO, xo = p % HO;
+          const typename V::T xin = V::bcast4(in + ((2 * y + dy) * (HI + 1) + 2 * xo + dx) * CS + 4 * q);
+          EEB_UNROLL
+          for(int k = 0; k < KQ; ++k)
+            acc[b][k] = V::fma(xin, V::load(w + tap * ND + (q * KQ + k) * V::W), acc[b][k]);
+        }
+      }
+      EEB_UNROLL
+      for(int b = 0; b < PB; ++b)
+        EEB_UNROLL
+        for(int k = 0; k < KQ; ++k)
+          V::store(out + (p0 + b) * ND + (q * KQ + k) * V::W, acc[b][k]);
+    }
+}
+
+// ---------------------------------------------------------------- 1x1 convolution + bias + LeakyReLU
+/// NPIX pixels of a PW-wide image; in: [NPIX][IN_STRIDE] (CIN used); w: [CIN][WS] (COUT used, padded
+/// with zeros to the vector width); b: [>= COUT rounded up]; out pixel p at
+/// ((p/PW)*OUT_ROWPIX + p%PW)*OUT_STRIDE, COUT rounded up to the vector width lanes written.
+template <class V, int NPIX, int PW, int CIN, int IN_STRIDE, int COUT, int WS, int OUT_STRIDE, int OUT_ROWPIX>
+EEB_INLINE void pointwise(const float* in, const float* w, const float* bias, float alpha, float* out)
+{
+  constexpr int NV = (COUT + V::W - 1) / V::W;
+  static_assert(NV * V::W <= WS && NV * V::W <= OUT_STRIDE, "pointwise: padded widths");
+  constexpr int PB = pixelBlock(NV, NPIX);
+  static_assert(NPIX % PB == 0, "pointwise: pixel block");
+  const typename V::T a = V::set1(alpha);
+  for(int p0 = 0; p0 < NPIX; p0 += PB)
+  {
+    typename V::T acc[PB][NV];
+    EEB_UNROLL
+    for(int k = 0; k < NV; ++k)
+    {
+      const typename V::T bk = V::load(bias + k * V::W);
+      EEB_UNROLL
+      for(int b = 0; b < PB; ++b)
+        acc[b][k] = bk;
+    }
+    EEB_UNROLL
+    for(int c = 0; c < CIN; ++c)
+    {
+      typename V::T wk[NV];
+      EEB_UNROLL
+      for(int k = 0; k < NV; ++k)
+        wk[k] = V::load(w + c * WS + k * V::W);
+      EEB_UNROLL
+      for(int b = 0; b < PB; ++b)
+      {
+        const typename V::T xb = V::bcast(in + (p0 + b) * IN_STRIDE + c);
+        EEB_UNROLL
+        for(int k = 0; k < NV; ++k)
+          acc[b][k] = V::fma(xb, wk[k], acc[b][k]);
+      }
+    }
+    EEB_UNROLL
+    for(int b = 0; b < PB; ++b)
+    {
+      const int p = p0 + b;
+      float* o = out + ((p / PW) * OUT_ROWPIX + p % PW) * OUT_STRIDE;
+      EEB_UNROLL
+      for(int k = 0; k < NV; ++k)
+        V::store(o + k * V::W, V::leaky(acc[b][k], a));
+    }
+  }
+}
+
+// ---------------------------------------------------------------- exit head
+/// max pool 2x2 over f [16][16][8] and dot with ew [512] (Keras flatten order); returns the logit.
+template <class V>
+EEB_INLINE float exitLogit(const float* f, const float* ew, float bias)
+{
+  constexpr int VPP = 8 / V::W;
+  typename V::T acc[4] = {V::zero(), V::zero(), V::zero(), V::zero()};
+  EEB_UNROLL
+  for(int y = 0; y < 8; ++y)
+    EEB_UNROLL
+    for(int x = 0; x < 8; ++x)
+      EEB_UNROLL
+      for(int k = 0; k < VPP; ++k)
+      {
+        const float* p = f + ((2 * y) * 16 + 2 * x) * 8 + k * V::W;
+        const typename V::T m = V::max(V::max(V::load(p), V::load(p + 8)), V::max(V::load(p + 128), V::load(p + 136)));
+        const int i = (y * 8 + x) * VPP + k;
+        acc[i & 3] = V::fma(m, V::load(ew + (y * 8 + x) * 8 + k * V::W), acc[i & 3]);
+      }
+  return V::hsum(V::add(V::add(acc[0], acc[1]), V::add(acc[2], acc[3]))) + bias;
+}
+
+// ---------------------------------------------------------------- final dense 64 -> 3
+template <class V4>
+EEB_INLINE void denseHead(const float* in, const float* w, const float* b, float* out4)
+{
+  typename V4::T acc0 = V4::load(b), acc1 = V4::zero();
+  EEB_UNROLL
+  for(int i = 0; i < 64; i += 2)
+  {
+    acc0 = V4::fma(V4::bcast(in + i), V4::load(w + i * 4), acc0);
+    acc1 = V4::fma(V4::bcast(in + i + 1), V4::load(w + (i + 1) * 4), acc1);
+  }
+  V4::store(out4, V4::add(acc0, acc1));
+}
+
+// ---------------------------------------------------------------- the network
+template <class V, class V4>
+EEB_INLINE void features(const detail::Packed& P, const std::uint8_t* patch, detail::Buffers& B)
+{
+  convertInput<V>(patch, B.x);
+  depthwiseInput<V>(B.x, &P.l1dw[0][0], B.t1);
+  pointwise<V, 256, 16, 4, 4, 8, 8, 8, 16>(B.t1, &P.l1pw[0][0], P.l1b, P.alpha, B.f);
+}
+
+template <class V, class V4>
+EEB_INLINE void stage2(const detail::Packed& P, detail::Buffers& B, float* out4)
+{
+  pointwise<V4, 256, 16, 8, 8, 4, 4, 4, 17>(B.f, &P.c1w[0][0], P.c1b, P.alpha, B.g);
+  depthwise<V, 16, 4, 4, 2>(B.g, &P.s2dw[0][0], B.t2);
+  pointwise<V, 64, 8, 8, 8, 16, 16, 16, 8>(B.t2, &P.s2pw[0][0], P.s2b, P.alpha, B.h);
+  pointwise<V, 64, 8, 16, 16, 8, 8, 8, 9>(B.h, &P.c2w[0][0], P.c2b, P.alpha, B.c3);
+  depthwise<V, 8, 8, 8, 4>(B.c3, &P.s3dw[0][0], B.t3);
+  pointwise<V, 16, 4, 32, 32, 20, 24, 24, 4>(B.t3, &P.s3pw[0][0], P.s3b, P.alpha, B.m);
+  pointwise<V, 16, 4, 20, 24, 12, 16, 16, 5>(B.m, &P.c3w[0][0], P.c3b, P.alpha, B.c4);
+  depthwise<V, 4, 12, 16, 8>(B.c4, &P.s4dw[0][0], B.t4);
+  pointwise<V, 4, 2, 96, 96, 32, 32, 32, 2>(B.t4, &P.s4pw[0][0], P.s4b, P.alpha, B.n);
+  pointwise<V, 4, 2, 32, 32, 16, 16, 16, 2>(B.n, &P.c4w[0][0], P.c4b, P.alpha, B.p);
+  denseHead<V4>(B.p, &P.dw[0][0], P.db, out4);
+}
+} // namespace cnn::kernels

@@ -1,0 +1,56 @@
+#pragma once
+// Memory layouts shared by the SIMD levels. Plain structs only (this header is included by
+// translation units compiled with -mavx2/-march=silvermont: no std:: inline code here).
+//
+// All activations are channels-last (NHWC), 32-byte aligned, channel counts padded to 4 or 8.
+// Tensors read by a stride-2 3x3 depthwise carry one zero row at the bottom and one zero
+// column at the right (TF 'same' padding on even sizes pads 0 before, 1 after), so the
+// kernels need no bounds checks. Padding lanes/rows are zeroed once and never written.
+//
+// Depthwise outputs use the engine channel order d = (q*DM + m)*4 + l for input channel
+// c = 4q + l and multiplier m (Keras: c*DM + m); the pointwise weight rows are permuted to match.
+#include <cstdint>
+
+namespace cnn::detail
+{
+// Input, 33 rows (row 32 zero) x [E: 18 px (even cols 0,2..30, then 2 zero px) | O: 16 px (odd cols)] x 4 (RGB0)
+constexpr int kXRowE = 0, kXRowO = 18 * 4, kXRowStride = 34 * 4;
+constexpr int kXSize = 33 * kXRowStride;
+
+struct alignas(64) Buffers
+{
+  float x[kXSize];            // input as float, pixel-parity split (see above)
+  float t1[16 * 16 * 4];      // sep1 depthwise out (lane 3 zero)
+  float f[16 * 16 * 8];       // FEATURES: sep1 out, NHWC [16][16][8]
+  float g[17 * 17 * 4];       // conv1 out, [17][17][4] zero row/col 16
+  float t2[8 * 8 * 8];        // sep2 depthwise out
+  float h[8 * 8 * 16];        // sep2 out
+  float c3[9 * 9 * 8];        // conv2 out, [9][9][8] zero row/col 8
+  float t3[4 * 4 * 32];       // sep3 depthwise out
+  float m[4 * 4 * 24];        // sep3 out (20 used)
+  float c4[5 * 5 * 16];       // conv3 out, [5][5][16] (12 used) zero row/col 4
+  float t4[2 * 2 * 96];       // sep4 depthwise out
+  float n[2 * 2 * 32];        // sep4 out
+  float p[2 * 2 * 16];        // conv4 out = flatten(64)
+  float pooled[8 * 8 * 8];    // exit max pool
+  float out[8];
+};
+
+struct alignas(64) Packed
+{
+  float alpha;
+  float exitBias;
+  float l1dw[9][8];        // tap (dy*3+dx) x [w_r w_g w_b 0] duplicated for two pixels
+  float l1pw[4][8];        // rows r,g,b,0 x 8
+  float l1b[8];
+  float c1w[8][4], c1b[4];
+  float s2dw[9][8], s2pw[8][16], s2b[16];
+  float c2w[16][8], c2b[8];
+  float s3dw[9][32], s3pw[32][24], s3b[24];
+  float c3w[20][16], c3b[16];
+  float s4dw[9][96], s4pw[96][32], s4b[32];
+  float c4w[32][16], c4b[16];
+  float dw[64][4], db[4];
+  float ew[512];
+};
+} // namespace cnn::detail

@@ -1,0 +1,21 @@
+#pragma once
+// Entry points of the SIMD levels (each compiled in its own translation unit).
+#include <cstdint>
+
+#include "Layout.h"
+
+namespace cnn::detail
+{
+struct LevelFns
+{
+  void (*features)(const Packed&, const std::uint8_t*, Buffers&);
+  float (*exitLogit)(const Packed&, const Buffers&);
+  void (*stage2)(const Packed&, Buffers&, float* out4); // out4[0] is the logit
+};
+#ifdef EEBALL_CNN_HAVE_SSE42
+extern const LevelFns kSse42;
+#endif
+#ifdef EEBALL_CNN_HAVE_AVX2
+extern const LevelFns kAvx2;
+#endif
+} // namespace cnn::detail

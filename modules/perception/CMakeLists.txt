@@ -1,0 +1,40 @@
+# Perception: scan-line ball candidates and patch extraction (issue 4).
+#
+#  eeball_image_conversion  rgbToYuyv / bgrToYuyv / yuyvToRgb (also for ImageReceiver)
+#  eeball_perception_core   the algorithms as plain classes (no framework)
+#  eeball_perception        the framework modules (link with WHOLE_ARCHIVE: MAKE_MODULE registers statically)
+#  extract_candidates       the dataset builder's and the evaluation's front end
+
+add_library(eeball_image_conversion STATIC image/YuyvConversion.cpp)
+target_include_directories(eeball_image_conversion PUBLIC ${CMAKE_SOURCE_DIR}/modules)
+target_link_libraries(eeball_image_conversion PUBLIC ${OpenCV_LIBS})
+set_target_properties(eeball_image_conversion PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+add_library(eeball_perception_core STATIC
+  geometry/CameraGeometry.cpp
+  FieldColorEstimator.cpp
+  ScanLineScanner.cpp
+  FieldBoundaryDetector.cpp
+  BallCandidateDetector.cpp
+  PatchExtractor.cpp
+  CandidatePipeline.cpp)
+target_include_directories(eeball_perception_core PUBLIC ${CMAKE_SOURCE_DIR}/modules)
+target_link_libraries(eeball_perception_core PUBLIC eeball_image_conversion ${OpenCV_LIBS} Eigen3::Eigen)
+set_target_properties(eeball_perception_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# The module wrappers need the framework (modules/framework/Module.h, target eeball_framework).
+if(EXISTS ${CMAKE_SOURCE_DIR}/modules/framework/Module.h)
+  add_library(eeball_perception STATIC
+    FieldColorProvider.cpp
+    ScanLinesProvider.cpp
+    FieldBoundaryProvider.cpp
+    BallCandidateProvider.cpp
+    BallPatchProvider.cpp)
+  target_include_directories(eeball_perception PUBLIC ${CMAKE_SOURCE_DIR}/modules)
+  target_link_libraries(eeball_perception PUBLIC eeball_perception_core eeball_framework ${OpenCV_LIBS} Eigen3::Eigen)
+
+  # runs the modules themselves through the framework's ModuleManager
+  add_executable(extract_candidates tools/ExtractCandidates.cpp)
+  target_link_libraries(extract_candidates PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,eeball_perception>"
+                        eeball_framework ${OpenCV_LIBS} Eigen3::Eigen)
+endif()

@@ -1,0 +1,26 @@
+#include "perception/FieldColorProvider.h"
+
+void FieldColorProvider::init()
+{
+  eeball::FieldColorParams& p = estimator.params;
+  p.sampleStep = sampleStep;
+  p.minSupport = minSupport;
+  p.minFieldChroma = minFieldChroma;
+  p.fieldChromaTolerance = fieldChromaTolerance;
+  p.fieldChromaToleranceRel = fieldChromaToleranceRel;
+  p.fieldYMinFactor = fieldYMinFactor;
+  p.fieldYMaxFactor = fieldYMaxFactor;
+  p.whiteYFactor = whiteYFactor;
+  p.whiteYMinDelta = whiteYMinDelta;
+  p.whiteChromaMax = whiteChromaMax;
+  p.darkYFactor = darkYFactor;
+}
+
+void FieldColorProvider::update(FieldColor& fieldColor)
+{
+  if(!(theCameraInfo.valid && theCameraMatrix.valid) || !camera.set(theCameraInfo, theCameraMatrix))
+    camera.valid = false;
+  estimator.estimate(theImage, camera, fieldColor);
+}
+
+MAKE_MODULE(FieldColorProvider)

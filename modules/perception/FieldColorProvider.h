@@ -1,0 +1,38 @@
+#pragma once
+// Field colour of the current image and the colour classes derived from it
+// (FieldColorEstimator): histogram peak of greenish samples below the horizon.
+#include "framework/Module.h"
+#include "perception/FieldColorEstimator.h"
+#include "representations/CameraInfo.h"
+#include "representations/CameraMatrix.h"
+#include "representations/FieldColor.h"
+#include "representations/Image.h"
+
+MODULE(FieldColorProvider,
+  REQUIRES(Image),
+  REQUIRES(CameraInfo),
+  REQUIRES(CameraMatrix),
+  PROVIDES(FieldColor),
+  PARAMETER(int, sampleStep, 8, 1, 64),                   // px between samples
+  PARAMETER(float, minSupport, 0.08f, 0.f, 1.f),          // share of samples at the peak, else invalid
+  PARAMETER(float, minFieldChroma, 5.f, 0.f, 128.f),      // |chroma - 128| of a field colour at least
+  PARAMETER(float, fieldChromaTolerance, 12.f, 0.f, 128.f),  // chroma distance to the scaled field chroma
+  PARAMETER(float, fieldChromaToleranceRel, 0.35f, 0.f, 4.f),  // ... plus this share of |field chroma|
+  PARAMETER(float, fieldYMinFactor, 0.4f, 0.f, 1.f),      // field luminance >= this * field y
+  PARAMETER(float, fieldYMaxFactor, 1.8f, 1.f, 10.f),     // field luminance <= this * field y
+  PARAMETER(float, whiteYFactor, 1.3f, 1.f, 10.f),        // white: y >= max(this * field y, field y + delta)
+  PARAMETER(float, whiteYMinDelta, 25.f, 0.f, 255.f),
+  PARAMETER(float, whiteChromaMax, 26.f, 0.f, 128.f),     // white: |chroma - 128| <= this
+  PARAMETER(float, darkYFactor, 0.65f, 0.f, 1.f));        // dark: y <= this * field y
+
+class FieldColorProvider : public FieldColorProviderBase
+{
+public:
+  void init() override;
+  void update(FieldColor& fieldColor) override;
+  const eeball::FieldColorParams& params() const { return estimator.params; }
+
+private:
+  eeball::FieldColorEstimator estimator;
+  eeball::geometry::CameraModel camera;
+};

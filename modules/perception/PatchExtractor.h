@@ -1,0 +1,40 @@
+#pragma once
+// A square box around each candidate (side = 2 * patchScale * radius, integer
+// aligned), converted from YUYV to RGB and resampled to 32x32 (area averaging
+// when shrinking, bilinear when enlarging). Parts outside the image are filled
+// with a neutral value. The patch keeps the exact box it was cut from, so
+// patch coordinates map back: image = origin + patch * size / 32.
+#include <opencv2/core.hpp>
+
+#include "representations/BallCandidates.h"
+#include "representations/BallPatches.h"
+#include "representations/Image.h"
+
+namespace eeball
+{
+struct PatchParams
+{
+  float patchScale = 1.5f;   ///< box side = 2 * patchScale * candidate radius
+  int minBoxSize = 6;        ///< px
+  int fillValue = 128;       ///< R = G = B of pixels outside the image
+
+  template<class V> void visit(V&& v)
+  {
+    v("patchScale", patchScale, 0.5f, 5.f);
+    v("minBoxSize", minBoxSize, 2, 1000);
+    v("fillValue", fillValue, 0, 255);
+  }
+};
+
+class PatchExtractor
+{
+public:
+  PatchParams params;
+  void extract(const Image& image, const BallCandidates& candidates, BallPatches& out);
+  /// One patch for a box (origin x0, y0, side s in px), also used by tests.
+  void extractBox(const Image& image, int x0, int y0, int s, BallPatch& patch);
+
+private:
+  cv::Mat box, rgb;  ///< reused buffers
+};
+}  // namespace eeball

@@ -1,0 +1,42 @@
+#include "perception/image/YuyvConversion.h"
+
+#include <stdexcept>
+
+#include <opencv2/imgproc.hpp>
+
+namespace eeball
+{
+namespace
+{
+void convert(const cv::Mat& src, cv::Mat& yuyv, int code)
+{
+  if(src.type() != CV_8UC3 || src.cols % 2 != 0)
+    throw std::invalid_argument("rgbToYuyv: need CV_8UC3 with an even width");
+  thread_local cv::Mat yuv;
+  cv::cvtColor(src, yuv, code);  // full-range BT.601, per pixel
+  yuyv.create(src.rows, src.cols, CV_8UC2);
+  for(int r = 0; r < src.rows; ++r)
+  {
+    const uint8_t* in = yuv.ptr<uint8_t>(r);
+    uint8_t* out = yuyv.ptr<uint8_t>(r);
+    for(int x = 0; x < src.cols; x += 2, in += 6, out += 4)
+    {
+      out[0] = in[0];
+      out[1] = static_cast<uint8_t>((in[1] + in[4] + 1) >> 1);
+      out[2] = in[3];
+      out[3] = static_cast<uint8_t>((in[2] + in[5] + 1) >> 1);
+    }
+  }
+}
+}  // namespace
+
+void rgbToYuyv(const cv::Mat& rgb, cv::Mat& yuyv) { convert(rgb, yuyv, cv::COLOR_RGB2YUV); }
+void bgrToYuyv(const cv::Mat& bgr, cv::Mat& yuyv) { convert(bgr, yuyv, cv::COLOR_BGR2YUV); }
+
+void yuyvToRgb(const cv::Mat& yuyv, cv::Mat& rgb)
+{
+  if(yuyv.type() != CV_8UC2)
+    throw std::invalid_argument("yuyvToRgb: need CV_8UC2");
+  cv::cvtColor(yuyv, rgb, cv::COLOR_YUV2RGB_YUYV);
+}
+}  // namespace eeball

@@ -1,0 +1,210 @@
+// The perception process: camera images in over LCM, the module graph per
+// frame (one blackboard per camera), ball percepts and timing out.
+//
+//   build/bin/perception [--config config/perception.modules.toml] [--url URL]
+//                        [--print-graph] [--max-frames N]
+//
+// Exits 2 with one message naming the file and line when the configuration or a
+// model file is unusable, before subscribing to anything. SIGINT/SIGTERM stop it.
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include <lcm/lcm-cpp.hpp>
+
+#include "framework/ModuleManager.h"
+#include "framework/Stopwatch.h"
+#include "infrastructure/FrameQueue.h"
+#include "infrastructure/PerceptionCounters.h"
+#include "infrastructure/TimingPublisher.h"
+#include "processes/ProcessConfig.h"
+#include "representations/ImageStatus.h"
+#include "representations/IncomingImage.h"
+
+namespace
+{
+std::atomic<bool> stopRequested{false};
+void onSignal(int) { stopRequested = true; }
+
+struct Options
+{
+  std::string config = "config/perception.modules.toml";
+  std::string url;
+  bool printGraph = false;
+  long long maxFrames = -1;
+};
+
+Options parseArgs(int argc, char** argv)
+{
+  Options o;
+  for(int i = 1; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    auto value = [&](const char* name) {
+      if(i + 1 >= argc)
+      {
+        std::fprintf(stderr, "perception: %s needs a value\n", name);
+        std::exit(2);
+      }
+      return std::string(argv[++i]);
+    };
+    if(a == "--config")
+      o.config = value("--config");
+    else if(a == "--url")
+      o.url = value("--url");
+    else if(a == "--print-graph")
+      o.printGraph = true;
+    else if(a == "--max-frames")
+      o.maxFrames = std::stoll(value("--max-frames"));
+    else if(a == "-h" || a == "--help")
+    {
+      std::printf("usage: perception [--config FILE] [--url LCM_URL] [--print-graph] [--max-frames N]\n");
+      std::exit(0);
+    }
+    else
+    {
+      std::fprintf(stderr, "perception: unknown argument '%s' (see --help)\n", a.c_str());
+      std::exit(2);
+    }
+  }
+  return o;
+}
+
+/// One camera's module graph on its own blackboard.
+struct CameraPipeline
+{
+  std::unique_ptr<framework::ModuleManager> modules;
+  IncomingImage* incoming = nullptr;
+  const ImageStatus* status = nullptr;
+};
+
+class ImageSubscriber
+{
+public:
+  ImageSubscriber(infrastructure::FrameQueue& queue, infrastructure::PerceptionCounters& counters)
+    : queue_(queue), counters_(counters) {}
+  void onTop(const lcm::ReceiveBuffer* rbuf, const std::string&) { push(CameraId::top, rbuf); }
+  void onBottom(const lcm::ReceiveBuffer* rbuf, const std::string&) { push(CameraId::bottom, rbuf); }
+  std::atomic<int64_t> received{0};
+private:
+  void push(CameraId camera, const lcm::ReceiveBuffer* rbuf)
+  {
+    ++received;
+    queue_.push(camera, framework::wallMicros(), rbuf->data, rbuf->data_size);
+  }
+  infrastructure::FrameQueue& queue_;
+  infrastructure::PerceptionCounters& counters_;
+};
+} // namespace
+
+int main(int argc, char** argv)
+{
+  const Options options = parseArgs(argc, argv);
+
+  // Everything that can be wrong with the files is found here, before any subscription.
+  std::string url, channelTop, channelBottom, timingChannel;
+  int queueCapacity = 4;
+  CameraPipeline pipelines[2];
+  try
+  {
+    const toml::table config = framework::parseConfigFile(options.config);
+    processes::ProcessSection process(options.config, config);
+    url = process.get<std::string>("lcm_url", "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608");
+    queueCapacity = process.get<int>("queue_capacity", 4, true, 1, 1000);
+    channelTop = process.get<std::string>("channel_top", "CAMERA_TOP");
+    channelBottom = process.get<std::string>("channel_bottom", "CAMERA_BOTTOM");
+    timingChannel = process.get<std::string>("timing_channel", "PERCEPTION_TIMING");
+    process.rejectUnknownKeys();
+    for(CameraPipeline& p : pipelines)
+    {
+      p.modules = std::make_unique<framework::ModuleManager>(options.config, config, std::set<std::string>{"IncomingImage"});
+      p.incoming = &p.modules->blackboard().get<IncomingImage>("IncomingImage");
+      if(!p.modules->hasProvider("ImageStatus") || !p.modules->hasProvider("Image"))
+        throw framework::ConfigError(options.config + ": [providers] must choose providers for ImageStatus and Image (ImageReceiver)");
+      p.status = &p.modules->blackboard().get<ImageStatus>("ImageStatus");
+    }
+  }
+  catch(const std::exception& e)
+  {
+    std::fprintf(stderr, "perception: %s\n", e.what());
+    return 2;
+  }
+  if(!options.url.empty())
+    url = options.url;
+  if(options.printGraph)
+  {
+    std::printf("%s", pipelines[0].modules->describe().c_str());
+    return 0;
+  }
+
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+
+  lcm::LCM lcm(url);
+  if(!lcm.good())
+  {
+    std::fprintf(stderr, "perception: cannot open LCM at %s\n", url.c_str());
+    return 3;
+  }
+  infrastructure::FrameQueue queue(static_cast<std::size_t>(queueCapacity));
+  infrastructure::PerceptionCounters counters;
+  ImageSubscriber subscriber(queue, counters);
+  lcm.subscribe(channelTop, &ImageSubscriber::onTop, &subscriber);
+  lcm.subscribe(channelBottom, &ImageSubscriber::onBottom, &subscriber);
+
+  std::thread receiver([&] {
+    while(!stopRequested)
+      if(lcm.handleTimeout(50) < 0)
+      {
+        std::fprintf(stderr, "perception: LCM receive failed\n");
+        stopRequested = true;
+      }
+  });
+  std::fprintf(stderr, "perception: listening on %s (%s, %s)\n", url.c_str(), channelTop.c_str(), channelBottom.c_str());
+
+  infrastructure::RawFrame frame;
+  while(!stopRequested)
+  {
+    if(!queue.pop(frame, std::chrono::milliseconds(50)))
+      continue;
+    CameraPipeline& p = pipelines[frame.camera == CameraId::top ? 0 : 1];
+    *p.incoming = IncomingImage{frame.bytes.data(), frame.bytes.size(), frame.camera, frame.receiveUtime};
+    bool ran = true;
+    try
+    {
+      p.modules->runFrame();
+    }
+    catch(const std::exception& e)
+    {
+      ran = false;
+      ++counters.moduleErrors;
+      std::fprintf(stderr, "perception: frame abandoned, a module failed: %s\n", e.what());
+    }
+    counters.framesReceived = subscriber.received;
+    counters.framesDropped = queue.dropped();
+    if(ran)
+    {
+      if(p.status->accepted)
+      {
+        ++counters.framesProcessed;
+        counters.frameIdJumps += p.status->frameIdJump ? 1 : 0;
+      }
+      else
+        ++counters.rejected[static_cast<std::size_t>(p.status->reason)];
+    }
+    const spl::timing_t timing = infrastructure::makeTiming("perception", p.status->frameId, frame.camera,
+                                                            p.modules->timing(), counters, {});
+    lcm.publish(timingChannel, &timing);
+    if(options.maxFrames >= 0 && counters.framesProcessed >= options.maxFrames)
+      stopRequested = true;
+  }
+  receiver.join();
+  std::fprintf(stderr, "perception: stopped after %lld frames processed, %lld rejected, %lld dropped\n",
+               static_cast<long long>(counters.framesProcessed), static_cast<long long>(counters.totalRejected()),
+               static_cast<long long>(counters.framesDropped));
+  return 0;
+}

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# Idempotent set-up on a fresh Debian machine (as root): system packages, the
+# Python .venv and the build in build/. A second run only re-checks and does
+# an incremental (no-op) build.
+#
+#   ./scripts/setup.sh            # default build (Release, SIMD level of this CPU)
+#   BUILD_DIR=build-asan CMAKE_ARGS="-DEEBALL_SANITIZE=ON" ./scripts/setup.sh
+set -euo pipefail
+cd "$(dirname "$0")/.."
+ROOT=$PWD
+BUILD_DIR=${BUILD_DIR:-build}
+CMAKE_ARGS=${CMAKE_ARGS:-}
+
+log() { printf '[setup] %s\n' "$*"; }
+
+# --- 1. System packages: only what is missing -------------------------------
+APT_PACKAGES=(cmake ninja-build g++ pkg-config libopencv-dev libeigen3-dev libglib2.0-0
+              libglib2.0-dev libtomlplusplus-dev nlohmann-json3-dev default-jdk-headless
+              iproute2 util-linux clang libclang-rt-14-dev python3-venv)
+missing=()
+for p in "${APT_PACKAGES[@]}"; do
+  # A JDK or a Python venv module that came with the machine (not from apt) is fine too.
+  [ "$p" = default-jdk-headless ] && command -v javac >/dev/null 2>&1 && continue
+  [ "$p" = python3-venv ] && python3 -m venv --help >/dev/null 2>&1 && continue
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+if [ ${#missing[@]} -gt 0 ]; then
+  log "installing system packages: ${missing[*]}"
+  if [ "$(id -u)" != 0 ]; then
+    echo "setup.sh: need root to apt-get install ${missing[*]}" >&2
+    exit 1
+  fi
+  export DEBIAN_FRONTEND=noninteractive
+  apt-get update -qq
+  apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+else
+  log "system packages: all present"
+fi
+
+# --- 2. Python environment ---------------------------------------------------
+if [ ! -x .venv/bin/python ]; then
+  log "creating .venv"
+  python3 -m venv .venv
+fi
+REQ_HASH=$(sha256sum requirements.txt | cut -d' ' -f1)
+if [ "$(cat .venv/.requirements.sha256 2>/dev/null || true)" != "$REQ_HASH" ]; then
+  log "installing requirements.txt into .venv"
+  .venv/bin/python -m pip install -q --upgrade pip
+  .venv/bin/python -m pip install -q -r requirements.txt
+  echo "$REQ_HASH" > .venv/.requirements.sha256
+else
+  log ".venv: up to date"
+fi
+
+# --- 3. Configure and build ---------------------------------------------------
+SITE=$(.venv/bin/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
+if [ ! -f "$BUILD_DIR/build.ninja" ]; then
+  log "configuring $BUILD_DIR"
+  # shellcheck disable=SC2086
+  cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_PREFIX_PATH="$SITE" $CMAKE_ARGS >/dev/null
+fi
+log "building $BUILD_DIR"
+# progress lines hidden; errors and warnings shown; the pipeline fails if ninja does
+ninja -C "$BUILD_DIR" -j"$(nproc)" | { grep -vE '^\[[0-9]+/[0-9]+\]|^ninja: Entering' || true; }
+log "done: binaries in $ROOT/$BUILD_DIR/bin, LCM types in $ROOT/$BUILD_DIR/lcmtypes"

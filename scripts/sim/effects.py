@@ -1,0 +1,122 @@
+"""Imaging effects: lens blur, head-motion blur, vignetting/gradients, exposure and white
+balance, sensor noise, JPEG-like artefacts, YUYV 4:2:2 chroma subsampling.
+
+Every parameter is drawn per frame from the generator passed in; ``EffectParams.clean()``
+turns everything off (geometry tests)."""
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass
+
+import cv2
+import numpy as np
+
+from . import yuv
+
+
+@dataclass
+class EffectParams:
+    lens_sigma: float = 0.6          # Gaussian lens blur (px)
+    motion_len: float = 0.0          # head-motion blur length (px); 0 = none
+    motion_angle: float = 0.0        # radians
+    vignette: float = 0.2            # relative darkening at the corners
+    gradient: float = 0.0            # linear brightness ramp across the image
+    gradient_angle: float = 0.0
+    exposure: float = 1.0            # global gain
+    wb: tuple = (1.0, 1.0, 1.0)      # per-channel gains (R, G, B)
+    saturation: float = 1.0
+    gamma: float = 1.0
+    noise_y: float = 2.0             # std of the luminance noise (0..255)
+    noise_shot: float = 0.0          # extra luminance-dependent std at full white
+    noise_c: float = 1.5             # std of the chroma noise (on 4:2:2 chroma)
+    jpeg_quality: int = 0            # 0 = off
+    yuyv: bool = True
+
+    @staticmethod
+    def clean() -> "EffectParams":
+        return EffectParams(lens_sigma=0.0, vignette=0.0, noise_y=0.0, noise_c=0.0)
+
+    @staticmethod
+    def sample(rng: np.random.Generator) -> "EffectParams":
+        p = EffectParams()
+        p.lens_sigma = rng.uniform(0.25, 1.1)
+        if rng.random() < 0.3:
+            p.motion_len = rng.uniform(1.0, 9.0)
+            p.motion_angle = rng.uniform(0, math.pi)
+        p.vignette = rng.uniform(0.0, 0.4)
+        p.gradient = rng.uniform(0.0, 0.2)
+        p.gradient_angle = rng.uniform(0, 2 * math.pi)
+        p.exposure = float(np.exp(rng.normal(0.05, 0.22)))
+        p.wb = (rng.uniform(0.85, 1.15), 1.0, rng.uniform(0.85, 1.18))
+        p.saturation = rng.uniform(0.65, 1.2)
+        p.gamma = rng.uniform(0.85, 1.2)
+        p.noise_y = rng.uniform(0.5, 4.5)
+        p.noise_shot = rng.uniform(0.0, 3.0)
+        p.noise_c = rng.uniform(0.3, 3.0)
+        p.jpeg_quality = int(rng.integers(35, 93)) if rng.random() < 0.5 else 0
+        return p
+
+    def to_dict(self) -> dict:
+        d = asdict(self)
+        d["wb"] = list(self.wb)
+        return {k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in d.items()}
+
+
+def motion_blur(img: np.ndarray, length: float, angle: float) -> np.ndarray:
+    """Average of shifted copies along a line (cheap, any direction)."""
+    n = max(2, int(math.ceil(length)) + 1)
+    acc = np.zeros_like(img)
+    h, w = img.shape[:2]
+    for k in range(n):
+        s = (k / (n - 1) - 0.5) * length
+        dx, dy = int(round(s * math.cos(angle))), int(round(s * math.sin(angle)))
+        src = img[max(0, -dy):h - max(0, dy), max(0, -dx):w - max(0, dx)]
+        shifted = cv2.copyMakeBorder(src, max(0, dy), max(0, -dy), max(0, dx), max(0, -dx),
+                                     cv2.BORDER_REPLICATE)
+        acc += shifted
+    return acc * (1.0 / n)
+
+
+def shading_field(p: EffectParams, w: int, h: int) -> np.ndarray:
+    """Vignetting and a linear gradient, (h, w) float32 multiplier."""
+    gw, gh = 40, 30
+    x = (np.arange(gw, dtype=np.float32) + 0.5) / gw * 2 - 1
+    y = (np.arange(gh, dtype=np.float32) + 0.5) / gh * 2 - 1
+    r2 = (x[None, :] ** 2 + (y[:, None] * h / w) ** 2) / (1 + (h / w) ** 2)
+    f = 1 - p.vignette * r2 ** 1.5
+    f *= 1 + p.gradient * (math.cos(p.gradient_angle) * x[None, :] + math.sin(p.gradient_angle) * y[:, None])
+    return cv2.resize(f.astype(np.float32), (w, h), interpolation=cv2.INTER_LINEAR)
+
+
+def apply(img: np.ndarray, p: EffectParams, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
+    """Linear-ish float RGB (0..1) -> (uint8 RGB after the YUYV round trip, YUYV (H, 2W))."""
+    h, w = img.shape[:2]
+    if p.lens_sigma > 0.05:
+        img = cv2.GaussianBlur(img, (0, 0), p.lens_sigma)
+    if p.motion_len > 0.5:
+        img = motion_blur(img, p.motion_len, p.motion_angle)
+    gain = np.array(p.wb, np.float32) * p.exposure
+    if p.vignette > 0 or p.gradient > 0:
+        img = img * shading_field(p, w, h)[..., None]
+    img = img * gain
+    if p.saturation != 1.0:
+        grey = img @ np.array([0.299, 0.587, 0.114], np.float32)
+        img = grey[..., None] + p.saturation * (img - grey[..., None])
+    np.clip(img, 0, 1, out=img)
+    if p.gamma != 1.0:
+        img = img ** (1.0 / p.gamma)
+    rgb = (img * 255 + 0.5).astype(np.uint8)
+    if p.noise_y > 0 or p.noise_c > 0:
+        y, u, v = yuv.rgb_to_yuv422(rgb)
+        ny = rng.standard_normal((h, w), dtype=np.float32)
+        sd = p.noise_y + p.noise_shot * (y.astype(np.float32) * (1 / 255.0))
+        y = np.clip(y + ny * sd + 0.5, 0, 255).astype(np.uint8)
+        nc = rng.standard_normal((2, h, w // 2), dtype=np.float32) * p.noise_c
+        u = np.clip(u + nc[0] + 0.5, 0, 255).astype(np.uint8)
+        v = np.clip(v + nc[1] + 0.5, 0, 255).astype(np.uint8)
+        rgb = yuv.yuyv_to_rgb(yuv.pack_yuyv(y, u, v))
+    if p.jpeg_quality > 0:
+        ok, buf = cv2.imencode(".jpg", rgb[:, :, ::-1], [cv2.IMWRITE_JPEG_QUALITY, int(p.jpeg_quality)])
+        rgb = cv2.imdecode(buf, cv2.IMREAD_COLOR)[:, :, ::-1]
+    packed = yuv.rgb_to_yuyv(np.ascontiguousarray(rgb))
+    return yuv.yuyv_to_rgb(packed), packed

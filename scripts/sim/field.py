@@ -1,0 +1,108 @@
+"""The SPL field as a pre-rendered top-down texture (with a mip pyramid).
+
+Field frame: origin at the centre spot, x towards the opponent goal, y left, z up.
+Texture channels (uint8): 0 grass brightness (128 = nominal), 1 line coverage
+(255 = white line), 2 carpet coverage (255 on the carpet, 0 on the hall floor),
+3 grass hue variation (128 = nominal).
+"""
+from __future__ import annotations
+
+import functools
+
+import cv2
+import numpy as np
+
+# SPL field (metres); line centres are placed on these coordinates
+FIELD_LENGTH = 9.0
+FIELD_WIDTH = 6.0
+LINE_WIDTH = 0.05
+BORDER = 0.7
+PENALTY_AREA = (1.65, 4.0)     # depth, width
+GOAL_AREA = (0.6, 2.2)
+PENALTY_MARK_DIST = 1.3        # from the goal line
+PENALTY_MARK_SIZE = 0.1
+CENTER_CIRCLE_D = 1.5
+GOAL_WIDTH = 1.5               # between the post centres
+GOAL_POST_D = 0.1
+GOAL_HEIGHT = 0.8
+GOAL_DEPTH = 0.5
+
+CARPET_X = FIELD_LENGTH / 2 + BORDER   # half extents of the carpet
+CARPET_Y = FIELD_WIDTH / 2 + BORDER
+TEXEL = 0.005                           # metres per texel at mip level 0
+MIP_LEVELS = 6
+N_FIELD_VARIANTS = 4
+
+
+def field_to_texel(x, y):
+    """Field coordinates (m) -> texel coordinates (col, row) at level 0, cv2.remap convention."""
+    return (np.asarray(x) + CARPET_X) / TEXEL - 0.5, (CARPET_Y - np.asarray(y)) / TEXEL - 0.5
+
+
+def line_segments() -> list[tuple[tuple[float, float], tuple[float, float]]]:
+    L, W = FIELD_LENGTH / 2, FIELD_WIDTH / 2
+    segs = [((-L, -W), (L, -W)), ((-L, W), (L, W)), ((-L, -W), (-L, W)), ((L, -W), (L, W)),
+            ((0, -W), (0, W)), ((-0.05, 0), (0.05, 0))]
+    for s in (-1, 1):
+        for depth, width in (PENALTY_AREA, GOAL_AREA):
+            x0, x1 = s * L, s * (L - depth)
+            segs += [((x1, -width / 2), (x1, width / 2)), ((x0, -width / 2), (x1, -width / 2)),
+                     ((x0, width / 2), (x1, width / 2))]
+        px = s * (L - PENALTY_MARK_DIST)
+        h = PENALTY_MARK_SIZE / 2
+        segs += [((px - h, 0), (px + h, 0)), ((px, -h), (px, h))]
+    return segs
+
+
+def _noise(rng, shape, sigma):
+    n = rng.standard_normal(shape, dtype=np.float32)
+    if sigma > 0:
+        n = cv2.GaussianBlur(n, (0, 0), sigma)
+        n /= max(float(n.std()), 1e-6)
+    return n
+
+
+@functools.lru_cache(maxsize=N_FIELD_VARIANTS)
+def field_texture(variant: int) -> tuple[np.ndarray, ...]:
+    """Mip pyramid (tuple of HxWx4 uint8) of one field variant; deterministic per variant."""
+    rng = np.random.default_rng([7331, variant])
+    w = int(round(2 * CARPET_X / TEXEL))
+    h = int(round(2 * CARPET_Y / TEXEL))
+    # grass brightness: fine fibres, tufts, patches, carpet-roll stripes
+    small = (h // 4, w // 4)
+    g = 0.55 * _noise(rng, (h, w), 0.6) + 0.35 * _noise(rng, (h, w), 2.0)
+    g += cv2.resize(0.45 * _noise(rng, small, 6.0) + 0.5 * _noise(rng, small, 40.0), (w, h))
+    xs = (np.arange(w) + 0.5) * TEXEL - CARPET_X
+    ys = CARPET_Y - (np.arange(h) + 0.5) * TEXEL
+    stripe_w = rng.uniform(0.6, 2.0)
+    amp = rng.uniform(0.0, 0.8)
+    if rng.random() < 0.5:
+        stripes = np.sign(np.sin(np.pi * xs / stripe_w))[None, :] * np.ones((h, 1), np.float32)
+    else:
+        stripes = np.sign(np.sin(np.pi * ys / stripe_w))[:, None] * np.ones((1, w), np.float32)
+    g += amp * cv2.GaussianBlur(stripes.astype(np.float32), (0, 0), 3.0)
+    grass = np.clip(128 + 13.0 * g, 0, 255).astype(np.uint8)
+    hue = np.clip(128 + 20 * cv2.resize(_noise(rng, small, 25.0), (w, h))
+                  + 6 * _noise(rng, (h, w), 1.0), 0, 255).astype(np.uint8)
+    # lines, anti-aliased, sub-texel precise (shift = 4 bits)
+    lines = np.zeros((h, w), np.uint8)
+    sh = 16
+    thick = int(round(LINE_WIDTH / TEXEL))
+
+    def pt(x, y):
+        c, r = field_to_texel(x, y)
+        return int(round((c + 0.5) * sh)), int(round((r + 0.5) * sh))
+
+    for a, b in line_segments():
+        cv2.line(lines, pt(*a), pt(*b), 255, thick, cv2.LINE_AA, 4)
+    cc = pt(0, 0)
+    cv2.circle(lines, cc, int(round(CENTER_CIRCLE_D / 2 / TEXEL * sh)), 255, thick, cv2.LINE_AA, 4)
+    # worn / uneven paint: the grass shows through a little
+    wear = np.clip(0.9 + 0.08 * _noise(rng, (h, w), 1.5), 0.6, 1.0)
+    lines = (lines * wear).astype(np.uint8)
+    carpet = np.full((h, w), 255, np.uint8)
+    tex = np.dstack([grass, lines, carpet, hue])
+    pyr = [tex]
+    for _ in range(1, MIP_LEVELS):
+        pyr.append(cv2.pyrDown(pyr[-1]))
+    return tuple(pyr)

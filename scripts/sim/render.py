@@ -1,0 +1,452 @@
+"""The renderer: ground and hall by one vectorised ray cast per pixel plus cv2.remap
+into pre-rendered textures; robots, goals, nets and the ball ray-cast only inside
+their image bounding boxes; ground truth from the same ray casts."""
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import cv2
+import numpy as np
+
+from . import effects as E
+from . import field as F
+from . import hall as H
+from .camera import CameraView, Intrinsics, default_intrinsics, make_view
+from .objects import ball_pattern, axis_angle, goal_prims, net_planes
+from .scene import Scene
+
+_GOALS = goal_prims()
+_NETS = net_planes()
+LOW = 8          # low-resolution grid step for smooth per-pixel quantities
+
+
+@dataclass
+class Frame:
+    rgb: np.ndarray          # uint8 RGB as delivered (after the YUYV round trip)
+    yuyv: np.ndarray         # (H, 2W) uint8
+    fields: dict             # image_t fields (camera, size, intrinsics, pose)
+    gt: dict                 # ground truth
+    effects: dict
+    view: CameraView
+    ball_alpha: np.ndarray | None = None   # (H, W) ball coverage (debug / tests)
+
+
+_grid_cache: dict = {}
+
+
+def _grid(intr: Intrinsics):
+    g = _grid_cache.get(intr)
+    if g is None:
+        u = np.arange(intr.width, dtype=np.float64) + 0.5
+        v = np.arange(intr.height, dtype=np.float64) + 0.5
+        ry = (-(u - intr.cx) / intr.fx).astype(np.float32)
+        rz = (-(v - intr.cy) / intr.fy).astype(np.float32)
+        ul = np.arange(0, intr.width + LOW, LOW, dtype=np.float64)
+        vl = np.arange(0, intr.height + LOW, LOW, dtype=np.float64)
+        ryl = (-(ul - intr.cx) / intr.fx).astype(np.float32)
+        rzl = (-(vl - intr.cy) / intr.fy).astype(np.float32)
+        g = (ry, rz, ryl, rzl)
+        _grid_cache[intr] = g
+    return g
+
+
+def _dirs(Rf, ry, rz):
+    """Field-frame ray directions (unnormalised, camera-x = 1) as three (H, W) arrays."""
+    Rf = Rf.astype(np.float32)
+    out = []
+    for k in range(3):
+        out.append(Rf[k, 0] + Rf[k, 1] * ry[None, :] + Rf[k, 2] * rz[:, None])
+    return out
+
+
+def _rect(view: CameraView, pts: np.ndarray, w: int, h: int, pad: int = 1):
+    """Image rectangle (r0, r1, c0, c1) covering field points, clipped; None when behind."""
+    pc = view.field_to_cam(pts)
+    front = pc[:, 0] > 0.02
+    if not front.any():
+        return None
+    if not front.all():
+        return 0, h, 0, w
+    uv = view.project_cam(pc)
+    c0 = int(math.floor(uv[:, 0].min())) - pad
+    c1 = int(math.ceil(uv[:, 0].max())) + pad
+    r0 = int(math.floor(uv[:, 1].min())) - pad
+    r1 = int(math.ceil(uv[:, 1].max())) + pad
+    c0, c1, r0, r1 = max(c0, 0), min(c1, w), max(r0, 0), min(r1, h)
+    if c0 >= c1 or r0 >= r1:
+        return None
+    return r0, r1, c0, c1
+
+
+class Renderer:
+    def __init__(self, intrinsics: dict | None = None):
+        self.intrinsics = intrinsics or {}
+
+    def intr(self, camera: int) -> Intrinsics:
+        return self.intrinsics.get(camera) or default_intrinsics(camera)
+
+    # ------------------------------------------------------------------ main
+    def render(self, scene: Scene, camera: int, rng: np.random.Generator,
+               effects: E.EffectParams | None = None, clean: bool = False,
+               exposure_time: float | None = None) -> Frame:
+        intr = self.intr(camera)
+        view = make_view(scene.body, camera, scene.robot_pose, intr)
+        if effects is None:
+            effects = E.EffectParams.clean() if clean else E.EffectParams.sample(rng)
+        if exposure_time is None:
+            exposure_time = 0.0 if clean else float(rng.uniform(0.004, 0.03))
+        w, h = intr.width, intr.height
+        ry, rz, ryl, rzl = _grid(intr)
+        o = view.t_f
+        dX, dY, dZ = _dirs(view.R_f, ry, rz)
+        lig = scene.lighting
+
+        # --- ground plane and hall walls, per pixel
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tg = np.where(dZ < 0, np.float32(-o[2]) / dZ, np.float32(np.inf))
+            tx = np.where(dX > 0, (scene.wall_x - o[0]) / dX, (-scene.wall_x - o[0]) / dX)
+            ty = np.where(dY > 0, (scene.wall_y - o[1]) / dY, (-scene.wall_y - o[1]) / dY)
+        tx = np.where(np.isfinite(tx) & (tx > 0), tx, np.float32(1e6)).astype(np.float32)
+        ty = np.where(np.isfinite(ty) & (ty > 0), ty, np.float32(1e6)).astype(np.float32)
+        tw = np.minimum(tx, ty)
+        ground = tg < tw
+        tgc = np.minimum(tg, tw)
+        depth = np.where(ground, tgc, tw)
+        X = o[0] + tgc * dX
+        Y = o[1] + tgc * dY
+        img = np.empty((h, w, 3), np.float32)
+        grows = np.nonzero(ground.any(axis=1))[0]
+        wrows = np.nonzero((~ground).any(axis=1))[0]
+
+        # smooth per-pixel quantities on a coarse grid: mip level, light pools
+        dXl, dYl, dZl = _dirs(view.R_f, ryl, rzl)
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tgl = np.where(dZl < -1e-4, -o[2] / dZl, 30.0).astype(np.float32)
+        tgl = np.minimum(tgl, 30.0)
+        norm = np.sqrt(dXl ** 2 + dYl ** 2 + dZl ** 2)
+        sin_g = np.maximum(np.abs(dZl) / norm, 0.01)
+        fp = tgl / intr.fx * norm / np.sqrt(sin_g)
+        lev_l = np.log2(np.maximum(fp / F.TEXEL, 1e-3)) + 0.3
+        Xl, Yl = o[0] + tgl * dXl, o[1] + tgl * dYl
+        light_l = np.full_like(Xl, lig.brightness * (lig.ambient + lig.diffuse * max(lig.sun_dir[2], 0)))
+        for sx, sy, sig, gain in lig.spots:
+            light_l *= 1 + gain * np.exp(-((Xl - sx) ** 2 + (Yl - sy) ** 2) / (2 * sig * sig))
+        crop = (slice(0, (h + LOW - 1) // LOW + 1), slice(0, (w + LOW - 1) // LOW + 1))
+        size_up = (int(lev_l[crop].shape[1] * LOW), int(lev_l[crop].shape[0] * LOW))
+
+        def up(a):
+            return cv2.resize(a[crop], size_up, interpolation=cv2.INTER_LINEAR)[LOW // 2:LOW // 2 + h,
+                                                                                 LOW // 2:LOW // 2 + w]
+        if len(grows):
+            r0, r1 = int(grows[0]), int(grows[-1]) + 1
+            lev = np.clip(up(lev_l)[r0:r1], 0, F.MIP_LEVELS - 1)
+            gm = ground[r0:r1]
+            col0, row0 = F.field_to_texel(X[r0:r1], Y[r0:r1])
+            col0 = col0.astype(np.float32)
+            row0 = row0.astype(np.float32)
+            pyr = F.field_texture(scene.field_variant)
+            acc = np.zeros((r1 - r0, w, 4), np.float32)
+            lv = lev[gm] if gm.any() else lev.ravel()
+            kmin, kmax = int(math.floor(lv.min())), int(math.ceil(lv.max()))
+            for k in range(kmin, kmax + 1):
+                wk = np.clip(1 - np.abs(lev - k), 0, 1)
+                rows = np.nonzero(wk.max(axis=1) > 0)[0]
+                if len(rows) == 0:
+                    continue
+                a0, a1 = int(rows[0]), int(rows[-1]) + 1
+                sc = 1.0 / (1 << k)
+                mx = (col0[a0:a1] + 0.5) * sc - 0.5
+                my = (row0[a0:a1] + 0.5) * sc - 0.5
+                samp = cv2.remap(pyr[k], mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
+                                 borderValue=(128, 0, 0, 128))
+                acc[a0:a1] += samp.astype(np.float32) * wk[a0:a1, :, None]
+            gb = acc[..., 0] * (1 / 128.0)
+            line = acc[..., 1] * (1 / 255.0)
+            carpet = acc[..., 2] * (1 / 255.0)
+            hue = (acc[..., 3] * (1 / 128.0) - 1) * scene.grass_hue_amp
+            grass = np.asarray(scene.grass_rgb, np.float32) * gb[..., None]
+            grass = grass * (1 + hue[..., None] * np.array([0.9, 0.25, -0.6], np.float32))
+            linec = np.asarray(scene.line_rgb, np.float32) * (0.93 + 0.07 * gb[..., None])
+            g = grass + line[..., None] * (linec - grass)
+            floor = np.asarray(scene.floor_rgb, np.float32)
+            g = floor + carpet[..., None] * (g - floor)
+            light = up(light_l)[r0:r1].copy()
+            if not clean:
+                self._shadows(scene, view, light, X[r0:r1], Y[r0:r1], r0, w, lig)
+            g *= light[..., None] * np.asarray(lig.tint, np.float32)
+            img[r0:r1] = g
+        if len(wrows):
+            a0, a1 = int(wrows[0]), int(wrows[-1]) + 1
+            self._walls(scene, view, img, ground, a0, a1, tx, ty, tw, dX, dY, dZ, o)
+
+        obj = np.zeros((h, w), np.int16)
+        # --- robots, goals (opaque), then nets (transparent), then the ball
+        prims = list(_GOALS)
+        for r in scene.robots:
+            prims += r.prims()
+        for p in prims:
+            self._prim(p, view, img, depth, obj, dX, dY, dZ, o, lig)
+        for P, A, B in _NETS:
+            self._net(P, A, B, view, img, depth, dX, dY, dZ, o, lig, intr)
+        gt, alpha = self._ball(scene, view, img, depth, obj, lig, exposure_time, intr)
+
+        rgb, packed = E.apply(img, effects, rng)
+        return Frame(rgb, packed, view.image_fields(), gt, effects.to_dict(), view, alpha)
+
+    # ------------------------------------------------------------------ parts
+    def _walls(self, scene, view, img, ground, a0, a1, tx, ty, tw, dX, dY, dZ, o):
+        sl = slice(a0, a1)
+        t = tw[sl]
+        xw = o[0] + t * dX[sl]
+        yw = o[1] + t * dY[sl]
+        zw = o[2] + t * dZ[sl]
+        WX, WY = scene.wall_x, scene.wall_y
+        hit_x = tx[sl] <= ty[sl]
+        s = np.where(hit_x,
+                     np.where(xw > 0, yw + WY, 2 * WY + 2 * WX + (WY - yw)),
+                     np.where(yw > 0, 2 * WY + (WX - xw), 4 * WY + 2 * WX + (xw + WX)))
+        s = s + scene.hall_offset
+        pano = H.hall_panorama(scene.hall_variant)
+        mx = (s / H.PANO_TEXEL - 0.5).astype(np.float32)
+        my = ((H.PANO_HEIGHT - zw) / H.PANO_TEXEL - 0.5).astype(np.float32)
+        my = np.clip(my, 0, pano.shape[0] - 1)
+        col = cv2.remap(pano, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_WRAP).astype(np.float32)
+        col *= scene.hall_brightness / 255.0
+        # darker towards the floor corner and the ceiling; the ceiling itself above the wall
+        ceil = zw > scene.wall_height
+        cz = np.clip((zw - scene.wall_height) / 3.0, 0, 1)
+        ceil_col = np.asarray(scene.ceiling_rgb, np.float32) * (1 - 0.5 * cz)[..., None]
+        col = np.where(ceil[..., None], ceil_col, col)
+        g = ground[sl]
+        img[sl] = np.where(g[..., None], img[sl], col * np.asarray(scene.lighting.tint, np.float32))
+
+    def _shadows(self, scene, view, light, X, Y, r0, w, lig):
+        h = light.shape[0]
+        sun = lig.sun_dir
+        off = -np.array(sun[:2]) / max(sun[2], 0.2)
+        casters = []
+        for r in scene.robots:
+            c, a, b = r.footprint()
+            casters.append((c + off * 0.12, a * 1.4, b * 1.4, lig.shadow_strength, r.theta))
+            casters.append((c, a * 0.9, b * 0.9, lig.shadow_strength * 0.6, r.theta))
+        if scene.ball is not None:
+            bc = np.array([scene.ball.x, scene.ball.y])
+            casters.append((bc, 0.03, 0.03, 0.7, 0.0))
+            casters.append((bc + off * scene.ball.radius, 0.05, 0.05, lig.shadow_strength * 0.8, 0.0))
+        for c, a, b, strength, th in casters:
+            ext = 2.5 * max(a, b)
+            pts = np.array([[c[0] + sx * ext, c[1] + sy * ext, 0.0] for sx in (-1, 1) for sy in (-1, 1)])
+            rect = _rect(view, pts, w, h + r0)
+            if rect is None:
+                continue
+            ra, rb, c0, c1 = rect
+            ra, rb = max(ra - r0, 0), max(rb - r0, 0)
+            if ra >= rb:
+                continue
+            dx = X[ra:rb, c0:c1] - c[0]
+            dy = Y[ra:rb, c0:c1] - c[1]
+            ct, st = math.cos(th), math.sin(th)
+            q = ((ct * dx + st * dy) / a) ** 2 + ((-st * dx + ct * dy) / b) ** 2
+            light[ra:rb, c0:c1] *= 1 - strength * np.exp(-0.5 * q)
+
+    def _prim(self, p, view, img, depth, obj, dX, dY, dZ, o, lig):
+        h, w = depth.shape
+        rect = _rect(view, p.corners(), w, h)
+        if rect is None:
+            return
+        r0, r1, c0, c1 = rect
+        d = np.stack([dX[r0:r1, c0:c1].ravel(), dY[r0:r1, c0:c1].ravel(), dZ[r0:r1, c0:c1].ravel()], 1)
+        t, pl = p.intersect(o.astype(np.float32), d)
+        dsub = depth[r0:r1, c0:c1].ravel()
+        m = t < dsub
+        if not m.any():
+            return
+        idx = np.nonzero(m)[0]
+        n = p.normal(pl[idx])
+        dd = d[idx]
+        vdir = -dd / np.linalg.norm(dd, axis=1, keepdims=True)
+        sun = lig.sun_dir.astype(np.float32)
+        lam = np.maximum(n @ sun, 0)
+        hv = sun[None, :] + vdir
+        hv /= np.linalg.norm(hv, axis=1, keepdims=True)
+        ks = 0.35 if p.material in ("plastic", "head") else 0.06
+        spec = ks * np.maximum(np.einsum("ij,ij->i", n, hv), 0) ** 30
+        alb = np.broadcast_to(p.colour.astype(np.float32), (len(idx), 3)).copy()
+        if p.material == "head":
+            nl = pl[idx] / p.size
+            face = (nl[:, 0] > 0.55) & (np.abs(nl[:, 2] + 0.1) < 0.55)
+            alb[face] = 0.22
+            eye = face & (np.abs(np.abs(nl[:, 1]) - 0.35) < 0.13) & (np.abs(nl[:, 2]) < 0.12)
+            alb[eye] = (0.55, 0.7, 0.9)
+        # ambient occlusion near the ground
+        z = o[2] + t[idx] * dd[:, 2]
+        ao = 0.55 + 0.45 * np.clip(z / 0.15, 0, 1)
+        shade = (lig.ambient * ao + lig.diffuse * lam) * lig.brightness
+        col = alb * shade[:, None] + spec[:, None]
+        col *= np.asarray(lig.tint, np.float32)
+        sub = img[r0:r1, c0:c1].reshape(-1, 3)
+        sub[idx] = col
+        img[r0:r1, c0:c1] = sub.reshape(r1 - r0, c1 - c0, 3)
+        dsub[idx] = t[idx]
+        depth[r0:r1, c0:c1] = dsub.reshape(r1 - r0, c1 - c0)
+        osub = obj[r0:r1, c0:c1].ravel()
+        osub[idx] = p.obj
+        obj[r0:r1, c0:c1] = osub.reshape(r1 - r0, c1 - c0)
+
+    def _net(self, P, A, B, view, img, depth, dX, dY, dZ, o, lig, intr):
+        h, w = depth.shape
+        pts = np.array([P, P + A, P + B, P + A + B])
+        rect = _rect(view, pts, w, h)
+        if rect is None:
+            return
+        r0, r1, c0, c1 = rect
+        n = np.cross(A, B)
+        dn = dX[r0:r1, c0:c1] * n[0] + dY[r0:r1, c0:c1] * n[1] + dZ[r0:r1, c0:c1] * n[2]
+        with np.errstate(divide="ignore", invalid="ignore"):
+            t = ((P - o) @ n) / dn
+        qx = o[0] + t * dX[r0:r1, c0:c1] - P[0]
+        qy = o[1] + t * dY[r0:r1, c0:c1] - P[1]
+        qz = o[2] + t * dZ[r0:r1, c0:c1] - P[2]
+        la, lb = np.linalg.norm(A), np.linalg.norm(B)
+        a = (qx * A[0] + qy * A[1] + qz * A[2]) / la
+        b = (qx * B[0] + qy * B[1] + qz * B[2]) / lb
+        inside = (t > 0) & (t < depth[r0:r1, c0:c1]) & (a >= 0) & (a <= la) & (b >= 0) & (b <= lb)
+        if not inside.any():
+            return
+        sp, th = 0.05, 0.005
+        fa = np.abs((a / sp) % 1.0 - 0.5) * sp
+        fb = np.abs((b / sp) % 1.0 - 0.5) * sp
+        fpx = np.abs(t) / intr.fx
+        pat = np.maximum(np.clip((th / 2 + fpx / 2 - (sp / 2 - fa)) / np.maximum(fpx, 1e-4), 0, 1),
+                         np.clip((th / 2 + fpx / 2 - (sp / 2 - fb)) / np.maximum(fpx, 1e-4), 0, 1))
+        mean = 2 * th / sp
+        blend = np.clip(fpx / sp * 2, 0, 1)
+        alpha = (pat * (1 - blend) + mean * blend) * 0.9 * inside
+        col = np.float32(0.85 * lig.brightness * (lig.ambient + 0.5 * lig.diffuse))
+        sub = img[r0:r1, c0:c1]
+        sub += alpha[..., None] * (col - sub)
+
+    def _ball(self, scene, view, img, depth, obj, lig, exposure_time, intr):
+        w, h = intr.width, intr.height
+        gt = {"ball_in_scene": scene.ball is not None, "ball_visible": False, "center": [-1.0, -1.0],
+              "radius": 0.0, "bbox": [0.0, 0.0, 0.0, 0.0], "visibility": 0.0, "concealed": False,
+              "ball_in_front": False, "visible_fraction": 0.0, "visible_pixels": 0.0}
+        br, bv = scene.ball_robot()
+        gt["ball_robot"] = [float(a) for a in br]
+        gt["ball_velocity"] = [float(a) for a in bv]
+        gt["robot_pose"] = [float(a) for a in scene.robot_pose]
+        if scene.ball is None:
+            return gt, None
+        b = scene.ball
+        R = b.radius
+        c = b.centre
+        cc = view.field_to_cam(c)
+        dist = float(np.linalg.norm(cc))
+        if cc[0] <= R * 1.05:
+            gt["ball_in_front"] = False
+            return gt, None
+        gt["ball_in_front"] = True
+        uv = view.project_cam(cc)
+        gt["center"] = [float(uv[0]), float(uv[1])]
+        gt["radius"] = float(intr.fx * R / math.sqrt(max(dist * dist - R * R, 1e-9)))
+        # exact silhouette extents: project the circle where the line of sight touches the sphere
+        ax = cc / dist
+        e1 = np.cross(ax, [0.0, 0.0, 1.0])
+        if np.linalg.norm(e1) < 1e-6:
+            e1 = np.cross(ax, [0.0, 1.0, 0.0])
+        e1 /= np.linalg.norm(e1)
+        e2 = np.cross(ax, e1)
+        rt = R * math.sqrt(max(dist * dist - R * R, 0)) / dist
+        ct = cc * (1 - R * R / (dist * dist))
+        ang = np.linspace(0, 2 * np.pi, 72, endpoint=False)
+        ring = ct + rt * (np.cos(ang)[:, None] * e1 + np.sin(ang)[:, None] * e2)
+        ruv = view.project_cam(ring)
+        gt["bbox"] = [float(ruv[:, 0].min()), float(ruv[:, 1].min()), float(ruv[:, 0].max()),
+                      float(ruv[:, 1].max())]
+        vel = np.array([b.vx, b.vy, 0.0])
+        speed = float(np.linalg.norm(vel))
+        # sample pattern: stratified sub-pixel offsets, times spread over the exposure
+        motion_px = speed * exposure_time * intr.fx / max(cc[0], 0.05)
+        ns = 4 if motion_px < 1.0 else int(min(16, 4 + 2 * math.ceil(motion_px)))
+        half = 0.5 * speed * exposure_time
+        pad = int(math.ceil(motion_px / 2)) + 2
+        u0 = int(math.floor(gt["bbox"][0])) - pad
+        u1 = int(math.ceil(gt["bbox"][2])) + pad
+        v0 = int(math.floor(gt["bbox"][1])) - pad
+        v1 = int(math.ceil(gt["bbox"][3])) + pad
+        if (u1 - u0) * (v1 - v0) > 600 * 600:
+            return gt, None
+        uu = np.arange(u0, u1, dtype=np.float64)
+        vv = np.arange(v0, v1, dtype=np.float64)
+        ug, vg = np.meshgrid(uu, vv)
+        inside = (ug >= 0) & (ug < w) & (vg >= 0) & (vg < h)
+        ui = np.clip(ug.astype(np.int64), 0, w - 1)
+        vi = np.clip(vg.astype(np.int64), 0, h - 1)
+        dep = depth[vi, ui]
+        objs = obj[vi, ui]
+        o = view.t_f
+        omega = np.cross([0.0, 0.0, 1.0], vel) / R
+        wnorm = float(np.linalg.norm(omega))
+        sun = lig.sun_dir
+        cover_all = np.zeros(ug.shape)
+        cover_vis = np.zeros(ug.shape)
+        hidden = np.zeros(ug.shape)
+        col_acc = np.zeros(ug.shape + (3,))
+        g = int(math.ceil(math.sqrt(ns)))
+        for s in range(ns):
+            ox = ((s % g) + 0.5) / g
+            oy = (((s // g) % g) + 0.5) / g
+            tau = ((s + 0.5) / ns - 0.5) * exposure_time if speed > 0 else 0.0
+            cs = c + vel * tau
+            Rs = axis_angle(omega, wnorm * tau) @ b.rotation if wnorm > 0 else b.rotation
+            rc = view.pixel_ray_cam(ug + ox, vg + oy)
+            d = rc @ view.R_f.T
+            oc = o - cs
+            bq = d @ oc
+            aq = np.einsum("...j,...j->...", d, d)
+            cq = oc @ oc - R * R
+            disc = bq * bq - aq * cq
+            hit = disc >= 0
+            t = (-bq - np.sqrt(np.where(hit, disc, 0))) / aq
+            hit &= t > 0
+            vis = hit & inside & (t < dep)
+            cover_all += hit
+            cover_vis += vis
+            hidden += hit & inside & ~(t < dep) & (objs > 0)
+            if vis.any():
+                p = o + t[vis][:, None] * d[vis] - cs
+                n = p / R
+                black = ball_pattern(n @ Rs)
+                alb = np.where(black, b.black, b.white)
+                lam = np.maximum(n @ sun, 0)
+                vdir = -d[vis] / np.linalg.norm(d[vis], axis=1, keepdims=True)
+                hv = sun + vdir
+                hv /= np.linalg.norm(hv, axis=1, keepdims=True)
+                spec = 0.25 * np.maximum(np.einsum("ij,ij->i", n, hv), 0) ** 25
+                ao = 0.6 + 0.4 * np.clip(n[:, 2] + 0.6, 0, 1)
+                shade = (lig.ambient * ao + lig.diffuse * lam) * lig.brightness
+                col_acc[vis] += (alb * shade)[:, None] * np.asarray(lig.tint) + spec[:, None]
+        total = cover_all.sum() / ns
+        visible = cover_vis.sum() / ns
+        alpha = cover_vis / ns
+        # composite into the image (in-image part)
+        iu0, iu1 = max(u0, 0), min(u1, w)
+        iv0, iv1 = max(v0, 0), min(v1, h)
+        full_alpha = np.zeros((h, w), np.float32)
+        if iu0 < iu1 and iv0 < iv1:
+            a = alpha[iv0 - v0:iv1 - v0, iu0 - u0:iu1 - u0].astype(np.float32)
+            cpre = (col_acc[iv0 - v0:iv1 - v0, iu0 - u0:iu1 - u0] / ns).astype(np.float32)
+            sub = img[iv0:iv1, iu0:iu1]
+            img[iv0:iv1, iu0:iu1] = sub * (1 - a[..., None]) + cpre
+            full_alpha[iv0:iv1, iu0:iu1] = a
+        frac = visible / total if total > 0 else 0.0
+        gt["visible_fraction"] = float(frac)
+        gt["visible_pixels"] = float(visible)
+        gt["ball_visible"] = bool(visible >= 1.0)
+        q = round(frac * 4) / 4
+        if gt["ball_visible"] and q == 0:
+            q = 0.25
+        gt["visibility"] = float(q) if gt["ball_visible"] else 0.0
+        gt["concealed"] = bool(hidden.sum() / ns >= 1.0)
+        return gt, full_alpha

@@ -1,0 +1,54 @@
+"""YUYV (YUV 4:2:2) packing and unpacking, BT.601 full range ("JPEG" YUV).
+
+Encoding is OpenCV's ``COLOR_RGB2YUV`` (Y = 0.299 R + 0.587 G + 0.114 B,
+U = 0.564 (B - Y) + 128, V = 0.713 (R - Y) + 128, all in 0..255), the chroma of
+each horizontal pixel pair averaged.  Decoding repeats each pair's chroma and uses
+OpenCV's ``COLOR_YUV2RGB`` (full range).  NOTE: OpenCV's ``COLOR_YUV2RGB_YUYV``
+is *limited range* (Y 16..235) and must not be used for these images; decode as
+``yuyv_to_rgb`` does (C++: split, repeat chroma, full-range BT.601).
+"""
+from __future__ import annotations
+
+import cv2
+import numpy as np
+
+
+def rgb_to_yuv422(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """uint8 RGB (H, W, 3), W even -> (Y (H, W), U (H, W/2), V (H, W/2)) as uint16 sums-ready arrays."""
+    yuv = cv2.cvtColor(rgb, cv2.COLOR_RGB2YUV)
+    y = yuv[:, :, 0]
+    uv = yuv[:, :, 1:].astype(np.uint16)
+    uv = (uv[:, 0::2] + uv[:, 1::2] + 1) >> 1
+    return y, uv[:, :, 0].astype(np.uint8), uv[:, :, 1].astype(np.uint8)
+
+
+def pack_yuyv(y: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    h, w = y.shape
+    out = np.empty((h, w // 2, 4), np.uint8)
+    out[:, :, 0] = y[:, 0::2]
+    out[:, :, 1] = u
+    out[:, :, 2] = y[:, 1::2]
+    out[:, :, 3] = v
+    return out.reshape(h, w * 2)
+
+
+def rgb_to_yuyv(rgb: np.ndarray) -> np.ndarray:
+    """uint8 RGB (H, W, 3) -> YUYV bytes as (H, 2W) uint8 (Y0 U Y1 V per pixel pair)."""
+    return pack_yuyv(*rgb_to_yuv422(rgb))
+
+
+def yuyv_to_rgb(yuyv: np.ndarray, width: int | None = None, height: int | None = None) -> np.ndarray:
+    """YUYV (H, 2W) uint8 (or flat bytes with width/height) -> uint8 RGB (H, W, 3)."""
+    a = np.frombuffer(yuyv, np.uint8) if isinstance(yuyv, (bytes, bytearray)) else np.asarray(yuyv)
+    if a.ndim == 1:
+        a = a.reshape(height, width * 2)
+    h, w2 = a.shape
+    q = a.reshape(h, w2 // 4, 4)
+    yuv = np.empty((h, w2 // 2, 3), np.uint8)
+    yuv[:, 0::2, 0] = q[:, :, 0]
+    yuv[:, 1::2, 0] = q[:, :, 2]
+    yuv[:, 0::2, 1] = q[:, :, 1]
+    yuv[:, 1::2, 1] = q[:, :, 1]
+    yuv[:, 0::2, 2] = q[:, :, 3]
+    yuv[:, 1::2, 2] = q[:, :, 3]
+    return cv2.cvtColor(yuv, cv2.COLOR_YUV2RGB)

@@ -1,0 +1,258 @@
+// ImageReceiver: decoding without trusting length fields, every pixel format,
+// strides, pose/intrinsics checks and the frame-id rules; colour conversions.
+#include <cstring>
+#include <fstream>
+#include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <string>
+#include <vector>
+
+#include "../common/Check.h"
+#include "framework/ModuleManager.h"
+#include "infrastructure/ImageConversion.h"
+#include "representations/CameraMatrix.h"
+#include "representations/Image.h"
+#include "representations/ImageStatus.h"
+#include "representations/IncomingImage.h"
+#include "spl/image_t.hpp"
+
+namespace
+{
+struct Receiver
+{
+  framework::ModuleManager mm;
+  Receiver() : mm(config(), {"IncomingImage"}) {}
+  static std::string config()
+  {
+    const std::string path = std::string(TEST_TMP_DIR) + "/receiver.toml";
+    std::ofstream(path) << "[providers]\nImageStatus = \"ImageReceiver\"\nImage = \"ImageReceiver\"\n"
+                           "CameraInfo = \"ImageReceiver\"\nCameraMatrix = \"ImageReceiver\"\n";
+    return path;
+  }
+  const ImageStatus& feed(const std::vector<uint8_t>& bytes, CameraId channel = CameraId::top)
+  {
+    mm.blackboard().get<IncomingImage>("IncomingImage") = IncomingImage{bytes.data(), bytes.size(), channel, 0};
+    mm.runFrame();
+    return mm.blackboard().get<ImageStatus>("ImageStatus");
+  }
+  const ImageStatus& feed(const spl::image_t& m, CameraId channel = CameraId::top) { return feed(encode(m), channel); }
+  const Image& image() { return mm.blackboard().get<Image>("Image"); }
+  static std::vector<uint8_t> encode(const spl::image_t& m)
+  {
+    std::vector<uint8_t> b(static_cast<std::size_t>(m.getEncodedSize()));
+    m.encode(b.data(), 0, static_cast<int>(b.size()));
+    return b;
+  }
+};
+
+spl::image_t makeImage(int64_t frameId, int width = 8, int height = 4)
+{
+  spl::image_t m{};
+  m.frame_id = frameId;
+  m.camera = spl::image_t::CAMERA_TOP;
+  m.width = width;
+  m.height = height;
+  m.row_stride = 2 * width;
+  m.pixel_format = spl::image_t::FORMAT_YUYV;
+  m.fx = m.fy = 500;
+  m.cx = width / 2.0;
+  m.cy = height / 2.0;
+  const double r[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  std::memcpy(m.rotation, r, sizeof r);
+  m.translation[2] = 0.5;
+  m.size = m.row_stride * height;
+  for(int i = 0; i < m.size; ++i)
+    m.data.push_back(static_cast<uint8_t>(i));
+  return m;
+}
+
+void setDeclaredSize(std::vector<uint8_t>& bytes, int32_t size)
+{
+  spl::image_t empty{};
+  const std::size_t at = static_cast<std::size_t>(empty.getEncodedSize()) - 4;
+  const uint32_t v = static_cast<uint32_t>(size);
+  bytes[at] = uint8_t(v >> 24); bytes[at + 1] = uint8_t(v >> 16); bytes[at + 2] = uint8_t(v >> 8); bytes[at + 3] = uint8_t(v);
+}
+
+void testLengthFields()
+{
+  Receiver r;
+  auto bytes = Receiver::encode(makeImage(1));
+  auto neg = bytes;
+  setDeclaredSize(neg, -5);
+  CHECK(r.feed(neg).reason == RejectReason::decodeFailed);
+  auto huge = bytes;
+  setDeclaredSize(huge, 2000000000);  // LCM's decoder would allocate 2 GB before failing
+  CHECK(r.feed(huge).reason == RejectReason::decodeFailed);
+  CHECK(r.feed(std::vector<uint8_t>(bytes.begin(), bytes.begin() + 20)).reason == RejectReason::decodeFailed);
+  auto padded = bytes;
+  padded.push_back(0);
+  CHECK(r.feed(padded).reason == RejectReason::decodeFailed);
+  CHECK(r.feed(std::vector<uint8_t>{}).reason == RejectReason::decodeFailed);
+  CHECK(r.feed(bytes).accepted);
+}
+
+void testYuyvWithStride()
+{
+  Receiver r;
+  spl::image_t m = makeImage(1, 4, 2);
+  m.row_stride = 12;  // 8 bytes of pixels + 4 of padding per row
+  m.size = 24;
+  m.data.assign(24, 0);
+  for(int row = 0; row < 2; ++row)
+    for(int i = 0; i < 8; ++i)
+      m.data[row * 12 + i] = static_cast<uint8_t>(10 * row + i);
+  const ImageStatus& s = r.feed(m);
+  CHECK(s.accepted);
+  const Image& img = r.image();
+  CHECK(img.valid && img.width() == 4 && img.height() == 2);
+  CHECK(img.y(0, 1) == 10 && img.u(1, 1) == 11 && img.y(1, 1) == 12 && img.v(3, 1) == 17);
+}
+
+void testRgbFormats()
+{
+  Receiver r;
+  cv::Mat rgb(2, 4, CV_8UC3, cv::Scalar(255, 0, 0));  // pure red, RGB order
+  spl::image_t m = makeImage(1, 4, 2);
+  m.pixel_format = spl::image_t::FORMAT_RGB8;
+  m.row_stride = 12;
+  m.size = 24;
+  m.data.assign(rgb.data, rgb.data + 24);
+  CHECK(r.feed(m).accepted);
+  CHECK(std::abs(r.image().y(0, 0) - 76) <= 1 && std::abs(r.image().u(0, 0) - 85) <= 1 && r.image().v(0, 0) == 255);
+  m.pixel_format = spl::image_t::FORMAT_BGR8;  // same bytes read as BGR: blue
+  m.frame_id = 2;
+  CHECK(r.feed(m).accepted);
+  CHECK(std::abs(r.image().y(0, 0) - 29) <= 1 && r.image().u(0, 0) == 255);
+  m.pixel_format = spl::image_t::FORMAT_GRAY8;
+  m.frame_id = 3;
+  m.row_stride = 4;
+  m.size = 8;
+  m.data.assign(8, 77);
+  CHECK(r.feed(m).accepted);
+  CHECK(r.image().y(3, 1) == 77 && r.image().u(3, 1) == 128);
+  cv::Mat bgr(16, 16, CV_8UC3, cv::Scalar(0, 200, 0));
+  std::vector<uint8_t> jpeg;
+  cv::imencode(".jpg", bgr, jpeg);
+  m.pixel_format = spl::image_t::FORMAT_MJPEG;
+  m.frame_id = 4;
+  m.width = m.height = 16;
+  m.cx = m.cy = 8;
+  m.row_stride = 0;
+  m.size = static_cast<int32_t>(jpeg.size());
+  m.data = jpeg;
+  CHECK(r.feed(m).accepted);
+  CHECK(std::abs(r.image().y(8, 8) - 117) <= 3);  // 0.587 * 200
+  m.frame_id = 5;
+  m.width = 32;  // header disagrees with the JPEG
+  m.cx = 16;
+  CHECK(r.feed(m).reason == RejectReason::sizeMismatch);
+  m.frame_id = 6;
+  m.width = 16;
+  m.cx = 8;
+  m.data.assign(m.data.size(), 0x55);  // not a JPEG
+  CHECK(r.feed(m).reason == RejectReason::sizeMismatch);
+}
+
+void testChecks()
+{
+  Receiver r;
+  auto expect = [&](spl::image_t m, RejectReason reason) {
+    const ImageStatus& s = r.feed(m);
+    CHECK(!s.accepted && s.reason == reason && !s.detail.empty());
+    CHECK(!r.image().valid);
+  };
+  spl::image_t m = makeImage(1);
+  m.width = 7; m.row_stride = 14; m.size = 56; m.data.resize(56);
+  expect(m, RejectReason::badDimensions);  // odd width cannot be YUYV
+  m = makeImage(1); m.height = -4;
+  expect(m, RejectReason::badDimensions);
+  m = makeImage(1); m.pixel_format = 9;
+  expect(m, RejectReason::unknownFormat);
+  m = makeImage(1); m.row_stride = 15;
+  expect(m, RejectReason::badStride);
+  m = makeImage(1); m.size -= 1; m.data.pop_back();
+  expect(m, RejectReason::sizeMismatch);
+  m = makeImage(1); m.fy = std::nan("");
+  expect(m, RejectReason::badIntrinsics);
+  m = makeImage(1); m.cx = -3;
+  expect(m, RejectReason::badIntrinsics);
+  m = makeImage(1); m.translation[1] = std::numeric_limits<double>::infinity();
+  expect(m, RejectReason::badPose);
+  m = makeImage(1); m.rotation[0] = 2;  // not orthonormal
+  expect(m, RejectReason::badPose);
+  m = makeImage(1); m.rotation[0] = -1;  // a reflection
+  m.rotation[4] = 1; m.rotation[8] = 1;
+  expect(m, RejectReason::badPose);
+  m = makeImage(1); m.translation[2] = -0.1;  // below the ground
+  expect(m, RejectReason::badPose);
+  m = makeImage(1); m.camera = spl::image_t::CAMERA_BOTTOM;
+  expect(m, RejectReason::cameraMismatch);
+  CHECK(r.feed(makeImage(1), CameraId::top).accepted);  // and the next good frame is fine
+  CHECK(r.image().valid);
+}
+
+void testFrameIds()
+{
+  Receiver r;
+  CHECK(r.feed(makeImage(10)).accepted);
+  CHECK(r.feed(makeImage(11)).accepted && !r.feed(makeImage(12)).frameIdJump);
+  CHECK(r.feed(makeImage(12)).reason == RejectReason::duplicateFrame);
+  CHECK(r.feed(makeImage(5)).reason == RejectReason::outOfOrder);
+  const ImageStatus& j = r.feed(makeImage(20));
+  CHECK(j.accepted && j.frameIdJump);
+  const ImageStatus& restart = r.feed(makeImage(100000));
+  CHECK(restart.accepted && restart.frameIdJump);
+  const ImageStatus& back = r.feed(makeImage(0));  // publisher restarted: far below, accepted as a jump
+  CHECK(back.accepted && back.frameIdJump);
+}
+
+void testPose()
+{
+  Receiver r;
+  spl::image_t m = makeImage(1);
+  const double c = std::cos(0.3), s = std::sin(0.3);
+  const double rot[9] = {c, 0, s, 0, 1, 0, -s, 0, c};  // pitched down by 0.3 rad
+  std::memcpy(m.rotation, rot, sizeof rot);
+  m.translation[0] = 0.05;
+  CHECK(r.feed(m).accepted);
+  const CameraMatrix& cm = r.mm.blackboard().get<CameraMatrix>("CameraMatrix");
+  CHECK(cm.valid);
+  const Eigen::Vector3d axis = cm.cameraToRobot.linear() * Eigen::Vector3d::UnitX();
+  CHECK_NEAR(axis.z(), -s, 1e-12);
+  CHECK_NEAR(cm.cameraToRobot.translation().x(), 0.05, 1e-12);
+}
+
+void testConversionRoundTrip()
+{
+  cv::Mat rgb(6, 8, CV_8UC3);
+  cv::randu(rgb, 0, 255);
+  for(int y = 0; y < rgb.rows; ++y)  // equal pairs: chroma subsampling loses nothing
+    for(int x = 0; x < rgb.cols; x += 2)
+      rgb.at<cv::Vec3b>(y, x + 1) = rgb.at<cv::Vec3b>(y, x);
+  cv::Mat yuyv, back;
+  infrastructure::rgbToYuyv(rgb, yuyv);
+  infrastructure::yuyvToRgb(yuyv, back);
+  cv::Mat diff;
+  cv::absdiff(rgb, back, diff);
+  double maxDiff;
+  cv::minMaxLoc(diff.reshape(1), nullptr, &maxDiff);
+  CHECK(maxDiff <= 3);  // rounding in YCbCr, plus clipping of saturated colours
+  CHECK_THROWS_WITH(infrastructure::rgbToYuyv(cv::Mat(2, 3, CV_8UC3), yuyv), "even width");
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  const std::map<std::string, void (*)()> cases = {
+      {"length_fields", testLengthFields}, {"yuyv_stride", testYuyvWithStride}, {"formats", testRgbFormats},
+      {"checks", testChecks},              {"frame_ids", testFrameIds},         {"pose", testPose},
+      {"conversion", testConversionRoundTrip}};
+  if(argc != 2 || !cases.count(argv[1]))
+  {
+    std::fprintf(stderr, "usage: image_receiver_test <case>\n");
+    return 2;
+  }
+  cases.at(argv[1])();
+  return testing_support::finish(argv[1]);
+}
