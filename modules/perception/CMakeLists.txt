@@ -6,7 +6,7 @@
 #  extract_candidates       the dataset builder's and the evaluation's front end
 
 add_library(eeball_image_conversion STATIC image/YuyvConversion.cpp)
-target_include_directories(eeball_image_conversion PUBLIC ${CMAKE_SOURCE_DIR}/modules)
+target_include_directories(eeball_image_conversion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(eeball_image_conversion PUBLIC ${OpenCV_LIBS})
 set_target_properties(eeball_image_conversion PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
@@ -18,19 +18,19 @@ add_library(eeball_perception_core STATIC
   BallCandidateDetector.cpp
   PatchExtractor.cpp
   CandidatePipeline.cpp)
-target_include_directories(eeball_perception_core PUBLIC ${CMAKE_SOURCE_DIR}/modules)
+target_include_directories(eeball_perception_core PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_link_libraries(eeball_perception_core PUBLIC eeball_image_conversion ${OpenCV_LIBS} Eigen3::Eigen)
 set_target_properties(eeball_perception_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # The module wrappers need the framework (modules/framework/Module.h, target eeball_framework).
-if(EXISTS ${CMAKE_SOURCE_DIR}/modules/framework/Module.h)
+if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../framework/Module.h)
   add_library(eeball_perception STATIC
     FieldColorProvider.cpp
     ScanLinesProvider.cpp
     FieldBoundaryProvider.cpp
     BallCandidateProvider.cpp
     BallPatchProvider.cpp)
-  target_include_directories(eeball_perception PUBLIC ${CMAKE_SOURCE_DIR}/modules)
+  target_include_directories(eeball_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_link_libraries(eeball_perception PUBLIC eeball_perception_core eeball_framework ${OpenCV_LIBS} Eigen3::Eigen)
 
   # runs the modules themselves through the framework's ModuleManager

@@ -5,6 +5,8 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include "perception/image/YuyvConversion.h"
+
 namespace eeball
 {
 void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallPatch& patch)
@@ -26,7 +28,7 @@ void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallP
     if(partial)
       box.setTo(cv::Scalar(fill, fill, fill));
     const int px0 = ix0 & ~1, px1 = std::min(w, (ix1 + 1) & ~1);
-    cv::cvtColor(image.yuyv(cv::Rect(px0, iy0, px1 - px0, iy1 - iy0)), rgb, cv::COLOR_YUV2RGB_YUYV);
+    yuyvToRgb(image.yuyv(cv::Rect(px0, iy0, px1 - px0, iy1 - iy0)), rgb);
     rgb(cv::Rect(ix0 - px0, 0, ix1 - ix0, iy1 - iy0)).copyTo(box(cv::Rect(ix0 - x0, iy0 - y0, ix1 - ix0, iy1 - iy0)));
   }
   cv::Mat dst(BallPatch::side, BallPatch::side, CV_8UC3, patch.rgb.data());

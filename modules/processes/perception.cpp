@@ -22,58 +22,12 @@
 #include "infrastructure/PerceptionCounters.h"
 #include "infrastructure/TimingPublisher.h"
 #include "processes/ProcessConfig.h"
+#include "processes/ProcessMain.h"
 #include "representations/ImageStatus.h"
 #include "representations/IncomingImage.h"
 
 namespace
 {
-std::atomic<bool> stopRequested{false};
-void onSignal(int) { stopRequested = true; }
-
-struct Options
-{
-  std::string config = "config/perception.modules.toml";
-  std::string url;
-  bool printGraph = false;
-  long long maxFrames = -1;
-};
-
-Options parseArgs(int argc, char** argv)
-{
-  Options o;
-  for(int i = 1; i < argc; ++i)
-  {
-    const std::string a = argv[i];
-    auto value = [&](const char* name) {
-      if(i + 1 >= argc)
-      {
-        std::fprintf(stderr, "perception: %s needs a value\n", name);
-        std::exit(2);
-      }
-      return std::string(argv[++i]);
-    };
-    if(a == "--config")
-      o.config = value("--config");
-    else if(a == "--url")
-      o.url = value("--url");
-    else if(a == "--print-graph")
-      o.printGraph = true;
-    else if(a == "--max-frames")
-      o.maxFrames = std::stoll(value("--max-frames"));
-    else if(a == "-h" || a == "--help")
-    {
-      std::printf("usage: perception [--config FILE] [--url LCM_URL] [--print-graph] [--max-frames N]\n");
-      std::exit(0);
-    }
-    else
-    {
-      std::fprintf(stderr, "perception: unknown argument '%s' (see --help)\n", a.c_str());
-      std::exit(2);
-    }
-  }
-  return o;
-}
-
 /// One camera's module graph on its own blackboard.
 struct CameraPipeline
 {
@@ -103,7 +57,9 @@ private:
 
 int main(int argc, char** argv)
 {
-  const Options options = parseArgs(argc, argv);
+  const processes::Options options = processes::parseOptions(argc, argv, "perception", "config/perception.modules.toml",
+                                                             {"--max-frames"});
+  const long long maxFrames = options.extra.count("--max-frames") ? std::atoll(options.extra.at("--max-frames").c_str()) : -1;
 
   // Everything that can be wrong with the files is found here, before any subscription.
   std::string url, channelTop, channelBottom, timingChannel;
@@ -141,8 +97,7 @@ int main(int argc, char** argv)
     return 0;
   }
 
-  std::signal(SIGINT, onSignal);
-  std::signal(SIGTERM, onSignal);
+  processes::installStopHandlers();
 
   lcm::LCM lcm(url);
   if(!lcm.good())
@@ -157,17 +112,17 @@ int main(int argc, char** argv)
   lcm.subscribe(channelBottom, &ImageSubscriber::onBottom, &subscriber);
 
   std::thread receiver([&] {
-    while(!stopRequested)
+    while(!processes::stopRequested())
       if(lcm.handleTimeout(50) < 0)
       {
         std::fprintf(stderr, "perception: LCM receive failed\n");
-        stopRequested = true;
+        processes::requestStop();
       }
   });
   std::fprintf(stderr, "perception: listening on %s (%s, %s)\n", url.c_str(), channelTop.c_str(), channelBottom.c_str());
 
   infrastructure::RawFrame frame;
-  while(!stopRequested)
+  while(!processes::stopRequested())
   {
     if(!queue.pop(frame, std::chrono::milliseconds(50)))
       continue;
@@ -199,8 +154,8 @@ int main(int argc, char** argv)
     const spl::timing_t timing = infrastructure::makeTiming("perception", p.status->frameId, frame.camera,
                                                             p.modules->timing(), counters, {});
     lcm.publish(timingChannel, &timing);
-    if(options.maxFrames >= 0 && counters.framesProcessed >= options.maxFrames)
-      stopRequested = true;
+    if(maxFrames >= 0 && counters.framesProcessed >= maxFrames)
+      processes::requestStop();
   }
   receiver.join();
   std::fprintf(stderr, "perception: stopped after %lld frames processed, %lld rejected, %lld dropped\n",

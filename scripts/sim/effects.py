@@ -88,35 +88,73 @@ def shading_field(p: EffectParams, w: int, h: int) -> np.ndarray:
     return cv2.resize(f.astype(np.float32), (w, h), interpolation=cv2.INTER_LINEAR)
 
 
+_NOISE_BANK = None
+
+
+def noise_bank() -> np.ndarray:
+    """A fixed bank of unit Gaussian noise; frames take random windows of it (cheap)."""
+    global _NOISE_BANK
+    if _NOISE_BANK is None:
+        _NOISE_BANK = np.random.default_rng(99).standard_normal((1536, 1536), dtype=np.float32)
+    return _NOISE_BANK
+
+
+def _noise_window(rng, h, w):
+    bank = noise_bank()
+    y0 = int(rng.integers(0, bank.shape[0] - h))
+    x0 = int(rng.integers(0, bank.shape[1] - w))
+    win = bank[y0:y0 + h, x0:x0 + w]
+    if rng.random() < 0.5:
+        win = win[::-1]
+    if rng.random() < 0.5:
+        win = win[:, ::-1]
+    return win
+
+
+def colour_matrix(p: EffectParams) -> np.ndarray:
+    """Exposure, white balance and saturation as one 3x3 matrix (output scaled to 0..255)."""
+    lum = np.array([0.299, 0.587, 0.114])
+    sat = p.saturation * np.eye(3) + (1 - p.saturation) * np.outer(np.ones(3), lum)
+    return (255.0 * p.exposure * np.diag(p.wb) @ sat).astype(np.float32)
+
+
 def apply(img: np.ndarray, p: EffectParams, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
-    """Linear-ish float RGB (0..1) -> (uint8 RGB after the YUYV round trip, YUYV (H, 2W))."""
+    """Float RGB (0..1, modified in place) -> (uint8 RGB after the YUYV round trip, YUYV (H, 2W)).
+
+    Order: lens blur, head-motion blur, vignetting/gradient, exposure + white balance +
+    saturation, gamma, JPEG-like compression, RGB -> YUV 4:2:2, sensor noise on Y and
+    on the subsampled chroma, YUYV packing; the RGB returned is the YUYV decoded."""
     h, w = img.shape[:2]
     if p.lens_sigma > 0.05:
         img = cv2.GaussianBlur(img, (0, 0), p.lens_sigma)
     if p.motion_len > 0.5:
         img = motion_blur(img, p.motion_len, p.motion_angle)
-    gain = np.array(p.wb, np.float32) * p.exposure
     if p.vignette > 0 or p.gradient > 0:
-        img = img * shading_field(p, w, h)[..., None]
-    img = img * gain
-    if p.saturation != 1.0:
-        grey = img @ np.array([0.299, 0.587, 0.114], np.float32)
-        img = grey[..., None] + p.saturation * (img - grey[..., None])
-    np.clip(img, 0, 1, out=img)
+        img *= shading_field(p, w, h)[..., None]
+    img = cv2.transform(img, colour_matrix(p))
+    np.clip(img, 0, 255, out=img)
+    rgb = img.astype(np.uint8)
     if p.gamma != 1.0:
-        img = img ** (1.0 / p.gamma)
-    rgb = (img * 255 + 0.5).astype(np.uint8)
-    if p.noise_y > 0 or p.noise_c > 0:
-        y, u, v = yuv.rgb_to_yuv422(rgb)
-        ny = rng.standard_normal((h, w), dtype=np.float32)
-        sd = p.noise_y + p.noise_shot * (y.astype(np.float32) * (1 / 255.0))
-        y = np.clip(y + ny * sd + 0.5, 0, 255).astype(np.uint8)
-        nc = rng.standard_normal((2, h, w // 2), dtype=np.float32) * p.noise_c
-        u = np.clip(u + nc[0] + 0.5, 0, 255).astype(np.uint8)
-        v = np.clip(v + nc[1] + 0.5, 0, 255).astype(np.uint8)
-        rgb = yuv.yuyv_to_rgb(yuv.pack_yuyv(y, u, v))
+        lut = np.clip(255.0 * (np.arange(256) / 255.0) ** (1.0 / p.gamma) + 0.5, 0, 255).astype(np.uint8)
+        rgb = cv2.LUT(rgb, lut)
     if p.jpeg_quality > 0:
         ok, buf = cv2.imencode(".jpg", rgb[:, :, ::-1], [cv2.IMWRITE_JPEG_QUALITY, int(p.jpeg_quality)])
         rgb = cv2.imdecode(buf, cv2.IMREAD_COLOR)[:, :, ::-1]
-    packed = yuv.rgb_to_yuyv(np.ascontiguousarray(rgb))
+    y, u, v = yuv.rgb_to_yuv422(np.ascontiguousarray(rgb))
+    if p.noise_y > 0 or p.noise_shot > 0:
+        yf = y.astype(np.float32)
+        n = _noise_window(rng, h, w)
+        yf += n * (p.noise_y + (p.noise_shot / 255.0) * yf) + 0.5
+        np.clip(yf, 0, 255, out=yf)
+        y = yf.astype(np.uint8)
+    if p.noise_c > 0:
+        for k, c in enumerate((u, v)):
+            cf = c.astype(np.float32)
+            cf += _noise_window(rng, h, w // 2) * p.noise_c + 0.5
+            np.clip(cf, 0, 255, out=cf)
+            if k == 0:
+                u = cf.astype(np.uint8)
+            else:
+                v = cf.astype(np.uint8)
+    packed = yuv.pack_yuyv(y, u, v)
     return yuv.yuyv_to_rgb(packed), packed

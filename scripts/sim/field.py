@@ -1,9 +1,10 @@
 """The SPL field as a pre-rendered top-down texture (with a mip pyramid).
 
 Field frame: origin at the centre spot, x towards the opponent goal, y left, z up.
-Texture channels (uint8): 0 grass brightness (128 = nominal), 1 line coverage
-(255 = white line), 2 carpet coverage (255 on the carpet, 0 on the hall floor),
-3 grass hue variation (128 = nominal).
+Texture channels (uint8), chosen so that the colour is a linear function of them
+(one cv2.transform per frame): 0 grass brightness (128 = nominal) times (1 - line),
+1 line coverage (255 = white line), 2 carpet coverage (255 on the carpet, 0 on the
+hall floor), 3 grass hue variation 128 + hue * (1 - line).
 """
 from __future__ import annotations
 
@@ -101,6 +102,9 @@ def field_texture(variant: int) -> tuple[np.ndarray, ...]:
     wear = np.clip(0.9 + 0.08 * _noise(rng, (h, w), 1.5), 0.6, 1.0)
     lines = (lines * wear).astype(np.uint8)
     carpet = np.full((h, w), 255, np.uint8)
+    keep = 1.0 - lines.astype(np.float32) / 255.0
+    grass = (grass * keep + 0.5).astype(np.uint8)
+    hue = (128 + (hue.astype(np.float32) - 128) * keep + 0.5).astype(np.uint8)
     tex = np.dstack([grass, lines, carpet, hue])
     pyr = [tex]
     for _ in range(1, MIP_LEVELS):

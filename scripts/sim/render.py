@@ -98,26 +98,23 @@ class Renderer:
             exposure_time = 0.0 if clean else float(rng.uniform(0.004, 0.03))
         w, h = intr.width, intr.height
         ry, rz, ryl, rzl = _grid(intr)
-        o = view.t_f
+        o = [float(a) for a in view.t_f]
         dX, dY, dZ = _dirs(view.R_f, ry, rz)
         lig = scene.lighting
 
         # --- ground plane and hall walls, per pixel
         with np.errstate(divide="ignore", invalid="ignore"):
-            tg = np.where(dZ < 0, np.float32(-o[2]) / dZ, np.float32(np.inf))
-            tx = np.where(dX > 0, (scene.wall_x - o[0]) / dX, (-scene.wall_x - o[0]) / dX)
-            ty = np.where(dY > 0, (scene.wall_y - o[1]) / dY, (-scene.wall_y - o[1]) / dY)
-        tx = np.where(np.isfinite(tx) & (tx > 0), tx, np.float32(1e6)).astype(np.float32)
-        ty = np.where(np.isfinite(ty) & (ty > 0), ty, np.float32(1e6)).astype(np.float32)
+            tg = np.float32(-o[2]) / dZ
+            tg[~(tg > 0)] = np.inf
+            tx = np.maximum((scene.wall_x - o[0]) / dX, (-scene.wall_x - o[0]) / dX)
+            ty = np.maximum((scene.wall_y - o[1]) / dY, (-scene.wall_y - o[1]) / dY)
         tw = np.minimum(tx, ty)
         ground = tg < tw
-        tgc = np.minimum(tg, tw)
-        depth = np.where(ground, tgc, tw)
-        X = o[0] + tgc * dX
-        Y = o[1] + tgc * dY
+        depth = np.minimum(tg, tw)
         img = np.empty((h, w, 3), np.float32)
-        grows = np.nonzero(ground.any(axis=1))[0]
-        wrows = np.nonzero((~ground).any(axis=1))[0]
+        grow = ground.any(axis=1)
+        grows = np.nonzero(grow)[0]
+        wrows = np.nonzero(~ground.all(axis=1))[0]
 
         # smooth per-pixel quantities on a coarse grid: mip level, light pools
         dXl, dYl, dZl = _dirs(view.R_f, ryl, rzl)
@@ -135,58 +132,47 @@ class Renderer:
         crop = (slice(0, (h + LOW - 1) // LOW + 1), slice(0, (w + LOW - 1) // LOW + 1))
         size_up = (int(lev_l[crop].shape[1] * LOW), int(lev_l[crop].shape[0] * LOW))
 
-        def up(a):
-            return cv2.resize(a[crop], size_up, interpolation=cv2.INTER_LINEAR)[LOW // 2:LOW // 2 + h,
-                                                                                 LOW // 2:LOW // 2 + w]
+        def up(a, r0=0, r1=h):
+            return cv2.resize(a[crop], size_up, interpolation=cv2.INTER_LINEAR)[
+                LOW // 2 + r0:LOW // 2 + r1, LOW // 2:LOW // 2 + w]
+        X = Y = None
         if len(grows):
             r0, r1 = int(grows[0]), int(grows[-1]) + 1
-            lev = np.clip(up(lev_l)[r0:r1], 0, F.MIP_LEVELS - 1)
-            gm = ground[r0:r1]
-            col0, row0 = F.field_to_texel(X[r0:r1], Y[r0:r1])
-            col0 = col0.astype(np.float32)
-            row0 = row0.astype(np.float32)
+            tgc = np.minimum(tg[r0:r1], tw[r0:r1])
+            X = o[0] + tgc * dX[r0:r1]
+            Y = o[1] + tgc * dY[r0:r1]
+            col0 = (X + F.CARPET_X) * (1 / F.TEXEL)
+            row0 = (F.CARPET_Y - Y) * (1 / F.TEXEL)
+            lev = np.clip(up(lev_l, r0, r1), 0, F.MIP_LEVELS - 1)
             pyr = F.field_texture(scene.field_variant)
-            acc = np.zeros((r1 - r0, w, 4), np.float32)
-            lv = lev[gm] if gm.any() else lev.ravel()
+            acc = np.zeros((r1 - r0, w, 4), np.uint8)
+            wacc = np.zeros((r1 - r0, w), np.float32)
+            lv = lev[ground[r0:r1]]
             kmin, kmax = int(math.floor(lv.min())), int(math.ceil(lv.max()))
             for k in range(kmin, kmax + 1):
-                wk = np.clip(1 - np.abs(lev - k), 0, 1)
+                wk = np.maximum(1 - np.abs(lev - k), 0)
                 rows = np.nonzero(wk.max(axis=1) > 0)[0]
                 if len(rows) == 0:
                     continue
                 a0, a1 = int(rows[0]), int(rows[-1]) + 1
                 sc = 1.0 / (1 << k)
-                mx = (col0[a0:a1] + 0.5) * sc - 0.5
-                my = (row0[a0:a1] + 0.5) * sc - 0.5
-                samp = cv2.remap(pyr[k], mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
-                                 borderValue=(128, 0, 0, 128))
-                acc[a0:a1] += samp.astype(np.float32) * wk[a0:a1, :, None]
-            gb = acc[..., 0] * (1 / 128.0)
-            line = acc[..., 1] * (1 / 255.0)
-            carpet = acc[..., 2] * (1 / 255.0)
-            hue = (acc[..., 3] * (1 / 128.0) - 1) * scene.grass_hue_amp
-            grass = np.asarray(scene.grass_rgb, np.float32) * gb[..., None]
-            grass = grass * (1 + hue[..., None] * np.array([0.9, 0.25, -0.6], np.float32))
-            linec = np.asarray(scene.line_rgb, np.float32) * (0.93 + 0.07 * gb[..., None])
-            g = grass + line[..., None] * (linec - grass)
-            floor = np.asarray(scene.floor_rgb, np.float32)
-            g = floor + carpet[..., None] * (g - floor)
-            light = up(light_l)[r0:r1].copy()
+                samp = cv2.remap(pyr[k], col0[a0:a1] * sc - 0.5, row0[a0:a1] * sc - 0.5,
+                                 cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
+                                 borderValue=(0, 0, 0, 128))
+                acc[a0:a1] = cv2.blendLinear(acc[a0:a1], samp, wacc[a0:a1], wk[a0:a1])
+                wacc[a0:a1] += wk[a0:a1]
+            g = cv2.transform(acc.astype(np.float32), self._ground_matrix(scene))
+            light = up(light_l, r0, r1).copy()
             if not clean:
-                self._shadows(scene, view, light, X[r0:r1], Y[r0:r1], r0, w, lig)
-            g *= light[..., None] * np.asarray(lig.tint, np.float32)
-            img[r0:r1] = g
+                self._shadows(scene, view, light, X, Y, r0, w, lig)
+            img[r0:r1] = g * light[..., None]
         if len(wrows):
             a0, a1 = int(wrows[0]), int(wrows[-1]) + 1
             self._walls(scene, view, img, ground, a0, a1, tx, ty, tw, dX, dY, dZ, o)
-
         obj = np.zeros((h, w), np.int16)
         # --- robots, goals (opaque), then nets (transparent), then the ball
-        prims = list(_GOALS)
-        for r in scene.robots:
-            prims += r.prims()
-        for p in prims:
-            self._prim(p, view, img, depth, obj, dX, dY, dZ, o, lig)
+        for group in [_GOALS] + [r.prims() for r in scene.robots]:
+            self._group(group, view, img, depth, obj, dX, dY, dZ, lig)
         for P, A, B in _NETS:
             self._net(P, A, B, view, img, depth, dX, dY, dZ, o, lig, intr)
         gt, alpha = self._ball(scene, view, img, depth, obj, lig, exposure_time, intr)
@@ -195,6 +181,22 @@ class Renderer:
         return Frame(rgb, packed, view.image_fields(), gt, effects.to_dict(), view, alpha)
 
     # ------------------------------------------------------------------ parts
+    @staticmethod
+    def _ground_matrix(scene) -> np.ndarray:
+        """Texture channels (grass*(1-line), line, carpet, 128+hue*(1-line)) -> RGB (0..1)."""
+        G = np.asarray(scene.grass_rgb, np.float64)
+        L = np.asarray(scene.line_rgb, np.float64)
+        Fl = np.asarray(scene.floor_rgb, np.float64)
+        hv = np.array([0.9, 0.25, -0.6]) * scene.grass_hue_amp
+        M = np.zeros((3, 5))
+        M[:, 0] = G / 128
+        M[:, 1] = L / 255
+        M[:, 2] = -Fl / 255
+        M[:, 3] = hv * G / 128
+        M[:, 4] = Fl - 128 * hv * G / 128
+        M *= np.asarray(scene.lighting.tint)[:, None]
+        return M.astype(np.float32)
+
     def _walls(self, scene, view, img, ground, a0, a1, tx, ty, tw, dX, dY, dZ, o):
         sl = slice(a0, a1)
         t = tw[sl]
@@ -244,55 +246,93 @@ class Renderer:
             ra, rb = max(ra - r0, 0), max(rb - r0, 0)
             if ra >= rb:
                 continue
-            dx = X[ra:rb, c0:c1] - c[0]
-            dy = Y[ra:rb, c0:c1] - c[1]
+            dx = X[ra:rb, c0:c1] - float(c[0])
+            dy = Y[ra:rb, c0:c1] - float(c[1])
             ct, st = math.cos(th), math.sin(th)
             q = ((ct * dx + st * dy) / a) ** 2 + ((-st * dx + ct * dy) / b) ** 2
             light[ra:rb, c0:c1] *= 1 - strength * np.exp(-0.5 * q)
 
-    def _prim(self, p, view, img, depth, obj, dX, dY, dZ, o, lig):
+    def _group(self, prims, view, img, depth, obj, dX, dY, dZ, lig, max_px=25000):
+        """Ray-cast a group of primitives (one robot, the goals) inside its bounding box;
+        large boxes are cast on a coarser grid and upsampled."""
         h, w = depth.shape
-        rect = _rect(view, p.corners(), w, h)
+        corners = [p.corners() for p in prims]
+        rect = _rect(view, np.concatenate(corners), w, h)
         if rect is None:
             return
         r0, r1, c0, c1 = rect
-        d = np.stack([dX[r0:r1, c0:c1].ravel(), dY[r0:r1, c0:c1].ravel(), dZ[r0:r1, c0:c1].ravel()], 1)
-        t, pl = p.intersect(o.astype(np.float32), d)
-        dsub = depth[r0:r1, c0:c1].ravel()
-        m = t < dsub
+        s = max(1, int(math.ceil(math.sqrt((r1 - r0) * (c1 - c0) / max_px))))
+        o = [float(a) for a in view.t_f]
+        if s == 1:
+            DX, DY, DZ = dX[r0:r1, c0:c1], dY[r0:r1, c0:c1], dZ[r0:r1, c0:c1]
+            col, dep, ob = img[r0:r1, c0:c1], depth[r0:r1, c0:c1], obj[r0:r1, c0:c1]
+        else:
+            intr = view.intr
+            hc, wc = -(-(r1 - r0) // s), -(-(c1 - c0) // s)
+            u = c0 + (np.arange(wc) + 0.5) * s
+            v = r0 + (np.arange(hc) + 0.5) * s
+            ry = (-(u - intr.cx) / intr.fx).astype(np.float32)
+            rz = (-(v - intr.cy) / intr.fy).astype(np.float32)
+            DX, DY, DZ = _dirs(view.R_f, ry, rz)
+            col = np.zeros((hc, wc, 3), np.float32)
+            dep = np.full((hc, wc), np.inf, np.float32)
+            ob = np.zeros((hc, wc), np.int16)
+        for p, cn in zip(prims, corners):
+            pr = _rect(view, cn, w, h)
+            if pr is None:
+                continue
+            a0, a1 = (pr[0] - r0) // s, -(-(pr[1] - r0) // s)
+            b0, b1 = (pr[2] - c0) // s, -(-(pr[3] - c0) // s)
+            sl = (slice(a0, a1), slice(b0, b1))
+            self._cast(p, o, DX[sl], DY[sl], DZ[sl], col[sl], dep[sl], ob[sl], lig)
+        if s > 1:
+            size = (c1 - c0, r1 - r0)
+            hit = np.isfinite(dep).astype(np.float32)
+            hit_up = cv2.resize(hit, size, interpolation=cv2.INTER_LINEAR)
+            col_up = cv2.resize(col, size, interpolation=cv2.INTER_LINEAR)
+            dep_up = cv2.resize(np.where(np.isfinite(dep), dep, 1e9).astype(np.float32), size,
+                                interpolation=cv2.INTER_NEAREST)
+            ob_up = cv2.resize(ob, size, interpolation=cv2.INTER_NEAREST)
+            m = (hit_up > 0.5) & (dep_up < depth[r0:r1, c0:c1])
+            sub = img[r0:r1, c0:c1]
+            sub[m] = col_up[m] / hit_up[m][:, None]
+            depth[r0:r1, c0:c1][m] = dep_up[m]
+            obj[r0:r1, c0:c1][m] = ob_up[m]
+
+    @staticmethod
+    def _cast(p, o, DX, DY, DZ, col, dep, ob, lig):
+        if DX.size == 0:
+            return
+        t, (px, py, pz) = p.intersect(o, DX, DY, DZ)
+        m = t < dep
         if not m.any():
             return
-        idx = np.nonzero(m)[0]
-        n = p.normal(pl[idx])
-        dd = d[idx]
+        pl = np.stack([px[m], py[m], pz[m]], 1)
+        tm = t[m]
+        n = p.normal(pl)
+        dd = np.stack([DX[m], DY[m], DZ[m]], 1)
         vdir = -dd / np.linalg.norm(dd, axis=1, keepdims=True)
         sun = lig.sun_dir.astype(np.float32)
         lam = np.maximum(n @ sun, 0)
         hv = sun[None, :] + vdir
         hv /= np.linalg.norm(hv, axis=1, keepdims=True)
         ks = 0.35 if p.material in ("plastic", "head") else 0.06
-        spec = ks * np.maximum(np.einsum("ij,ij->i", n, hv), 0) ** 30
-        alb = np.broadcast_to(p.colour.astype(np.float32), (len(idx), 3)).copy()
+        spec = ks * np.maximum((n * hv).sum(1), 0) ** 30
+        alb = np.broadcast_to(p.colour.astype(np.float32), (len(tm), 3)).copy()
         if p.material == "head":
-            nl = pl[idx] / p.size
+            nl = pl / p.size.astype(np.float32)
             face = (nl[:, 0] > 0.55) & (np.abs(nl[:, 2] + 0.1) < 0.55)
             alb[face] = 0.22
             eye = face & (np.abs(np.abs(nl[:, 1]) - 0.35) < 0.13) & (np.abs(nl[:, 2]) < 0.12)
             alb[eye] = (0.55, 0.7, 0.9)
-        # ambient occlusion near the ground
-        z = o[2] + t[idx] * dd[:, 2]
+        z = o[2] + tm * dd[:, 2]
         ao = 0.55 + 0.45 * np.clip(z / 0.15, 0, 1)
         shade = (lig.ambient * ao + lig.diffuse * lam) * lig.brightness
-        col = alb * shade[:, None] + spec[:, None]
-        col *= np.asarray(lig.tint, np.float32)
-        sub = img[r0:r1, c0:c1].reshape(-1, 3)
-        sub[idx] = col
-        img[r0:r1, c0:c1] = sub.reshape(r1 - r0, c1 - c0, 3)
-        dsub[idx] = t[idx]
-        depth[r0:r1, c0:c1] = dsub.reshape(r1 - r0, c1 - c0)
-        osub = obj[r0:r1, c0:c1].ravel()
-        osub[idx] = p.obj
-        obj[r0:r1, c0:c1] = osub.reshape(r1 - r0, c1 - c0)
+        c = alb * shade[:, None] + spec[:, None]
+        c *= np.asarray(lig.tint, np.float32)
+        col[m] = c
+        dep[m] = tm
+        ob[m] = p.obj
 
     def _net(self, P, A, B, view, img, depth, dX, dY, dZ, o, lig, intr):
         h, w = depth.shape
@@ -301,14 +341,15 @@ class Renderer:
         if rect is None:
             return
         r0, r1, c0, c1 = rect
-        n = np.cross(A, B)
+        n = [float(a) for a in np.cross(A, B)]
+        P, A, B = [float(a) for a in P], [float(a) for a in A], [float(a) for a in B]
         dn = dX[r0:r1, c0:c1] * n[0] + dY[r0:r1, c0:c1] * n[1] + dZ[r0:r1, c0:c1] * n[2]
         with np.errstate(divide="ignore", invalid="ignore"):
-            t = ((P - o) @ n) / dn
+            t = sum((P[k] - o[k]) * n[k] for k in range(3)) / dn
         qx = o[0] + t * dX[r0:r1, c0:c1] - P[0]
         qy = o[1] + t * dY[r0:r1, c0:c1] - P[1]
         qz = o[2] + t * dZ[r0:r1, c0:c1] - P[2]
-        la, lb = np.linalg.norm(A), np.linalg.norm(B)
+        la, lb = math.hypot(*A), math.hypot(*B)
         a = (qx * A[0] + qy * A[1] + qz * A[2]) / la
         b = (qx * B[0] + qy * B[1] + qz * B[2]) / lb
         inside = (t > 0) & (t < depth[r0:r1, c0:c1]) & (a >= 0) & (a <= la) & (b >= 0) & (b <= lb)

@@ -14,12 +14,12 @@ import numpy as np
 
 
 def rgb_to_yuv422(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
-    """uint8 RGB (H, W, 3), W even -> (Y (H, W), U (H, W/2), V (H, W/2)) as uint16 sums-ready arrays."""
+    """uint8 RGB (H, W, 3), W even -> (Y (H, W), U (H, W/2), V (H, W/2)), uint8; the chroma
+    of each horizontal pixel pair is the rounded mean of the pair."""
     yuv = cv2.cvtColor(rgb, cv2.COLOR_RGB2YUV)
-    y = yuv[:, :, 0]
-    uv = yuv[:, :, 1:].astype(np.uint16)
-    uv = (uv[:, 0::2] + uv[:, 1::2] + 1) >> 1
-    return y, uv[:, :, 0].astype(np.uint8), uv[:, :, 1].astype(np.uint8)
+    h, w = yuv.shape[:2]
+    half = cv2.resize(yuv, (w // 2, h), interpolation=cv2.INTER_AREA)
+    return yuv[:, :, 0], half[:, :, 1], half[:, :, 2]
 
 
 def pack_yuyv(y: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -44,11 +44,6 @@ def yuyv_to_rgb(yuyv: np.ndarray, width: int | None = None, height: int | None =
         a = a.reshape(height, width * 2)
     h, w2 = a.shape
     q = a.reshape(h, w2 // 4, 4)
-    yuv = np.empty((h, w2 // 2, 3), np.uint8)
-    yuv[:, 0::2, 0] = q[:, :, 0]
-    yuv[:, 1::2, 0] = q[:, :, 2]
-    yuv[:, 0::2, 1] = q[:, :, 1]
-    yuv[:, 1::2, 1] = q[:, :, 1]
-    yuv[:, 0::2, 2] = q[:, :, 3]
-    yuv[:, 1::2, 2] = q[:, :, 3]
-    return cv2.cvtColor(yuv, cv2.COLOR_YUV2RGB)
+    y = q[:, :, 0::2].reshape(h, w2 // 2)
+    uv = cv2.resize(np.ascontiguousarray(q[:, :, 1::2]), (w2 // 2, h), interpolation=cv2.INTER_NEAREST)
+    return cv2.cvtColor(cv2.merge([np.ascontiguousarray(y), uv[:, :, 0], uv[:, :, 1]]), cv2.COLOR_YUV2RGB)

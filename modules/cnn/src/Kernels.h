@@ -285,7 +285,7 @@ EEB_INLINE void features(const detail::Packed& P, const std::uint8_t* patch, det
 {
   convertInput<V>(patch, B.x);
   depthwiseInput<V>(B.x, &P.l1dw[0][0], B.t1);
-  pointwise<V, 256, 16, 4, 4, 8, 8, 8, 16>(B.t1, &P.l1pw[0][0], P.l1b, P.alpha, B.f);
+  pointwise<V, 256, 16, 3, 4, 8, 8, 8, 16>(B.t1, &P.l1pw[0][0], P.l1b, P.alpha, B.f);
 }
 
 template <class V, class V4>

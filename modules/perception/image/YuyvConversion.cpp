@@ -33,10 +33,31 @@ void convert(const cv::Mat& src, cv::Mat& yuyv, int code)
 void rgbToYuyv(const cv::Mat& rgb, cv::Mat& yuyv) { convert(rgb, yuyv, cv::COLOR_RGB2YUV); }
 void bgrToYuyv(const cv::Mat& bgr, cv::Mat& yuyv) { convert(bgr, yuyv, cv::COLOR_BGR2YUV); }
 
+void yuyvToYuv(const cv::Mat& yuyv, cv::Mat& yuv)
+{
+  if(yuyv.type() != CV_8UC2 || yuyv.cols % 2 != 0)
+    throw std::invalid_argument("yuyvToYuv: need CV_8UC2 with an even width");
+  yuv.create(yuyv.rows, yuyv.cols, CV_8UC3);
+  for(int r = 0; r < yuyv.rows; ++r)
+  {
+    const uint8_t* in = yuyv.ptr<uint8_t>(r);
+    uint8_t* out = yuv.ptr<uint8_t>(r);
+    for(int x = 0; x < yuyv.cols; x += 2, in += 4, out += 6)
+    {
+      out[0] = in[0];
+      out[1] = in[1];
+      out[2] = in[3];
+      out[3] = in[2];
+      out[4] = in[1];
+      out[5] = in[3];
+    }
+  }
+}
+
 void yuyvToRgb(const cv::Mat& yuyv, cv::Mat& rgb)
 {
-  if(yuyv.type() != CV_8UC2)
-    throw std::invalid_argument("yuyvToRgb: need CV_8UC2");
-  cv::cvtColor(yuyv, rgb, cv::COLOR_YUV2RGB_YUYV);
+  thread_local cv::Mat yuv;
+  yuyvToYuv(yuyv, yuv);
+  cv::cvtColor(yuv, rgb, cv::COLOR_YUV2RGB);
 }
 }  // namespace eeball

@@ -1,0 +1,30 @@
+# Perception tests (issue 4): plain executables, non-zero exit on failure.
+add_executable(perception_geometry_test geometry_test.cpp)
+target_link_libraries(perception_geometry_test PRIVATE eeball_perception_core)
+foreach(c round_trip radius horizon invalid)
+  add_test(NAME perception.geometry.${c} COMMAND perception_geometry_test ${c})
+endforeach()
+
+add_executable(perception_candidates_test candidates_test.cpp)
+target_link_libraries(perception_candidates_test PRIVATE eeball_perception_core)
+foreach(c balls empty boundary prediction cap)
+  add_test(NAME perception.candidates.${c} COMMAND perception_candidates_test ${c})
+endforeach()
+
+add_executable(perception_patches_test patches_test.cpp)
+target_link_libraries(perception_patches_test PRIVATE eeball_perception_core)
+foreach(c conversion inside borders)
+  add_test(NAME perception.patches.${c} COMMAND perception_patches_test ${c})
+endforeach()
+
+add_executable(perception_bad_pose_test bad_pose_test.cpp)
+target_link_libraries(perception_bad_pose_test PRIVATE eeball_perception_core)
+add_test(NAME perception.bad_pose COMMAND perception_bad_pose_test)
+
+if(TARGET eeball_perception)
+  add_executable(perception_modules_test modules_test.cpp)
+  target_link_libraries(perception_modules_test PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,eeball_perception>" eeball_framework)
+  foreach(c defaults same_results)
+    add_test(NAME perception.modules.${c} COMMAND perception_modules_test ${c})
+  endforeach()
+endif()

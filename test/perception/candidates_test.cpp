@@ -1,0 +1,210 @@
+// Constructed images with balls at known positions: the field colour, the
+// field boundary and the ball candidates.
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+
+#include "../common/Check.h"
+#include "SyntheticScene.h"
+#include "perception/CandidatePipeline.h"
+
+using namespace eeball;
+
+namespace
+{
+/// Index of the first candidate whose patch box (side 3 r) contains (u, v), or -1.
+int hit(const BallCandidates& c, double u, double v, double scale = 1.5)
+{
+  for(size_t i = 0; i < c.candidates.size(); ++i)
+  {
+    const BallCandidate& k = c.candidates[i];
+    if(std::abs(k.x - u) <= scale * k.radius && std::abs(k.y - v) <= scale * k.radius)
+      return static_cast<int>(i);
+  }
+  return -1;
+}
+
+struct Case
+{
+  const char* name;
+  double height, pitch, yaw;
+  Eigen::Vector3d ball;
+  double light = 1.0;
+};
+
+void ballCases()
+{
+  const Case cases[] = {
+    {"top camera, 2 m", 0.5, 0.12, 0.0, {2.0, 0.2, 0.05}},
+    {"top camera, 4 m", 0.5, 0.12, 0.0, {4.0, -0.5, 0.05}},
+    {"top camera, 1 m, on a line", 0.5, 0.12, 0.0, {1.5, 0.0, 0.05}},
+    {"top camera, dark light", 0.5, 0.12, 0.0, {2.5, 0.4, 0.05}, 0.45},
+    {"top camera, bright light", 0.5, 0.12, 0.0, {2.5, 0.4, 0.05}, 1.3},
+    {"bottom camera, 0.35 m", 0.45, 0.7, 0.0, {0.35, 0.05, 0.05}},
+    {"bottom camera, ball cut by the image bottom", 0.45, 0.7, 0.0, {0.22, -0.05, 0.05}},
+    {"top camera, yawed, on the line along the view", 0.5, 0.2, -0.3, {1.8, -1.0, 0.05}},
+  };
+  for(const Case& c : cases)
+  {
+    synthetic::Scene s;
+    s.light = c.light;
+    s.balls.push_back({c.ball, 0.05});
+    const CameraInfo ci = synthetic::info();
+    const CameraMatrix cm = synthetic::pose(c.height, c.pitch, c.yaw);
+    const Image img = synthetic::render(s, ci, cm);
+    CandidatePipeline p;
+    p.run(img, ci, cm);
+    geometry::CameraModel cam;
+    cam.set(ci, cm);
+    const auto uv = cam.robotToImage(c.ball);
+    CHECK(uv.has_value());
+    if(!uv)
+      continue;
+    const auto r = cam.sphereRadiusInImage(c.ball, 0.05);
+    const int k = hit(p.candidates, uv->x(), uv->y());
+    std::printf("%-48s ball (%.1f, %.1f) r %.1f: %zu candidates, field %s (y %.0f u %.0f v %.0f), hit #%d",
+                c.name, uv->x(), uv->y(), r ? *r : 0.0, p.candidates.candidates.size(),
+                p.color.valid ? "ok" : "INVALID", p.color.y, p.color.u, p.color.v, k);
+    if(k >= 0)
+      std::printf(" at (%.1f, %.1f) r %.1f score %.2f", p.candidates.candidates[k].x, p.candidates.candidates[k].y,
+                  p.candidates.candidates[k].radius, p.candidates.candidates[k].score);
+    std::printf(", %.0f us\n", p.timing.totalUs());
+    CHECK(p.color.valid);
+    CHECK(p.boundary.valid);
+    CHECK(k >= 0);
+    if(k >= 0 && r && uv->y() < 480 - *r)  // fully visible: centred within half a radius
+    {
+      CHECK_NEAR(p.candidates.candidates[k].x, uv->x(), 0.5 * *r + 1);
+      CHECK_NEAR(p.candidates.candidates[k].y, uv->y(), 0.5 * *r + 1);
+      CHECK_NEAR(p.candidates.candidates[k].radius, *r, 0.2 * *r + 0.5);
+    }
+    CHECK(p.candidates.candidates.size() <= 80);
+    CHECK(p.ballPatches.patches.size() == p.candidates.candidates.size());
+  }
+}
+
+void emptyField()
+{
+  synthetic::Scene s;  // lines, no ball
+  const CameraInfo ci = synthetic::info();
+  const CameraMatrix cm = synthetic::pose(0.5, 0.12);
+  CandidatePipeline p;
+  p.run(synthetic::render(s, ci, cm), ci, cm);
+  std::printf("empty field: %zu candidates (raw %d)\n", p.candidates.candidates.size(), p.candidates.rawCount);
+  CHECK(p.color.valid);
+  CHECK(p.candidates.candidates.size() <= 10);
+}
+
+void boundary()
+{
+  // carpet ends 3 m ahead; a white disc on the wall above must not become a candidate
+  synthetic::Scene s;
+  s.carpetEnd = 3.0;
+  s.balls.push_back({Eigen::Vector3d(3.5, 0.0, 0.3), 0.05});   // above the field, seen against the wall
+  s.balls.push_back({Eigen::Vector3d(2.0, 0.3, 0.05), 0.05});  // on the field
+  const CameraInfo ci = synthetic::info();
+  const CameraMatrix cm = synthetic::pose(0.5, 0.05);
+  CandidatePipeline p;
+  p.run(synthetic::render(s, ci, cm), ci, cm);
+  geometry::CameraModel cam;
+  cam.set(ci, cm);
+  CHECK(p.boundary.valid);
+  // the carpet edge projects to the row of the ground point (3, y, 0)
+  for(double y : {-0.5, 0.0, 0.5})
+  {
+    const auto e = cam.robotToImage(Eigen::Vector3d(3.0, y, 0.0));
+    CHECK(e.has_value());
+    if(e && e->x() > 0 && e->x() < 640)
+      CHECK_NEAR(p.boundary.yAt(static_cast<float>(e->x())), e->y(), 4.0);
+  }
+  const auto above = cam.robotToImage(Eigen::Vector3d(3.5, 0.0, 0.3));
+  const auto onField = cam.robotToImage(Eigen::Vector3d(2.0, 0.3, 0.05));
+  CHECK(above && onField);
+  if(above && onField)
+  {
+    CHECK(!p.boundary.isBelow(static_cast<float>(above->x()), static_cast<float>(above->y())));
+    CHECK(hit(p.candidates, above->x(), above->y()) < 0);
+    CHECK(hit(p.candidates, onField->x(), onField->y()) >= 0);
+    for(const BallCandidate& c : p.candidates.candidates)
+      CHECK(c.y + c.radius >= p.boundary.yAt(c.x) - 1.f);
+  }
+}
+
+void prediction()
+{
+  synthetic::Scene s;
+  s.linesX.clear();
+  s.linesY.clear();
+  const CameraInfo ci = synthetic::info();
+  const CameraMatrix cm = synthetic::pose(0.5, 0.12);
+  const Image img = synthetic::render(s, ci, cm);
+  BallPrediction pred;
+  pred.valid = true;
+  pred.x = 300;
+  pred.y = 350;
+  CandidatePipeline p;
+  p.run(img, ci, cm, &pred);
+  CHECK(!p.candidates.candidates.empty());
+  if(!p.candidates.candidates.empty())
+  {
+    const BallCandidate& c = p.candidates.candidates.front();
+    CHECK(c.source == BallCandidate::Source::prediction);
+    CHECK_NEAR(c.x, 300, 1e-6);
+    CHECK(c.radius > 0);
+  }
+  p.ballCandidates.params.usePrediction = false;
+  p.run(img, ci, cm, &pred);
+  CHECK(p.candidates.candidates.empty() || p.candidates.candidates.front().source != BallCandidate::Source::prediction);
+  // outside the image: ignored
+  pred.x = -50;
+  p.ballCandidates.params.usePrediction = true;
+  p.run(img, ci, cm, &pred);
+  CHECK(p.candidates.candidates.empty() || p.candidates.candidates.front().source != BallCandidate::Source::prediction);
+}
+
+void cap()
+{
+  // many balls: the list never exceeds the cap, duplicates are merged
+  synthetic::Scene s;
+  for(int i = 0; i < 12; ++i)
+    for(int j = 0; j < 6; ++j)
+      s.balls.push_back({Eigen::Vector3d(1.0 + 0.35 * j, -1.2 + 0.2 * i, 0.05), 0.05});
+  const CameraInfo ci = synthetic::info();
+  const CameraMatrix cm = synthetic::pose(0.5, 0.3);
+  const Image img = synthetic::render(s, ci, cm);
+  CandidatePipeline p;
+  p.ballCandidates.params.maxCandidates = 20;
+  p.run(img, ci, cm);
+  CHECK(static_cast<int>(p.candidates.candidates.size()) == 20);
+  for(size_t i = 1; i < p.candidates.candidates.size(); ++i)
+    CHECK(p.candidates.candidates[i - 1].score >= p.candidates.candidates[i].score);
+  p.ballCandidates.params.maxCandidates = 80;
+  p.run(img, ci, cm);
+  std::printf("72 balls: %zu candidates (raw %d)\n", p.candidates.candidates.size(), p.candidates.rawCount);
+  CHECK(p.candidates.candidates.size() <= 80);
+  for(size_t i = 0; i < p.candidates.candidates.size(); ++i)
+    for(size_t j = i + 1; j < p.candidates.candidates.size(); ++j)
+    {
+      const auto& a = p.candidates.candidates[i];
+      const auto& b = p.candidates.candidates[j];
+      CHECK(std::hypot(a.x - b.x, a.y - b.y) >= 0.99f * std::max(a.radius, b.radius));
+    }
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  const char* which = argc > 1 ? argv[1] : "all";
+  auto want = [&](const char* n) { return !std::strcmp(which, "all") || !std::strcmp(which, n); };
+  if(want("balls"))
+    ballCases();
+  if(want("empty"))
+    emptyField();
+  if(want("boundary"))
+    boundary();
+  if(want("prediction"))
+    prediction();
+  if(want("cap"))
+    cap();
+  return testing_support::finish("perception candidates_test");
+}

@@ -1,0 +1,143 @@
+// The framework modules: registered, parameter defaults equal to the plain
+// classes' defaults, a config overrides them, and a frame through the
+// ModuleManager gives the same candidates and patches as CandidatePipeline.
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <sstream>
+
+#include "../common/Check.h"
+#include "SyntheticScene.h"
+#include "framework/ModuleManager.h"
+#include "perception/BallCandidateProvider.h"
+#include "perception/BallPatchProvider.h"
+#include "perception/CandidatePipeline.h"
+#include "perception/FieldBoundaryProvider.h"
+#include "perception/FieldColorProvider.h"
+#include "perception/ScanLinesProvider.h"
+
+using namespace eeball;
+
+namespace
+{
+const char* kGraph = R"(
+[providers]
+FieldColor = "FieldColorProvider"
+ScanLines = "ScanLinesProvider"
+FieldBoundary = "FieldBoundaryProvider"
+BallCandidates = "BallCandidateProvider"
+BallPatches = "BallPatchProvider"
+)";
+
+struct ValueText
+{
+  std::map<std::string, std::string>& out;
+  template<class T, class... Range> void operator()(const char* n, T& v, Range...)
+  {
+    std::ostringstream s;
+    if constexpr(std::is_same_v<T, bool>)
+      s << (v ? "true" : "false");
+    else if constexpr(std::is_integral_v<T>)
+      s << std::to_string(v);
+    else
+      s << v;
+    out[n] = s.str();
+  }
+};
+
+/// name -> value text of a params struct, formatted like ParameterInfo::show
+template<class P> std::map<std::string, std::string> values(P p)
+{
+  std::map<std::string, std::string> out;
+  p.visit(ValueText{out});
+  return out;
+}
+
+void compare(const char* module, const std::map<std::string, std::string>& expected)
+{
+  const framework::ModuleInfo* info = framework::ModuleRegistry::instance().find(module);
+  CHECK(info != nullptr);
+  if(!info)
+    return;
+  framework::Blackboard bb;
+  framework::Blackboard::Scope scope(bb);
+  auto m = info->create();
+  CHECK(info->parameters.size() == expected.size());
+  for(const framework::ParameterInfo& pi : info->parameters)
+  {
+    auto it = expected.find(pi.name);
+    if(it == expected.end())
+    {
+      testing_support::fail(__FILE__, __LINE__, std::string(module) + "." + pi.name + " missing in the plain params");
+      continue;
+    }
+    ++testing_support::checks();
+    if(pi.show(*m) != it->second)
+      testing_support::fail(__FILE__, __LINE__, std::string(module) + "." + pi.name + ": module default " +
+                            pi.show(*m) + " != class default " + it->second);
+  }
+}
+
+void defaults()
+{
+  compare("FieldColorProvider", values(FieldColorParams{}));
+  compare("ScanLinesProvider", values(ScanLineParams{}));
+  compare("FieldBoundaryProvider", values(FieldBoundaryParams{}));
+  compare("BallCandidateProvider", values(BallCandidateParams{}));
+  compare("BallPatchProvider", values(PatchParams{}));
+}
+
+void sameResults()
+{
+  synthetic::Scene s;
+  s.balls.push_back({Eigen::Vector3d(2.0, 0.2, 0.05), 0.05});
+  s.balls.push_back({Eigen::Vector3d(3.0, -0.6, 0.05), 0.05});
+  const CameraInfo ci = synthetic::info();
+  const CameraMatrix cm = synthetic::pose(0.5, 0.12);
+  const Image img = synthetic::render(s, ci, cm);
+
+  toml::table config = toml::parse(std::string(kGraph) + "[parameters.BallCandidateProvider]\nmaxCandidates = 1\n");
+  framework::ModuleManager limited("modules_test", config, {"Image", "CameraInfo", "CameraMatrix", "BallPrediction"});
+  framework::ModuleManager manager("modules_test", toml::parse(kGraph),
+                                   {"Image", "CameraInfo", "CameraMatrix", "BallPrediction"});
+  for(framework::ModuleManager* mm : {&manager, &limited})
+  {
+    framework::Blackboard& bb = mm->blackboard();
+    bb.get<Image>("Image") = img;
+    bb.get<CameraInfo>("CameraInfo") = ci;
+    bb.get<CameraMatrix>("CameraMatrix") = cm;
+    mm->runFrame();
+  }
+  const BallCandidates& bc = manager.blackboard().get<BallCandidates>("BallCandidates");
+  const BallPatches& bp = manager.blackboard().get<BallPatches>("BallPatches");
+  CandidatePipeline p;
+  p.run(img, ci, cm);
+  CHECK(bc.candidates.size() == p.candidates.candidates.size());
+  CHECK(bc.candidates.size() >= 2);
+  CHECK(bp.patches.size() == bc.candidates.size());
+  for(size_t i = 0; i < std::min(bc.candidates.size(), p.candidates.candidates.size()); ++i)
+  {
+    CHECK(bc.candidates[i].x == p.candidates.candidates[i].x && bc.candidates[i].y == p.candidates.candidates[i].y);
+    CHECK(std::memcmp(bp.patches[i].data(), p.ballPatches.patches[i].data(), 32 * 32 * 3) == 0);
+  }
+  CHECK(limited.blackboard().get<BallCandidates>("BallCandidates").candidates.size() == 1);
+  const auto order = manager.order();
+  CHECK(order.size() == 5);
+  if(order.size() == 5)
+  {
+    CHECK(order.front() == "FieldColorProvider");
+    CHECK(order.back() == "BallPatchProvider" || order[3] == "BallPatchProvider");
+  }
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  const char* which = argc > 1 ? argv[1] : "all";
+  auto want = [&](const char* n) { return !std::strcmp(which, "all") || !std::strcmp(which, n); };
+  if(want("defaults"))
+    defaults();
+  if(want("same_results"))
+    sameResults();
+  return testing_support::finish("perception modules_test");
+}
