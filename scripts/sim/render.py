@@ -168,7 +168,7 @@ class Renderer:
             img[r0:r1] = g * light[..., None]
         if len(wrows):
             a0, a1 = int(wrows[0]), int(wrows[-1]) + 1
-            self._walls(scene, view, img, ground, a0, a1, tx, ty, tw, dX, dY, dZ, o)
+            self._walls(scene, img, ground, a0, a1, dXl, dYl, dZl, o, up)
         obj = np.zeros((h, w), np.int16)
         # --- robots, goals (opaque), then nets (transparent), then the ball
         for group in [_GOALS] + [r.prims() for r in scene.robots]:
@@ -197,31 +197,36 @@ class Renderer:
         M *= np.asarray(scene.lighting.tint)[:, None]
         return M.astype(np.float32)
 
-    def _walls(self, scene, view, img, ground, a0, a1, tx, ty, tw, dX, dY, dZ, o):
-        sl = slice(a0, a1)
-        t = tw[sl]
-        xw = o[0] + t * dX[sl]
-        yw = o[1] + t * dY[sl]
-        zw = o[2] + t * dZ[sl]
+    def _walls(self, scene, img, ground, a0, a1, dXl, dYl, dZl, o, up):
+        """Hall walls: panorama coordinates on the coarse grid, upsampled, one remap."""
         WX, WY = scene.wall_x, scene.wall_y
-        hit_x = tx[sl] <= ty[sl]
-        s = np.where(hit_x,
-                     np.where(xw > 0, yw + WY, 2 * WY + 2 * WX + (WY - yw)),
-                     np.where(yw > 0, 2 * WY + (WX - xw), 4 * WY + 2 * WX + (xw + WX)))
-        s = s + scene.hall_offset
+        with np.errstate(divide="ignore", invalid="ignore"):
+            tx = np.maximum((WX - o[0]) / dXl, (-WX - o[0]) / dXl)
+            ty = np.maximum((WY - o[1]) / dYl, (-WY - o[1]) / dYl)
+        t = np.minimum(tx, ty)
+        xw = o[0] + t * dXl
+        yw = o[1] + t * dYl
+        zw = o[2] + t * dZl
+        s = np.where(tx <= ty,
+                     np.where(xw > 0, yw + WY, 3 * WY + 2 * WX - yw),
+                     np.where(yw > 0, 2 * WY + WX - xw, 4 * WY + 3 * WX + xw))
         pano = H.hall_panorama(scene.hall_variant)
-        mx = (s / H.PANO_TEXEL - 0.5).astype(np.float32)
-        my = ((H.PANO_HEIGHT - zw) / H.PANO_TEXEL - 0.5).astype(np.float32)
-        my = np.clip(my, 0, pano.shape[0] - 1)
+        mx = up(((s + scene.hall_offset) / H.PANO_TEXEL - 0.5).astype(np.float32), a0, a1)
+        zf = up(zw.astype(np.float32), a0, a1)
+        my = np.clip((H.PANO_HEIGHT - zf) / H.PANO_TEXEL - 0.5, 0, pano.shape[0] - 1)
         col = cv2.remap(pano, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_WRAP).astype(np.float32)
-        col *= scene.hall_brightness / 255.0
-        # darker towards the floor corner and the ceiling; the ceiling itself above the wall
-        ceil = zw > scene.wall_height
-        cz = np.clip((zw - scene.wall_height) / 3.0, 0, 1)
-        ceil_col = np.asarray(scene.ceiling_rgb, np.float32) * (1 - 0.5 * cz)[..., None]
-        col = np.where(ceil[..., None], ceil_col, col)
+        tint = np.asarray(scene.lighting.tint, np.float32)
+        col *= (scene.hall_brightness / 255.0) * tint
+        ceil = zf > scene.wall_height
+        if ceil.any():
+            cz = np.clip((zf - scene.wall_height) / 3.0, 0, 1)
+            ceil_col = np.asarray(scene.ceiling_rgb, np.float32) * tint * (1 - 0.5 * cz)[..., None]
+            col = np.where(ceil[..., None], ceil_col, col)
+        sl = slice(a0, a1)
         g = ground[sl]
-        img[sl] = np.where(g[..., None], img[sl], col * np.asarray(scene.lighting.tint, np.float32))
+        if g.any():
+            np.copyto(col, img[sl], where=g[..., None])
+        img[sl] = col
 
     def _shadows(self, scene, view, light, X, Y, r0, w, lig):
         h = light.shape[0]
@@ -409,65 +414,80 @@ class Renderer:
         speed = float(np.linalg.norm(vel))
         # sample pattern: stratified sub-pixel offsets, times spread over the exposure
         motion_px = speed * exposure_time * intr.fx / max(cc[0], 0.05)
-        ns = 4 if motion_px < 1.0 else int(min(16, 4 + 2 * math.ceil(motion_px)))
-        half = 0.5 * speed * exposure_time
+        if motion_px < 1.0:
+            ns = 4
+        else:
+            ns = int(min(16 if gt["radius"] < 12 else 8, 4 + 2 * math.ceil(motion_px)))
         pad = int(math.ceil(motion_px / 2)) + 2
         u0 = int(math.floor(gt["bbox"][0])) - pad
         u1 = int(math.ceil(gt["bbox"][2])) + pad
         v0 = int(math.floor(gt["bbox"][1])) - pad
         v1 = int(math.ceil(gt["bbox"][3])) + pad
-        if (u1 - u0) * (v1 - v0) > 600 * 600:
+        if (u1 - u0) * (v1 - v0) > 700 * 700:
             return gt, None
         uu = np.arange(u0, u1, dtype=np.float64)
         vv = np.arange(v0, v1, dtype=np.float64)
-        ug, vg = np.meshgrid(uu, vv)
-        inside = (ug >= 0) & (ug < w) & (vg >= 0) & (vg < h)
-        ui = np.clip(ug.astype(np.int64), 0, w - 1)
-        vi = np.clip(vg.astype(np.int64), 0, h - 1)
-        dep = depth[vi, ui]
-        objs = obj[vi, ui]
+        inside = ((uu >= 0) & (uu < w))[None, :] & ((vv >= 0) & (vv < h))[:, None]
+        ui = np.clip(uu.astype(np.int64), 0, w - 1)
+        vi = np.clip(vv.astype(np.int64), 0, h - 1)
+        dep = depth[np.ix_(vi, ui)]
+        objs = obj[np.ix_(vi, ui)]
         o = view.t_f
         omega = np.cross([0.0, 0.0, 1.0], vel) / R
         wnorm = float(np.linalg.norm(omega))
         sun = lig.sun_dir
-        cover_all = np.zeros(ug.shape)
-        cover_vis = np.zeros(ug.shape)
-        hidden = np.zeros(ug.shape)
-        col_acc = np.zeros(ug.shape + (3,))
+        shape = (len(vv), len(uu))
+        cover_all = np.zeros(shape, np.float32)
+        cover_vis = np.zeros(shape, np.float32)
+        hidden = np.zeros(shape, np.float32)
+        col_acc = np.zeros(shape + (3,), np.float32)
+        # rays of the pixel corners (u0 + i, v0 + j); a sub-pixel offset is linear in them
+        Rf = view.R_f
+        ry = -(uu - intr.cx) / intr.fx
+        rz = -(vv - intr.cy) / intr.fy
+        du = Rf[:, 1] * (-1.0 / intr.fx)
+        dv = Rf[:, 2] * (-1.0 / intr.fy)
+        D0 = [(Rf[k, 0] + Rf[k, 1] * ry[None, :] + Rf[k, 2] * rz[:, None]).astype(np.float32)
+              for k in range(3)]
+        aq0 = None
         g = int(math.ceil(math.sqrt(ns)))
+        rng_off = np.random.default_rng(ns)   # fixed stratified jitter
+        jit = rng_off.random((ns, 2)) if ns > 4 else np.full((ns, 2), 0.5)
         for s in range(ns):
-            ox = ((s % g) + 0.5) / g
-            oy = (((s // g) % g) + 0.5) / g
+            ox = ((s % g) + jit[s, 0]) / g
+            oy = (((s // g) % g) + jit[s, 1]) / g
             tau = ((s + 0.5) / ns - 0.5) * exposure_time if speed > 0 else 0.0
             cs = c + vel * tau
             Rs = axis_angle(omega, wnorm * tau) @ b.rotation if wnorm > 0 else b.rotation
-            rc = view.pixel_ray_cam(ug + ox, vg + oy)
-            d = rc @ view.R_f.T
-            oc = o - cs
-            bq = d @ oc
-            aq = np.einsum("...j,...j->...", d, d)
-            cq = oc @ oc - R * R
+            d = [D0[k] + np.float32(ox * du[k] + oy * dv[k]) for k in range(3)]
+            oc = [float(x) for x in (o - cs)]
+            bq = d[0] * oc[0] + d[1] * oc[1] + d[2] * oc[2]
+            aq = d[0] * d[0] + d[1] * d[1] + d[2] * d[2]
+            cq = oc[0] ** 2 + oc[1] ** 2 + oc[2] ** 2 - R * R
             disc = bq * bq - aq * cq
             hit = disc >= 0
-            t = (-bq - np.sqrt(np.where(hit, disc, 0))) / aq
+            t = (-bq - np.sqrt(np.maximum(disc, 0))) / aq
             hit &= t > 0
-            vis = hit & inside & (t < dep)
+            front = t < dep
+            vis = hit & inside & front
             cover_all += hit
             cover_vis += vis
-            hidden += hit & inside & ~(t < dep) & (objs > 0)
+            hidden += hit & inside & ~front & (objs > 0)
             if vis.any():
-                p = o + t[vis][:, None] * d[vis] - cs
-                n = p / R
-                black = ball_pattern(n @ Rs)
-                alb = np.where(black, b.black, b.white)
-                lam = np.maximum(n @ sun, 0)
-                vdir = -d[vis] / np.linalg.norm(d[vis], axis=1, keepdims=True)
-                hv = sun + vdir
+                tv = t[vis]
+                dvis = np.stack([d[0][vis], d[1][vis], d[2][vis]], 1)
+                n = (dvis * tv[:, None] - np.asarray(cs - o, np.float32)) * np.float32(1.0 / R)
+                black = ball_pattern(n @ Rs.astype(np.float32))
+                alb = np.where(black, np.float32(b.black), np.float32(b.white))
+                sunf = sun.astype(np.float32)
+                lam = np.maximum(n @ sunf, 0)
+                vdir = -dvis / np.linalg.norm(dvis, axis=1, keepdims=True)
+                hv = sunf + vdir
                 hv /= np.linalg.norm(hv, axis=1, keepdims=True)
-                spec = 0.25 * np.maximum(np.einsum("ij,ij->i", n, hv), 0) ** 25
+                spec = 0.25 * np.maximum((n * hv).sum(1), 0) ** 25
                 ao = 0.6 + 0.4 * np.clip(n[:, 2] + 0.6, 0, 1)
                 shade = (lig.ambient * ao + lig.diffuse * lam) * lig.brightness
-                col_acc[vis] += (alb * shade)[:, None] * np.asarray(lig.tint) + spec[:, None]
+                col_acc[vis] += (alb * shade)[:, None] * np.asarray(lig.tint, np.float32) + spec[:, None]
         total = cover_all.sum() / ns
         visible = cover_vis.sum() / ns
         alpha = cover_vis / ns
