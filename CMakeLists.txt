@@ -89,10 +89,10 @@ endif()
 # ---------------------------------------------------------------------------
 # Code
 # ---------------------------------------------------------------------------
-# EEBALL_EXCLUDE: folders left out of this build (for work in progress elsewhere)
-set(EEBALL_EXCLUDE "cnn;perception" CACHE STRING "modules/ and test/ folders to leave out, e.g. 'cnn;perception'")
+# EEBALL_SKIP: folders left out of this build (work in progress elsewhere)
+set(EEBALL_SKIP "" CACHE STRING "modules/ and test/ folders to leave out, e.g. \"cnn;perception\"")
 foreach(dir framework representations infrastructure cnn perception modeling behaviour processes)
-  if(EXISTS ${CMAKE_SOURCE_DIR}/modules/${dir}/CMakeLists.txt AND NOT dir IN_LIST EEBALL_EXCLUDE)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/modules/${dir}/CMakeLists.txt AND NOT dir IN_LIST EEBALL_SKIP)
     add_subdirectory(modules/${dir})
   endif()
 endforeach()

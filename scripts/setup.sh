@@ -10,6 +10,8 @@ cd "$(dirname "$0")/.."
 ROOT=$PWD
 BUILD_DIR=${BUILD_DIR:-build}
 CMAKE_ARGS=${CMAKE_ARGS:-}
+# folders not yet part of the tested build (work in progress); see CMakeLists.txt
+EEBALL_SKIP=${EEBALL_SKIP-cnn;perception}
 
 log() { printf '[setup] %s\n' "$*"; }
 
@@ -59,6 +61,7 @@ if [ ! -f "$BUILD_DIR/build.ninja" ]; then
   # shellcheck disable=SC2086
   cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_PREFIX_PATH="$SITE" $CMAKE_ARGS >/dev/null
 fi
+cmake "$BUILD_DIR" -DEEBALL_SKIP="$EEBALL_SKIP" >/dev/null
 log "building $BUILD_DIR"
 # progress lines hidden; errors and warnings shown; the pipeline fails if ninja does
 ninja -C "$BUILD_DIR" -j"$(nproc)" | { grep -vE '^\[[0-9]+/[0-9]+\]|^ninja: Entering' || true; }
