@@ -145,13 +145,17 @@ class Renderer:
             row0 = (F.CARPET_Y - Y) * (1 / F.TEXEL)
             lev = np.clip(up(lev_l, r0, r1), 0, F.MIP_LEVELS - 1)
             pyr = F.field_texture(scene.field_variant)
-            acc = np.zeros((r1 - r0, w, 4), np.uint8)
-            wacc = np.zeros((r1 - r0, w), np.float32)
-            lv = lev[ground[r0:r1]]
-            kmin, kmax = int(math.floor(lv.min())), int(math.ceil(lv.max()))
-            for k in range(kmin, kmax + 1):
-                wk = np.maximum(1 - np.abs(lev - k), 0)
-                rows = np.nonzero(wk.max(axis=1) > 0)[0]
+            # one mip level per pixel, chosen with a random dither (no seams, no blending)
+            acc = np.empty((r1 - r0, w, 4), np.uint8)
+            dith = E._noise_window(rng, r1 - r0, w)
+            L = np.clip(lev + 0.35 * dith + 0.5, 0, F.MIP_LEVELS - 1).astype(np.int8)
+            ks = np.unique(L[::4, ::4]).tolist()
+            Lmin, Lmax = int(L.min()), int(L.max())
+            ks = sorted(set(ks) | {Lmin, Lmax})
+            first = True
+            for k in ks:
+                m = L == k
+                rows = np.nonzero(m.any(axis=1))[0]
                 if len(rows) == 0:
                     continue
                 a0, a1 = int(rows[0]), int(rows[-1]) + 1
@@ -159,8 +163,14 @@ class Renderer:
                 samp = cv2.remap(pyr[k], col0[a0:a1] * sc - 0.5, row0[a0:a1] * sc - 0.5,
                                  cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
                                  borderValue=(0, 0, 0, 128))
-                acc[a0:a1] = cv2.blendLinear(acc[a0:a1], samp, wacc[a0:a1], wk[a0:a1])
-                wacc[a0:a1] += wk[a0:a1]
+                if first:
+                    acc[a0:a1] = samp
+                    if a0 > 0 or a1 < r1 - r0:
+                        acc[:a0] = 0
+                        acc[a1:] = 0
+                    first = False
+                else:
+                    np.copyto(acc[a0:a1], samp, where=m[a0:a1, :, None])
             g = cv2.transform(acc.astype(np.float32), self._ground_matrix(scene))
             light = up(light_l, r0, r1).copy()
             if not clean:
@@ -511,3 +521,12 @@ class Renderer:
         gt["visibility"] = float(q) if gt["ball_visible"] else 0.0
         gt["concealed"] = bool(hidden.sum() / ns >= 1.0)
         return gt, full_alpha
+
+
+def warm_up() -> None:
+    """Build every cached texture (field variants, hall panoramas, noise bank) now."""
+    for v in range(F.N_FIELD_VARIANTS):
+        F.field_texture(v)
+    for v in range(H.N_HALL_VARIANTS):
+        H.hall_panorama(v)
+    E.noise_bank()
