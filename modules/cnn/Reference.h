@@ -46,6 +46,7 @@ void toFloat(const std::uint8_t* in, int n, float* out);
 /// Reference network. Features: NHWC [16][16][8]. out3: {confidence, x, y}.
 float stage1(const FoldedWeights& w, const std::uint8_t* patch, float* features);
 void stage2(const FoldedWeights& w, const float* features, float* out3);
-void full(const FoldedWeights& w, const std::uint8_t* patch, float* out3);
+/// Full CNN (no exit head); the features (NHWC) are left in `features`.
+void full(const FoldedWeights& w, const std::uint8_t* patch, float* features, float* out3);
 } // namespace ref
 } // namespace cnn

@@ -1,5 +1,7 @@
 #include "infrastructure/MessageConversion.h"
 
+#include <algorithm>
+
 namespace infrastructure
 {
 spl::ball_percept_t toMessage(const BallPercept& p)
@@ -93,6 +95,43 @@ spl::behaviour_status_t toMessage(const BehaviourStatus& s)
   m.walk_y = s.walkY;
   m.walk_theta = s.walkTheta;
   m.ball_distance = s.ballDistance;
+  return m;
+}
+
+spl::ball_candidates_t toMessage(const BallPercept& frame, const BallCandidates& candidates, const BallPatches& patches,
+                                 const BallCandidateDecisions& decisions)
+{
+  spl::ball_candidates_t m{};
+  m.utime = frame.utime;
+  m.frame_id = frame.frameId;
+  m.camera = static_cast<int8_t>(frame.camera);
+  const std::size_t n = std::min<std::size_t>(candidates.candidates.size(), 32767);
+  m.candidates.resize(n);
+  for(std::size_t i = 0; i < n; ++i)
+  {
+    const BallCandidate& c = candidates.candidates[i];
+    spl::ball_candidate_t& out = m.candidates[i];
+    out.center_x = c.x;
+    out.center_y = c.y;
+    out.expected_radius = c.radius;
+    out.score = c.score;
+    if(i < patches.patches.size())
+    {
+      out.box_x = patches.patches[i].originX;
+      out.box_y = patches.patches[i].originY;
+      out.box_size = patches.patches[i].size;
+    }
+    out.exit_confidence = -1.f;
+    out.confidence = -1.f;
+    out.decision = spl::ball_candidate_t::DECISION_NOT_RUN;
+    if(i < decisions.decisions.size())
+    {
+      out.exit_confidence = decisions.decisions[i].exitConfidence;
+      out.confidence = decisions.decisions[i].confidence;
+      out.decision = static_cast<int8_t>(decisions.decisions[i].decision);
+    }
+  }
+  m.count = static_cast<int16_t>(n);
   return m;
 }
 } // namespace infrastructure

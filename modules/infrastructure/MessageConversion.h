@@ -1,8 +1,12 @@
 #pragma once
 // Representations <-> LCM messages, in one place for every process.
+#include "representations/BallCandidateDecisions.h"
+#include "representations/BallCandidates.h"
 #include "representations/BallModel.h"
+#include "representations/BallPatches.h"
 #include "representations/BallPercept.h"
 #include "representations/BehaviourStatus.h"
+#include "spl/ball_candidates_t.hpp"
 #include "spl/ball_model_t.hpp"
 #include "spl/ball_percept_t.hpp"
 #include "spl/behaviour_status_t.hpp"
@@ -14,6 +18,9 @@ BallPercept fromMessage(const spl::ball_percept_t& m);
 spl::ball_model_t toMessage(const BallModel& b);
 BallModel fromMessage(const spl::ball_model_t& m);
 spl::behaviour_status_t toMessage(const BehaviourStatus& s);
+/// The debug record of one frame: every candidate, its patch box and the detector's decision.
+spl::ball_candidates_t toMessage(const BallPercept& frame, const BallCandidates& candidates, const BallPatches& patches,
+                                 const BallCandidateDecisions& decisions);
 
 /// Decodes an LCM message of fixed size (no variable arrays); false when it is not one.
 template<typename T> bool decodeFixed(const void* data, std::size_t size, T& out)

@@ -2,11 +2,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 
 namespace eeball
 {
 namespace
 {
+// EEBALL_CANDIDATE_TRACE=1: print every hypothesis and why it was dropped (debugging only)
+const bool trace = std::getenv("EEBALL_CANDIDATE_TRACE") != nullptr;
+#define TRACE(...) do { if(trace) std::fprintf(stderr, __VA_ARGS__); } while(0)
+
 float fit(float ratio, float sigma = 0.35f)
 {
   const float d = (ratio - 1.f) / sigma;
@@ -95,8 +101,13 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
 
   // horizontal extent through the hypothesised centre row
   const Extent eh = scan(static_cast<int>(x), static_cast<int>(yc), true, limit, step);
+  TRACE("hyp (%.0f, %.0f) r %.1f: h [%d, %d] cut %d%d long %d%d", x, yc, r, eh.lo, eh.hi, eh.cutLo, eh.cutHi,
+        eh.tooLongLo, eh.tooLongHi);
   if(eh.tooLongLo || eh.tooLongHi)
+  {
+    TRACE(" -> too wide\n");
     return;
+  }
   const float width = static_cast<float>(eh.hi - eh.lo + step);
   float xc;
   float sW;
@@ -110,17 +121,22 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
     xc = 0.5f * (eh.lo + eh.hi + step);
     const float ratio = width / (2.f * r);
     if(ratio < params.minWidthRatio || ratio > params.maxWidthRatio)
+    {
+      TRACE(" -> width ratio %.2f\n", ratio);
       return;
+    }
     sW = fit(ratio);
   }
-  xc = std::clamp(xc, 0.f, w - 1.f);
+  // the centre may lie outside the image (a ball cut by the border), by less than a radius
+  xc = std::clamp(xc, -r, w + r);
 
   // vertical extent through the refined column
   if(auto r1 = camera->expectedBallRadius(xc, yc, params.ballRadius))
     r = static_cast<float>(*r1);
   const int vstep = std::max(1, static_cast<int>(r / 6.f));
   const int vlimit = static_cast<int>(std::ceil(params.maxRunRatio * 2.f * r / vstep)) + 1;
-  const Extent ev = scan(static_cast<int>(xc), static_cast<int>(yc), false, vlimit, vstep);
+  const int scanX = std::clamp(static_cast<int>(xc), 0, w - 1);
+  const Extent ev = scan(scanX, static_cast<int>(yc), false, vlimit, vstep);
   const float height = static_cast<float>(ev.hi - ev.lo + vstep);
   float ycNew = 0.5f * (ev.lo + ev.hi + vstep);
   float sH;
@@ -153,20 +169,28 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
   {
     const float ratio = height / (2.f * r);
     if(ratio < params.minRunRatio)
+    {
+      TRACE(" v [%d, %d] -> height ratio %.2f\n", ev.lo, ev.hi, ratio);
       return;
+    }
     sH = ratio > params.maxRunRatio ? 0.3f : fit(ratio);
   }
-  ycNew = std::clamp(ycNew, 0.f, h - 1.f);
+  ycNew = std::clamp(ycNew, -r, h + r);
   auto r2 = camera->expectedBallRadius(xc, ycNew, params.ballRadius);
   if(!r2 || *r2 < params.minRadius)
     return;
   r = static_cast<float>(*r2);
   // the ball's lower half must be on the field
   if(ycNew + r < boundary->yAt(xc))
+  {
+    TRACE(" -> above the boundary\n");
     return;
+  }
   const int nonField = eh.nonField + ev.nonField;
   const float content = nonField > 0 ? static_cast<float>(eh.whiteDark + ev.whiteDark) / nonField : 0.f;
   const float score = sW * sH * (0.3f + 0.7f * content);
+  TRACE(" v [%d, %d] cut %d%d long %d%d -> (%.1f, %.1f) r %.1f score %.2f (w %.2f h %.2f content %.2f)\n", ev.lo, ev.hi,
+        ev.cutLo, ev.cutHi, ev.tooLongLo, ev.tooLongHi, xc, ycNew, r, score, sW, sH, content);
   if(score < params.minScore)
     return;
   raw.push_back({xc, ycNew, r, score, BallCandidate::Source::scanline});
@@ -197,6 +221,7 @@ void BallCandidateDetector::detect(const Image& img, const geometry::CameraModel
       const float yLim = by - params.boundaryMarginRatio * (rb ? static_cast<float>(*rb) : 0.f);
       int runStart = -1, runEnd = -1;
       auto closeRun = [&](int y0, int y1) {
+        TRACE("run x %d [%d, %d)\n", line.x, y0, y1);
         const bool cutBottom = y1 >= h;
         const float mid = 0.5f * (y0 + y1);
         const auto rm = cam.expectedBallRadius(u, mid, params.ballRadius);

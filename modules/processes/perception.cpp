@@ -19,10 +19,15 @@
 #include "framework/ModuleManager.h"
 #include "framework/Stopwatch.h"
 #include "infrastructure/FrameQueue.h"
+#include "infrastructure/MessageConversion.h"
 #include "infrastructure/PerceptionCounters.h"
 #include "infrastructure/TimingPublisher.h"
 #include "processes/ProcessConfig.h"
 #include "processes/ProcessMain.h"
+#include "representations/BallCandidateDecisions.h"
+#include "representations/BallCandidates.h"
+#include "representations/BallPatches.h"
+#include "representations/BallPercept.h"
 #include "representations/ImageStatus.h"
 #include "representations/IncomingImage.h"
 
@@ -34,6 +39,10 @@ struct CameraPipeline
   std::unique_ptr<framework::ModuleManager> modules;
   IncomingImage* incoming = nullptr;
   const ImageStatus* status = nullptr;
+  const BallPercept* percept = nullptr;           ///< when the graph detects balls
+  const BallCandidates* candidates = nullptr;     ///< when it also provides the debug record
+  const BallPatches* patches = nullptr;
+  const BallCandidateDecisions* decisions = nullptr;
 };
 
 class ImageSubscriber
@@ -62,7 +71,8 @@ int main(int argc, char** argv)
   const long long maxFrames = options.extra.count("--max-frames") ? std::atoll(options.extra.at("--max-frames").c_str()) : -1;
 
   // Everything that can be wrong with the files is found here, before any subscription.
-  std::string url, channelTop, channelBottom, timingChannel;
+  std::string url, channelTop, channelBottom, timingChannel, perceptChannel, candidatesChannel;
+  bool publishCandidates = true;
   int queueCapacity = 4;
   CameraPipeline pipelines[2];
   try
@@ -74,6 +84,9 @@ int main(int argc, char** argv)
     channelTop = process.get<std::string>("channel_top", "CAMERA_TOP");
     channelBottom = process.get<std::string>("channel_bottom", "CAMERA_BOTTOM");
     timingChannel = process.get<std::string>("timing_channel", "PERCEPTION_TIMING");
+    perceptChannel = process.get<std::string>("percept_channel", "BALL_PERCEPT");
+    candidatesChannel = process.get<std::string>("candidates_channel", "BALL_CANDIDATES");
+    publishCandidates = process.get<bool>("publish_candidates", true);
     process.rejectUnknownKeys();
     for(CameraPipeline& p : pipelines)
     {
@@ -81,7 +94,17 @@ int main(int argc, char** argv)
       p.incoming = &p.modules->blackboard().get<IncomingImage>("IncomingImage");
       if(!p.modules->hasProvider("ImageStatus") || !p.modules->hasProvider("Image"))
         throw framework::ConfigError(options.config + ": [providers] must choose providers for ImageStatus and Image (ImageReceiver)");
-      p.status = &p.modules->blackboard().get<ImageStatus>("ImageStatus");
+      framework::Blackboard& bb = p.modules->blackboard();
+      p.status = &bb.get<ImageStatus>("ImageStatus");
+      if(p.modules->hasProvider("BallPercept"))
+        p.percept = &bb.get<BallPercept>("BallPercept");
+      if(p.percept && p.modules->hasProvider("BallCandidates") && p.modules->hasProvider("BallPatches") &&
+         p.modules->hasProvider("BallCandidateDecisions"))
+      {
+        p.candidates = &bb.get<BallCandidates>("BallCandidates");
+        p.patches = &bb.get<BallPatches>("BallPatches");
+        p.decisions = &bb.get<BallCandidateDecisions>("BallCandidateDecisions");
+      }
     }
   }
   catch(const std::exception& e)
@@ -141,18 +164,31 @@ int main(int argc, char** argv)
     }
     counters.framesReceived = subscriber.received;
     counters.framesDropped = queue.dropped();
+    infrastructure::FrameWork work;
     if(ran)
     {
       if(p.status->accepted)
       {
         ++counters.framesProcessed;
         counters.frameIdJumps += p.status->frameIdJump ? 1 : 0;
+        if(p.percept)  // one percept per processed frame, seen or not
+        {
+          const spl::ball_percept_t percept = infrastructure::toMessage(*p.percept);
+          lcm.publish(perceptChannel, &percept);
+          work = {p.percept->candidates, p.percept->earlyExits, p.percept->candidatesTried - p.percept->earlyExits};
+          if(publishCandidates && p.candidates)
+          {
+            const spl::ball_candidates_t debug =
+                infrastructure::toMessage(*p.percept, *p.candidates, *p.patches, *p.decisions);
+            lcm.publish(candidatesChannel, &debug);
+          }
+        }
       }
       else
         ++counters.rejected[static_cast<std::size_t>(p.status->reason)];
     }
     const spl::timing_t timing = infrastructure::makeTiming("perception", p.status->frameId, frame.camera,
-                                                            p.modules->timing(), counters, {});
+                                                            p.modules->timing(), counters, work);
     lcm.publish(timingChannel, &timing);
     if(maxFrames >= 0 && counters.framesProcessed >= maxFrames)
       processes::requestStop();

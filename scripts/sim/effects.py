@@ -62,19 +62,25 @@ class EffectParams:
         return {k: (float(v) if isinstance(v, (float, np.floating)) else v) for k, v in d.items()}
 
 
+def motion_kernel(length: float, angle: float) -> np.ndarray:
+    """Normalised anti-aliased line kernel of the given length (px) and direction."""
+    k = int(math.ceil(length)) | 1
+    k += 2
+    ss = 8
+    canvas = np.zeros((k * ss, k * ss), np.float32)
+    c = k * ss / 2
+    dx, dy = 0.5 * length * ss * math.cos(angle), 0.5 * length * ss * math.sin(angle)
+    sh = 16
+    p0 = (int(round((c - dx) * sh)), int(round((c - dy) * sh)))
+    p1 = (int(round((c + dx) * sh)), int(round((c + dy) * sh)))
+    cv2.line(canvas, p0, p1, 1.0, ss, cv2.LINE_AA, 4)
+    ker = cv2.resize(canvas, (k, k), interpolation=cv2.INTER_AREA)
+    return ker / ker.sum()
+
+
 def motion_blur(img: np.ndarray, length: float, angle: float) -> np.ndarray:
-    """Average of shifted copies along a line (cheap, any direction)."""
-    n = max(2, int(math.ceil(length)) + 1)
-    acc = np.zeros_like(img)
-    h, w = img.shape[:2]
-    for k in range(n):
-        s = (k / (n - 1) - 0.5) * length
-        dx, dy = int(round(s * math.cos(angle))), int(round(s * math.sin(angle)))
-        src = img[max(0, -dy):h - max(0, dy), max(0, -dx):w - max(0, dx)]
-        shifted = cv2.copyMakeBorder(src, max(0, dy), max(0, -dy), max(0, dx), max(0, -dx),
-                                     cv2.BORDER_REPLICATE)
-        acc += shifted
-    return acc * (1.0 / n)
+    """Linear motion blur (head motion) along a direction."""
+    return cv2.filter2D(img, -1, motion_kernel(length, angle), borderType=cv2.BORDER_REPLICATE)
 
 
 def shading_field(p: EffectParams, w: int, h: int) -> np.ndarray:
@@ -138,9 +144,10 @@ def apply(img: np.ndarray, p: EffectParams, rng: np.random.Generator) -> tuple[n
         lut = np.clip(255.0 * (np.arange(256) / 255.0) ** (1.0 / p.gamma) + 0.5, 0, 255).astype(np.uint8)
         rgb = cv2.LUT(rgb, lut)
     if p.jpeg_quality > 0:
-        ok, buf = cv2.imencode(".jpg", rgb[:, :, ::-1], [cv2.IMWRITE_JPEG_QUALITY, int(p.jpeg_quality)])
-        rgb = cv2.imdecode(buf, cv2.IMREAD_COLOR)[:, :, ::-1]
-    y, u, v = yuv.rgb_to_yuv422(np.ascontiguousarray(rgb))
+        ok, buf = cv2.imencode(".jpg", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR),
+                               [cv2.IMWRITE_JPEG_QUALITY, int(p.jpeg_quality)])
+        rgb = cv2.cvtColor(cv2.imdecode(buf, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
+    y, u, v = yuv.rgb_to_yuv422(rgb)
     if p.noise_y > 0 or p.noise_shot > 0:
         yf = y.astype(np.float32)
         n = _noise_window(rng, h, w)

@@ -218,6 +218,13 @@ class Robot:
                             self.obj, mat))
         return out
 
+    def bounds(self) -> np.ndarray:
+        """Corners of a box (field frame) that contains the whole robot."""
+        r = 0.4 if self.fallen else 0.16
+        top = 0.2 if self.fallen else 0.6
+        return np.array([[self.x + sx * r, self.y + sy * r, z] for sx in (-1, 1) for sy in (-1, 1)
+                         for z in (0.0, top)])
+
     def footprint(self) -> tuple[np.ndarray, float, float]:
         """Shadow ellipse on the ground: centre (field), semi-axes along the robot x, y."""
         if self.fallen:

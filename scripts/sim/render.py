@@ -18,6 +18,8 @@ from .scene import Scene
 
 _GOALS = goal_prims()
 _NETS = net_planes()
+_GOAL_BOXES = [np.array([[s * x, y, z] for x in (F.FIELD_LENGTH / 2 - 0.1, F.FIELD_LENGTH / 2 + F.GOAL_DEPTH + 0.05)
+                         for y in (-1.0, 1.0) for z in (0.0, F.GOAL_HEIGHT + 0.1)]) for s in (-1, 1)]
 LOW = 8          # low-resolution grid step for smooth per-pixel quantities
 
 
@@ -102,18 +104,26 @@ class Renderer:
         dX, dY, dZ = _dirs(view.R_f, ry, rz)
         lig = scene.lighting
 
-        # --- ground plane and hall walls, per pixel
-        with np.errstate(divide="ignore", invalid="ignore"):
-            tg = np.float32(-o[2]) / dZ
-            tg[~(tg > 0)] = np.inf
-            tx = np.maximum((scene.wall_x - o[0]) / dX, (-scene.wall_x - o[0]) / dX)
-            ty = np.maximum((scene.wall_y - o[1]) / dY, (-scene.wall_y - o[1]) / dY)
-        tw = np.minimum(tx, ty)
-        ground = tg < tw
-        depth = np.minimum(tg, tw)
+        # --- ground plane per pixel (only in the rows that can see the ground); a ray hits
+        # the hall floor or carpet when its ground point lies inside the walls, else a wall
+        Rf = view.R_f
+        row_min_dz = Rf[2, 0] + Rf[2, 2] * rz + min(Rf[2, 1] * ry[0], Rf[2, 1] * ry[-1])
+        band = np.nonzero(row_min_dz < 0)[0]
+        depth = np.full((h, w), np.inf, np.float32)   # walls: nothing is ever behind them
+        ground = np.zeros((h, w), bool)
         img = np.empty((h, w, 3), np.float32)
-        grow = ground.any(axis=1)
-        grows = np.nonzero(grow)[0]
+        grows = band[:0]
+        if len(band):
+            b0, b1 = int(band[0]), int(band[-1]) + 1
+            with np.errstate(divide="ignore", invalid="ignore"):
+                tg = np.float32(-o[2]) / dZ[b0:b1]
+                tg[~(tg > 0)] = np.inf
+                Xb = o[0] + tg * dX[b0:b1]
+                Yb = o[1] + tg * dY[b0:b1]
+                gm = (np.abs(Xb) < scene.wall_x) & (np.abs(Yb) < scene.wall_y)
+            ground[b0:b1] = gm
+            depth[b0:b1] = tg
+            grows = b0 + np.nonzero(gm.any(axis=1))[0]
         wrows = np.nonzero(~ground.all(axis=1))[0]
 
         # smooth per-pixel quantities on a coarse grid: mip level, light pools
@@ -138,9 +148,8 @@ class Renderer:
         X = Y = None
         if len(grows):
             r0, r1 = int(grows[0]), int(grows[-1]) + 1
-            tgc = np.minimum(tg[r0:r1], tw[r0:r1])
-            X = o[0] + tgc * dX[r0:r1]
-            Y = o[1] + tgc * dY[r0:r1]
+            X = Xb[r0 - b0:r1 - b0]
+            Y = Yb[r0 - b0:r1 - b0]
             col0 = (X + F.CARPET_X) * (1 / F.TEXEL)
             row0 = (F.CARPET_Y - Y) * (1 / F.TEXEL)
             lev = np.clip(up(lev_l, r0, r1), 0, F.MIP_LEVELS - 1)
@@ -171,19 +180,24 @@ class Renderer:
                     first = False
                 else:
                     np.copyto(acc[a0:a1], samp, where=m[a0:a1, :, None])
-            g = cv2.transform(acc.astype(np.float32), self._ground_matrix(scene))
+            g = cv2.transform(acc, self._ground_matrix(scene) * 255.0)
             light = up(light_l, r0, r1).copy()
             if not clean:
                 self._shadows(scene, view, light, X, Y, r0, w, lig)
-            img[r0:r1] = g * light[..., None]
+            np.multiply(g, light[..., None] * np.float32(1 / 255.0), out=img[r0:r1])
         if len(wrows):
             a0, a1 = int(wrows[0]), int(wrows[-1]) + 1
             self._walls(scene, img, ground, a0, a1, dXl, dYl, dZl, o, up)
         obj = np.zeros((h, w), np.int16)
         # --- robots, goals (opaque), then nets (transparent), then the ball
-        for group in [_GOALS] + [r.prims() for r in scene.robots]:
-            self._group(group, view, img, depth, obj, dX, dY, dZ, lig)
-        for P, A, B in _NETS:
+        goals_seen = [_rect(view, gb, w, h) is not None for gb in _GOAL_BOXES]
+        self._group([p for p in _GOALS if goals_seen[p.obj - 100]], view, img, depth, obj,
+                    dX, dY, dZ, lig)
+        for robot in scene.robots:
+            self._robot(robot, view, img, depth, obj, dX, dY, dZ, lig)
+        for k, (P, A, B) in enumerate(_NETS):
+            if not goals_seen[k // 4]:
+                continue
             self._net(P, A, B, view, img, depth, dX, dY, dZ, o, lig, intr)
         gt, alpha = self._ball(scene, view, img, depth, obj, lig, exposure_time, intr)
 
@@ -267,10 +281,91 @@ class Renderer:
             q = ((ct * dx + st * dy) / a) ** 2 + ((-st * dx + ct * dy) / b) ** 2
             light[ra:rb, c0:c1] *= 1 - strength * np.exp(-0.5 * q)
 
-    def _group(self, prims, view, img, depth, obj, dX, dY, dZ, lig, max_px=25000):
+    def _robot(self, robot, view, img, depth, obj, dX, dY, dZ, lig):
+        """A robot: all its ellipsoids at once (vectorised over parts) when it is small in
+        the image, part by part (each in its own box) when it is large."""
+        h, w = depth.shape
+        prims = robot.prims()
+        box = robot.bounds()
+        rect = _rect(view, box, w, h)
+        if rect is None:
+            return
+        r0, r1, c0, c1 = rect
+        if (r1 - r0) * (c1 - c0) > 6000:
+            self._group(prims, view, img, depth, obj, dX, dY, dZ, lig)
+            return
+        o = np.array([float(a) for a in view.t_f])
+        Rb = prims[0].R                      # all parts share the robot's rotation
+        C = np.array([p.c for p in prims])   # (K, 3) field
+        S = np.array([p.size for p in prims])
+        Cl = (C - o) @ Rb                    # part centres relative to the camera, robot axes
+        DX, DY, DZ = dX[r0:r1, c0:c1].ravel(), dY[r0:r1, c0:c1].ravel(), dZ[r0:r1, c0:c1].ravel()
+        Rf = Rb.astype(np.float32)
+        lx = DX * Rf[0, 0] + DY * Rf[1, 0] + DZ * Rf[2, 0]
+        ly = DX * Rf[0, 1] + DY * Rf[1, 1] + DZ * Rf[2, 1]
+        lz = DX * Rf[0, 2] + DY * Rf[1, 2] + DZ * Rf[2, 2]
+        inv = (1.0 / S).astype(np.float32)
+        ox, oy, oz = [(-Cl[:, k] * inv[:, k]).astype(np.float32)[:, None] for k in range(3)]
+        ex, ey, ez = lx[None, :] * inv[:, 0:1], ly[None, :] * inv[:, 1:2], lz[None, :] * inv[:, 2:3]
+        a = ex * ex + ey * ey + ez * ez
+        b = ex * ox + ey * oy + ez * oz
+        cc = ox * ox + oy * oy + oz * oz - 1
+        disc = b * b - cc * a
+        with np.errstate(invalid="ignore"):
+            t = (-b - np.sqrt(disc)) / a
+        t[~((disc >= 0) & (t > 0))] = np.inf
+        k = np.argmin(t, axis=0)
+        tmin = t[k, np.arange(t.shape[1])]
+        dsub = depth[r0:r1, c0:c1].ravel()
+        m = tmin < dsub
+        if not m.any():
+            return
+        idx = np.nonzero(m)[0]
+        kk = k[idx]
+        tm = tmin[idx]
+        pl = np.stack([lx[idx], ly[idx], lz[idx]], 1) * tm[:, None] - Cl[kk].astype(np.float32)
+        n = (pl * (inv[kk] ** 2)) @ Rf.T
+        n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-9)
+        dd = np.stack([DX[idx], DY[idx], DZ[idx]], 1)
+        alb = np.array([p.colour for p in prims], np.float32)[kk]
+        heads = np.array([p.material == "head" for p in prims])[kk]
+        if heads.any():
+            nl = pl[heads] * inv[kk[heads]]
+            face = (nl[:, 0] > 0.55) & (np.abs(nl[:, 2] + 0.1) < 0.55)
+            ah = alb[heads]
+            ah[face] = 0.22
+            alb[heads] = ah
+        ks = np.array([0.35 if p.material != "matte" else 0.06 for p in prims], np.float32)[kk]
+        col = self._shade(n, dd, alb, ks, o[2] + tm * dd[:, 2], lig)
+        sub = img[r0:r1, c0:c1].reshape(-1, 3)
+        sub[idx] = col
+        img[r0:r1, c0:c1] = sub.reshape(r1 - r0, c1 - c0, 3)
+        dsub[idx] = tm
+        depth[r0:r1, c0:c1] = dsub.reshape(r1 - r0, c1 - c0)
+        osub = obj[r0:r1, c0:c1].ravel()
+        osub[idx] = robot.obj
+        obj[r0:r1, c0:c1] = osub.reshape(r1 - r0, c1 - c0)
+
+    @staticmethod
+    def _shade(n, dd, alb, ks, z, lig):
+        """Lambert + ambient (occluded near the ground) + Blinn specular; all (N, 3) float32."""
+        vdir = -dd / np.linalg.norm(dd, axis=1, keepdims=True)
+        sun = lig.sun_dir.astype(np.float32)
+        lam = np.maximum(n @ sun, 0)
+        hv = sun[None, :] + vdir
+        hv /= np.linalg.norm(hv, axis=1, keepdims=True)
+        spec = ks * np.maximum((n * hv).sum(1), 0) ** 30
+        ao = 0.55 + 0.45 * np.clip(z / 0.15, 0, 1)
+        shade = (lig.ambient * ao + lig.diffuse * lam) * lig.brightness
+        c = alb * shade[:, None] + spec[:, None]
+        return c * np.asarray(lig.tint, np.float32)
+
+    def _group(self, prims, view, img, depth, obj, dX, dY, dZ, lig, max_px=12000):
         """Ray-cast a group of primitives (one robot, the goals) inside its bounding box;
         large boxes are cast on a coarser grid and upsampled."""
         h, w = depth.shape
+        if not prims:
+            return
         corners = [p.corners() for p in prims]
         rect = _rect(view, np.concatenate(corners), w, h)
         if rect is None:
@@ -305,14 +400,18 @@ class Renderer:
             hit = np.isfinite(dep).astype(np.float32)
             hit_up = cv2.resize(hit, size, interpolation=cv2.INTER_LINEAR)
             col_up = cv2.resize(col, size, interpolation=cv2.INTER_LINEAR)
-            dep_up = cv2.resize(np.where(np.isfinite(dep), dep, 1e9).astype(np.float32), size,
-                                interpolation=cv2.INTER_NEAREST)
+            # misses take their nearest hit's depth so that the soft edge passes the z-test
+            dfill = cv2.erode(np.where(np.isfinite(dep), dep, 1e9).astype(np.float32),
+                              np.ones((3, 3), np.uint8))
+            dep_up = cv2.resize(dfill, size, interpolation=cv2.INTER_NEAREST)
             ob_up = cv2.resize(ob, size, interpolation=cv2.INTER_NEAREST)
-            m = (hit_up > 0.5) & (dep_up < depth[r0:r1, c0:c1])
+            alpha = hit_up * (dep_up < depth[r0:r1, c0:c1])
+            col_up /= np.maximum(hit_up, 1e-3)[..., None]
             sub = img[r0:r1, c0:c1]
-            sub[m] = col_up[m] / hit_up[m][:, None]
-            depth[r0:r1, c0:c1][m] = dep_up[m]
-            obj[r0:r1, c0:c1][m] = ob_up[m]
+            sub += alpha[..., None] * (col_up - sub)
+            m = alpha > 0.5
+            np.copyto(depth[r0:r1, c0:c1], dep_up, where=m)
+            np.copyto(obj[r0:r1, c0:c1], ob_up, where=m)
 
     @staticmethod
     def _cast(p, o, DX, DY, DZ, col, dep, ob, lig):

@@ -275,6 +275,20 @@ std::shared_ptr<PackedWeights> pack(const FoldedWeights& f)
   packConv(f.dw, f.db, 64, 3, &p->dw[0][0], 4, p->db);
   for(int i = 0; i < 512; ++i)
     p->ew[i] = f.ew[i];
+  // planar exit weights: the pooled value of a pixel pair sits in the lane of its left pixel
+  for(int w : {4, 8})
+  {
+    float* ewp = w == 8 ? p->ew8 : p->ew4;
+    const int nb = 16 / w;
+    for(int y = 0; y < 8; ++y)
+      for(int xb = 0; xb < nb; ++xb)
+        for(int c = 0; c < 8; ++c)
+          for(int l = 0; l < w; ++l)
+          {
+            const int x = xb * w + detail::laneToX(w, l);
+            ewp[((y * nb + xb) * 8 + c) * w + l] = x % 2 == 0 ? f.ew[(y * 8 + x / 2) * 8 + c] : 0.f;
+          }
+  }
   return p;
 }
 } // namespace
@@ -327,18 +341,20 @@ float BallNetwork::stage1(const std::uint8_t* patch, Scratch& scratch) const
     fns->features(*packed_, patch, b);
     return sigmoid(fns->exitLogit(*packed_, b));
   }
-  return ref::stage1(*folded_, patch, b.f);
+  return ref::stage1(*folded_, patch, b.fRef);
 }
 
 Result BallNetwork::stage2(Scratch& scratch) const
 {
-  if(scratch.featuresLevel < 0)
-    throw std::logic_error("cnn::BallNetwork::stage2: no stage1() features in this scratch");
+  if(scratch.featuresLevel != int(level_))
+    throw std::logic_error(scratch.featuresLevel < 0
+                               ? "cnn::BallNetwork::stage2: no stage1() features in this scratch"
+                               : "cnn::BallNetwork::stage2: the features in this scratch come from another level");
   detail::Buffers& b = scratch.buffers();
   if(const auto* fns = levelFns(level_))
     fns->stage2(*packed_, b, b.out);
   else
-    ref::stage2(*folded_, b.f, b.out);
+    ref::stage2(*folded_, b.fRef, b.out);
   if(levelFns(level_))
     b.out[0] = sigmoid(b.out[0]);
   return {b.out[0], b.out[1], b.out[2]};
@@ -354,7 +370,7 @@ Result BallNetwork::full(const std::uint8_t* patch, Scratch& scratch) const
     fns->stage2(*packed_, b, b.out);
     return {sigmoid(b.out[0]), b.out[1], b.out[2]};
   }
-  ref::full(*folded_, patch, b.out);
+  ref::full(*folded_, patch, b.fRef, b.out);
   return {b.out[0], b.out[1], b.out[2]};
 }
 
@@ -374,14 +390,39 @@ float BallNetwork::acceptThreshold() const { return folded_->acceptThreshold; }
 float BallNetwork::leakyAlpha() const { return folded_->alpha; }
 const FoldedWeights& BallNetwork::folded() const { return *folded_; }
 
+namespace
+{
+int vectorWidth(int level) { return level == int(Level::avx2) ? 8 : 4; }
+} // namespace
+
 void BallNetwork::copyFeatures(const Scratch& scratch, float* nhwc) const
 {
-  std::memcpy(nhwc, scratch.buffers().f, sizeof(float) * 16 * 16 * 8);
+  const detail::Buffers& b = scratch.buffers();
+  if(scratch.featuresLevel == int(Level::scalar))
+  {
+    std::memcpy(nhwc, b.fRef, sizeof(b.fRef));
+    return;
+  }
+  const int w = vectorWidth(scratch.featuresLevel);
+  for(int y = 0; y < 16; ++y)
+    for(int x = 0; x < 16; ++x)
+      for(int c = 0; c < 8; ++c)
+        nhwc[(y * 16 + x) * 8 + c] = b.f[detail::featureOffset(w, y, x, c)];
 }
 
 void BallNetwork::setFeatures(const float* nhwc, Scratch& scratch) const
 {
-  std::memcpy(scratch.buffers().f, nhwc, sizeof(float) * 16 * 16 * 8);
+  detail::Buffers& b = scratch.buffers();
   scratch.featuresLevel = int(level_);
+  if(level_ == Level::scalar)
+  {
+    std::memcpy(b.fRef, nhwc, sizeof(b.fRef));
+    return;
+  }
+  const int w = vectorWidth(int(level_));
+  for(int y = 0; y < 16; ++y)
+    for(int x = 0; x < 16; ++x)
+      for(int c = 0; c < 8; ++c)
+        b.f[detail::featureOffset(w, y, x, c)] = nhwc[(y * 16 + x) * 8 + c];
 }
 } // namespace cnn

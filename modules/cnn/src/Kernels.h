@@ -28,8 +28,15 @@ struct VSse
   static EEB_INLINE void store(float* p, T v) { _mm_storeu_ps(p, v); }
   static EEB_INLINE T fma(T a, T b, T c) { return _mm_add_ps(_mm_mul_ps(a, b), c); }
   static EEB_INLINE T max(T a, T b) { return _mm_max_ps(a, b); }
+  static EEB_INLINE T mul(T a, T b) { return _mm_mul_ps(a, b); }
   static EEB_INLINE T add(T a, T b) { return _mm_add_ps(a, b); }
   static EEB_INLINE T leaky(T x, T alpha) { return _mm_max_ps(x, _mm_mul_ps(x, alpha)); } // 0 <= alpha <= 1
+  static EEB_INLINE T unpacklo(T a, T b) { return _mm_unpacklo_ps(a, b); }
+  static EEB_INLINE T unpackhi(T a, T b) { return _mm_unpackhi_ps(a, b); }
+  template <int IMM>
+  static EEB_INLINE T shuffle(T a, T b) { return _mm_shuffle_ps(a, b, IMM); }
+  /// the horizontal max-pool partner of each lane (planar feature blocks)
+  static EEB_INLINE T poolPartner(T v) { return _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 3, 0, 1)); }
   static EEB_INLINE float hsum(T v)
   {
     v = _mm_add_ps(v, _mm_movehl_ps(v, v));
@@ -59,8 +66,14 @@ struct VAvx
   static EEB_INLINE void store(float* p, T v) { _mm256_storeu_ps(p, v); }
   static EEB_INLINE T fma(T a, T b, T c) { return _mm256_fmadd_ps(a, b, c); }
   static EEB_INLINE T max(T a, T b) { return _mm256_max_ps(a, b); }
+  static EEB_INLINE T mul(T a, T b) { return _mm256_mul_ps(a, b); }
   static EEB_INLINE T add(T a, T b) { return _mm256_add_ps(a, b); }
   static EEB_INLINE T leaky(T x, T alpha) { return _mm256_max_ps(x, _mm256_mul_ps(x, alpha)); }
+  static EEB_INLINE T unpacklo(T a, T b) { return _mm256_unpacklo_ps(a, b); }
+  static EEB_INLINE T unpackhi(T a, T b) { return _mm256_unpackhi_ps(a, b); }
+  template <int IMM>
+  static EEB_INLINE T shuffle(T a, T b) { return _mm256_shuffle_ps(a, b, IMM); }
+  static EEB_INLINE T poolPartner(T v) { return _mm256_permute2f128_ps(v, v, 1); }
   static EEB_INLINE float hsum(T v)
   {
     return VSse::hsum(_mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1)));
@@ -71,7 +84,7 @@ struct VAvx
 constexpr int pixelBlock(int vectorsPerPixel, int pixels)
 {
   int pb = 1;
-  while(pb * 2 * vectorsPerPixel <= 8 && pb * 2 <= pixels && pb < 8)
+  while(pb * 2 * vectorsPerPixel <= 8 && pixels % (pb * 2) == 0 && pb < 8)
     pb *= 2;
   return pb;
 }
@@ -243,26 +256,95 @@ EEB_INLINE void pointwise(const float* in, const float* w, const float* bias, fl
   }
 }
 
-// ---------------------------------------------------------------- exit head
-/// max pool 2x2 over f [16][16][8] and dot with ew [512] (Keras flatten order); returns the logit.
+// ---------------------------------------------------------------- sep1 pointwise (planar out)
+/// t1 [256][4] (RGB0 per pixel) -> 1x1 conv 3->8 + bias + LeakyReLU, pixel-vectorised, written as
+/// planar feature blocks (Layout.h featureOffset). w: [3..][8] (row stride 8), b: [8].
 template <class V>
-EEB_INLINE float exitLogit(const float* f, const float* ew, float bias)
+EEB_INLINE void pointwiseInputPlanar(const float* t1, const float* w, const float* bias, float alpha, float* f)
 {
-  constexpr int VPP = 8 / V::W;
+  constexpr int W = V::W, NB = 16 / W, PPV = W / 4;
+  const typename V::T a = V::set1(alpha);
+  for(int blk = 0; blk < 16 * NB; ++blk)
+  {
+    const float* src = t1 + blk * W * 4;
+    const typename V::T t0 = V::load(src), t1v = V::load(src + PPV * 4), t2 = V::load(src + 2 * PPV * 4),
+                        t3 = V::load(src + 3 * PPV * 4);
+    const typename V::T u0 = V::unpacklo(t0, t1v), u1 = V::unpackhi(t0, t1v), u2 = V::unpacklo(t2, t3),
+                        u3 = V::unpackhi(t2, t3);
+    const typename V::T r = V::template shuffle<0x44>(u0, u2), g = V::template shuffle<0xEE>(u0, u2),
+                        b = V::template shuffle<0x44>(u1, u3);
+    float* dst = f + blk * 8 * W;
+    EEB_UNROLL
+    for(int o = 0; o < 8; ++o)
+    {
+      typename V::T acc = V::fma(r, V::bcast(w + o), V::bcast(bias + o));
+      acc = V::fma(g, V::bcast(w + 8 + o), acc);
+      acc = V::fma(b, V::bcast(w + 16 + o), acc);
+      V::store(dst + o * W, V::leaky(acc, a));
+    }
+  }
+}
+
+// ---------------------------------------------------------------- exit head (planar features)
+/// 2x2 max pool of the planar features and dot with ewp ([8][16/W][8][W], zero at partner lanes).
+template <class V>
+EEB_INLINE float exitLogitPlanar(const float* f, const float* ewp, float bias)
+{
+  constexpr int W = V::W, NB = 16 / W;
   typename V::T acc[4] = {V::zero(), V::zero(), V::zero(), V::zero()};
   EEB_UNROLL
   for(int y = 0; y < 8; ++y)
     EEB_UNROLL
-    for(int x = 0; x < 8; ++x)
+    for(int xb = 0; xb < NB; ++xb)
       EEB_UNROLL
-      for(int k = 0; k < VPP; ++k)
+      for(int c = 0; c < 8; ++c)
       {
-        const float* p = f + ((2 * y) * 16 + 2 * x) * 8 + k * V::W;
-        const typename V::T m = V::max(V::max(V::load(p), V::load(p + 8)), V::max(V::load(p + 128), V::load(p + 136)));
-        const int i = (y * 8 + x) * VPP + k;
-        acc[i & 3] = V::fma(m, V::load(ew + (y * 8 + x) * 8 + k * V::W), acc[i & 3]);
+        const typename V::T v = V::max(V::load(f + (((2 * y) * NB + xb) * 8 + c) * W),
+                                       V::load(f + (((2 * y + 1) * NB + xb) * 8 + c) * W));
+        const typename V::T m = V::max(v, V::poolPartner(v));
+        acc[c & 3] = V::fma(m, V::load(ewp + ((y * NB + xb) * 8 + c) * W), acc[c & 3]);
       }
   return V::hsum(V::add(V::add(acc[0], acc[1]), V::add(acc[2], acc[3]))) + bias;
+}
+
+// ---------------------------------------------------------------- conv1 on planar features
+/// 1x1 conv 8->4 + bias + LeakyReLU on the planar features, pixel-vectorised; output NHWC
+/// [17][17][4] (zero last row/col for the next stride-2 depthwise). w: [8][4], b: [4].
+template <class V>
+EEB_INLINE void conv1Planar(const float* f, const float* w, const float* bias, float alpha, float* g)
+{
+  constexpr int W = V::W, NB = 16 / W, PPV = W / 4;
+  const typename V::T a = V::set1(alpha);
+  for(int blk = 0; blk < 16 * NB; ++blk)
+  {
+    const float* src = f + blk * 8 * W;
+    typename V::T x[8];
+    EEB_UNROLL
+    for(int c = 0; c < 8; ++c)
+      x[c] = V::load(src + c * W);
+    typename V::T o[4];
+    EEB_UNROLL
+    for(int k = 0; k < 4; ++k)
+    {
+      typename V::T acc0 = V::fma(x[0], V::bcast(w + k), V::bcast(bias + k));
+      typename V::T acc1 = V::mul(x[1], V::bcast(w + 4 + k));
+      EEB_UNROLL
+      for(int c = 2; c < 8; c += 2)
+      {
+        acc0 = V::fma(x[c], V::bcast(w + c * 4 + k), acc0);
+        acc1 = V::fma(x[c + 1], V::bcast(w + (c + 1) * 4 + k), acc1);
+      }
+      o[k] = V::leaky(V::add(acc0, acc1), a);
+    }
+    const typename V::T p = V::unpacklo(o[0], o[1]), q = V::unpacklo(o[2], o[3]), r = V::unpackhi(o[0], o[1]),
+                        s = V::unpackhi(o[2], o[3]);
+    const int y = blk / NB, x0 = (blk % NB) * W;
+    float* dst = g + (y * 17 + x0) * 4;
+    V::store(dst, V::template shuffle<0x44>(p, q));
+    V::store(dst + PPV * 4, V::template shuffle<0xEE>(p, q));
+    V::store(dst + 2 * PPV * 4, V::template shuffle<0x44>(r, s));
+    V::store(dst + 3 * PPV * 4, V::template shuffle<0xEE>(r, s));
+  }
 }
 
 // ---------------------------------------------------------------- final dense 64 -> 3
@@ -280,18 +362,27 @@ EEB_INLINE void denseHead(const float* in, const float* w, const float* b, float
 }
 
 // ---------------------------------------------------------------- the network
+template <class V>
+EEB_INLINE float exitLogit(const detail::Packed& P, const detail::Buffers& B)
+{
+  if constexpr(V::W == 8)
+    return exitLogitPlanar<V>(B.f, P.ew8, P.exitBias);
+  else
+    return exitLogitPlanar<V>(B.f, P.ew4, P.exitBias);
+}
+
 template <class V, class V4>
 EEB_INLINE void features(const detail::Packed& P, const std::uint8_t* patch, detail::Buffers& B)
 {
   convertInput<V>(patch, B.x);
   depthwiseInput<V>(B.x, &P.l1dw[0][0], B.t1);
-  pointwise<V, 256, 16, 3, 4, 8, 8, 8, 16>(B.t1, &P.l1pw[0][0], P.l1b, P.alpha, B.f);
+  pointwiseInputPlanar<V>(B.t1, &P.l1pw[0][0], P.l1b, P.alpha, B.f);
 }
 
 template <class V, class V4>
 EEB_INLINE void stage2(const detail::Packed& P, detail::Buffers& B, float* out4)
 {
-  pointwise<V4, 256, 16, 8, 8, 4, 4, 4, 17>(B.f, &P.c1w[0][0], P.c1b, P.alpha, B.g);
+  conv1Planar<V>(B.f, &P.c1w[0][0], P.c1b, P.alpha, B.g);
   depthwise<V, 16, 4, 4, 2>(B.g, &P.s2dw[0][0], B.t2);
   pointwise<V, 64, 8, 8, 8, 16, 16, 16, 8>(B.t2, &P.s2pw[0][0], P.s2b, P.alpha, B.h);
   pointwise<V, 64, 8, 16, 16, 8, 8, 8, 9>(B.h, &P.c2w[0][0], P.c2b, P.alpha, B.c3);

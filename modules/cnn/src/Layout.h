@@ -21,7 +21,8 @@ struct alignas(64) Buffers
 {
   float x[kXSize];            // input as float, pixel-parity split (see above)
   float t1[16 * 16 * 4];      // sep1 depthwise out (lane 3 zero)
-  float f[16 * 16 * 8];       // FEATURES: sep1 out, NHWC [16][16][8]
+  float f[16 * 16 * 8];       // FEATURES (SIMD levels): sep1 out, planar blocks, see featureOffset()
+  float fRef[16 * 16 * 8];    // FEATURES (scalar level): NHWC [16][16][8]
   float g[17 * 17 * 4];       // conv1 out, [17][17][4] zero row/col 16
   float t2[8 * 8 * 8];        // sep2 depthwise out
   float h[8 * 8 * 16];        // sep2 out
@@ -51,6 +52,21 @@ struct alignas(64) Packed
   float s4dw[9][96], s4pw[96][32], s4b[32];
   float c4w[32][16], c4b[16];
   float dw[64][4], db[4];
-  float ew[512];
+  float ew[512];            // exit dense, Keras order (y, x, c) of the pooled 8x8x8
+  float ew8[8 * 2 * 8 * 8];  // exit dense for the planar features, W = 8: [y'][xb][c][lane]
+  float ew4[8 * 4 * 8 * 4];  // the same for W = 4
 };
+
+// Stage-1 features of the SIMD levels (vector width W = 4 or 8): blocks of W pixels of one row,
+// [y 16][xb 16/W][c 8][lane W]. Lane l of a block holds column xb*W + laneToX(W, l):
+// W = 4: natural order; W = 8: 0 2 4 6 1 3 5 7 (what an in-lane 4x4 transpose of pixel pairs gives).
+constexpr int laneToX(int w, int lane) { return w == 8 ? (lane < 4 ? 2 * lane : 2 * (lane - 4) + 1) : lane; }
+constexpr int featureOffset(int w, int y, int x, int c)
+{
+  int lane = 0;
+  for(int l = 0; l < w; ++l)
+    if(laneToX(w, l) == x % w)
+      lane = l;
+  return ((y * (16 / w) + x / w) * 8 + c) * w + lane;
+}
 } // namespace cnn::detail

@@ -7,7 +7,7 @@ namespace cnn::detail
 namespace
 {
 void featuresImpl(const Packed& p, const std::uint8_t* patch, Buffers& b) { kernels::features<kernels::VSse, kernels::VSse>(p, patch, b); }
-float exitImpl(const Packed& p, const Buffers& b) { return kernels::exitLogit<kernels::VSse>(b.f, p.ew, p.exitBias); }
+float exitImpl(const Packed& p, const Buffers& b) { return kernels::exitLogit<kernels::VSse>(p, b); }
 void stage2Impl(const Packed& p, Buffers& b, float* out4) { kernels::stage2<kernels::VSse, kernels::VSse>(p, b, out4); }
 } // namespace
 const LevelFns kSse42 = {featuresImpl, exitImpl, stage2Impl};

@@ -127,9 +127,9 @@ void stage2(const FoldedWeights& w, const float* features, float* out3)
   out3[0] = sigmoid(out3[0]);
 }
 
-void full(const FoldedWeights& w, const std::uint8_t* patch, float* out3)
+void full(const FoldedWeights& w, const std::uint8_t* patch, float* features, float* out3)
 {
-  float x[32 * 32 * 3], tmp[16 * 16 * 3], features[16 * 16 * 8];
+  float x[32 * 32 * 3], tmp[16 * 16 * 3];
   toFloat(patch, 32 * 32 * 3, x);
   sepBlock(x, 32, 3, 1, w.s1dw, w.s1pw, w.s1b, w.alpha, tmp, features);
   stage2(w, features, out3);

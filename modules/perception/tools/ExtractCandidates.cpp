@@ -20,6 +20,7 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
 
 #include "framework/Config.h"
 #include "framework/ModuleManager.h"
@@ -33,6 +34,7 @@
 #include "representations/FieldColor.h"
 #include "representations/FrameTiming.h"
 #include "representations/Image.h"
+#include "representations/ScanLines.h"
 
 namespace fs = std::filesystem;
 using nlohmann::json;
@@ -59,7 +61,9 @@ void usage()
     "  --limit N       only the first N frames\n"
     "  --repeat K      run every frame K times, report the fastest run (timing only)\n"
     "  --no-patches    do not write patches.u8 (patches are still extracted and timed)\n"
-    "  --json          one JSON summary on stdout\n";
+    "  --json          one JSON summary on stdout\n"
+    "  --debug DIR     also write DIR/<image>_debug.png: scan-line colour classes, field boundary, candidates\n"
+    "  --only TEXT     only frames whose file name contains TEXT\n";
 }
 
 struct Frame
@@ -182,7 +186,7 @@ double percentile(std::vector<double> v, double p)
 
 int main(int argc, char** argv)
 {
-  std::string simDir, cocoFile, imageDir, outDir, configFile;
+  std::string simDir, cocoFile, imageDir, outDir, configFile, debugDir, only;
   long limit = -1;
   int repeat = 1;
   bool writePatches = true, jsonOut = false, quiet = false;
@@ -214,6 +218,10 @@ int main(int argc, char** argv)
       repeat = std::max(1, std::stoi(next()));
     else if(a == "--no-patches")
       writePatches = false;
+    else if(a == "--debug")
+      debugDir = next();
+    else if(a == "--only")
+      only = next();
     else if(a == "--json")
       jsonOut = true;
     else if(a == "--quiet")
@@ -242,6 +250,10 @@ int main(int argc, char** argv)
     std::vector<Frame> frames = !simDir.empty()
       ? readSim(simDir)
       : readCoco(cocoFile, imageDir.empty() ? fs::path(cocoFile).parent_path() : fs::path(imageDir));
+    if(!only.empty())
+      frames.erase(std::remove_if(frames.begin(), frames.end(),
+                                  [&](const Frame& f) { return f.file.find(only) == std::string::npos; }),
+                   frames.end());
     if(limit >= 0 && static_cast<long>(frames.size()) > limit)
       frames.resize(static_cast<size_t>(limit));
 
@@ -379,6 +391,37 @@ int main(int argc, char** argv)
       }
       if(writePatches)
         patchCount += n;
+      if(!debugDir.empty())
+      {
+        fs::create_directories(debugDir);
+        cv::Mat dbg = bgr.clone();
+        const ScanLines& lines = bb.get<ScanLines>("ScanLines");
+        const cv::Vec3b colours[4] = {{0, 120, 0}, {255, 255, 255}, {0, 0, 0}, {255, 0, 255}};
+        for(const ScanLines::Line& l : lines.lines)
+          for(uint32_t k = 0; k < l.segmentCount; ++k)
+          {
+            const ScanLines::Segment& sg = lines.segments[l.firstSegment + k];
+            for(int y = sg.yStart; y < sg.yEnd && y < dbg.rows; ++y)
+              dbg.at<cv::Vec3b>(y, l.x) = colours[static_cast<int>(sg.color) & 3];
+          }
+        for(size_t k = 1; k < boundary.points.size(); ++k)
+          cv::line(dbg, cv::Point(cvRound(boundary.points[k - 1].x), cvRound(boundary.points[k - 1].y)),
+                   cv::Point(cvRound(boundary.points[k].x), cvRound(boundary.points[k].y)), cv::Scalar(0, 255, 255), 1);
+        for(int i = 0; i < n; ++i)
+        {
+          const BallPatch& p = patches.patches[i];
+          cv::rectangle(dbg, cv::Rect(cvRound(p.originX), cvRound(p.originY), cvRound(p.size), cvRound(p.size)),
+                        candidates.candidates[i].source == BallCandidate::Source::prediction ? cv::Scalar(255, 0, 0)
+                                                                                             : cv::Scalar(0, 0, 255), 1);
+        }
+        if(f.groundTruth.is_object() && f.groundTruth.value("ball_visible", false) && f.groundTruth.contains("center"))
+        {
+          const double gu = f.groundTruth["center"][0].get<double>(), gv = f.groundTruth["center"][1].get<double>();
+          const double gr = f.groundTruth.value("radius", 3.0);
+          cv::circle(dbg, cv::Point(cvRound(gu), cvRound(gv)), std::max(1, cvRound(gr)), cv::Scalar(255, 255, 0), 1);
+        }
+        cv::imwrite((fs::path(debugDir) / (fs::path(f.file).stem().string() + "_debug.png")).string(), dbg);
+      }
     }
 
     auto mean = [](const std::vector<double>& v) {

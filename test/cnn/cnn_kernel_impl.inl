@@ -1,0 +1,250 @@
+// Kernel-vs-reference checks for one SIMD level. Included by cnn_kernel_<level>.cpp, which are
+// compiled with that level's flags. Deliberately free of std:: templates (see Kernels.h).
+#include <cmath>
+#include <cstdint>
+#include <cstdio>
+
+#include "../../modules/cnn/src/Kernels.h"
+#include "cnn/Reference.h"
+
+namespace kt
+{
+namespace // internal linkage: each level's copy stays its own (no ODR merging across ISAs)
+{
+struct Rng
+{
+  std::uint64_t s;
+  float next(float lo, float hi)
+  {
+    s ^= s << 13;
+    s ^= s >> 7;
+    s ^= s << 17;
+    return lo + (hi - lo) * float((s >> 11) & 0xFFFFFF) / float(0x1000000);
+  }
+};
+
+constexpr int kMax = 64 * 1024;
+alignas(64) float A[kMax], Bf[kMax], C[kMax], D[kMax], Wt[kMax], Wk[kMax], Bias[1024];
+int fails = 0, checks = 0;
+
+void expectNear(float got, float want, const char* what, int i, double tol = 2e-5)
+{
+  ++checks;
+  if(!(std::fabs(double(got) - want) <= tol * (1.0 + std::fabs(want))))
+  {
+    if(++fails <= 20)
+      std::fprintf(stderr, "FAILED %s [%d]: simd %.7f ref %.7f\n", what, i, got, want);
+  }
+}
+
+void fill(float* p, int n, Rng& r, float lo = -1.f, float hi = 1.f)
+{
+  for(int i = 0; i < n; ++i)
+    p[i] = r.next(lo, hi);
+}
+
+// ---------------------------------------------------------------- depthwise
+template <class V, int HI, int CIN, int CS, int DM>
+void testDepthwise(Rng& r)
+{
+  constexpr int HO = HI / 2, ND = CIN * DM;
+  fill(A, HI * HI * CIN, r, -2.f, 2.f);                 // NHWC input
+  fill(Wk, 9 * CIN * DM, r);                            // Keras [3][3][C][DM]
+  for(int i = 0; i < (HI + 1) * (HI + 1) * CS; ++i)
+    Bf[i] = 0.f;
+  for(int y = 0; y < HI; ++y)
+    for(int x = 0; x < HI; ++x)
+      for(int c = 0; c < CIN; ++c)
+        Bf[(y * (HI + 1) + x) * CS + c] = A[(y * HI + x) * CIN + c];
+  for(int q = 0; q < CIN / 4; ++q)
+    for(int m = 0; m < DM; ++m)
+      for(int l = 0; l < 4; ++l)
+        for(int tap = 0; tap < 9; ++tap)
+          Wt[tap * ND + (q * DM + m) * 4 + l] = Wk[(tap * CIN + 4 * q + l) * DM + m];
+  cnn::kernels::depthwise<V, HI, CIN, CS, DM>(Bf, Wt, C);
+  cnn::ref::depthwise3x3s2(A, HI, HI, CIN, DM, Wk, D);
+  for(int p = 0; p < HO * HO; ++p)
+    for(int q = 0; q < CIN / 4; ++q)
+      for(int m = 0; m < DM; ++m)
+        for(int l = 0; l < 4; ++l)
+          expectNear(C[p * ND + (q * DM + m) * 4 + l], D[p * ND + (4 * q + l) * DM + m], "depthwise", p);
+}
+
+// ---------------------------------------------------------------- pointwise
+template <class V, int NPIX, int PW, int CIN, int IN_STRIDE, int COUT, int WS, int OUT_STRIDE, int OUT_ROWPIX>
+void testPointwise(Rng& r)
+{
+  constexpr int NV = (COUT + V::W - 1) / V::W;
+  const float alpha = r.next(0.f, 0.5f);
+  fill(A, NPIX * IN_STRIDE, r, -2.f, 2.f);
+  fill(Wk, CIN * COUT, r);
+  fill(Bias, COUT, r);
+  for(int i = 0; i < CIN * WS; ++i)
+    Wt[i] = 0.f;
+  for(int c = 0; c < CIN; ++c)
+    for(int o = 0; o < COUT; ++o)
+      Wt[c * WS + o] = Wk[c * COUT + o];
+  alignas(64) float bias[256] = {};
+  for(int o = 0; o < COUT; ++o)
+    bias[o] = Bias[o];
+  constexpr int rows = (NPIX + PW - 1) / PW + 1, outSize = rows * OUT_ROWPIX * OUT_STRIDE;
+  for(int i = 0; i < outSize; ++i)
+    C[i] = 12345.f;
+  cnn::kernels::pointwise<V, NPIX, PW, CIN, IN_STRIDE, COUT, WS, OUT_STRIDE, OUT_ROWPIX>(A, Wt, bias, alpha, C);
+  for(int p = 0; p < NPIX; ++p)
+    for(int c = 0; c < CIN; ++c)
+      Bf[p * CIN + c] = A[p * IN_STRIDE + c];
+  cnn::ref::pointwise(Bf, NPIX, CIN, Wk, Bias, COUT, D);
+  cnn::ref::leakyRelu(D, NPIX * COUT, alpha);
+  for(int p = 0; p < NPIX; ++p)
+  {
+    const float* o = C + ((p / PW) * OUT_ROWPIX + p % PW) * OUT_STRIDE;
+    for(int k = 0; k < COUT; ++k)
+      expectNear(o[k], D[p * COUT + k], "pointwise", p);
+    for(int k = COUT; k < NV * V::W; ++k)
+      expectNear(o[k], 0.f, "pointwise padding lane", p);
+  }
+  // nothing outside the written pixels was touched
+  int touched = 0;
+  for(int y = 0; y < rows; ++y)
+    for(int x = 0; x < OUT_ROWPIX; ++x)
+    {
+      const bool written = x < PW && y * PW + x < NPIX;
+      if(!written && C[(y * OUT_ROWPIX + x) * OUT_STRIDE] != 12345.f)
+        ++touched;
+    }
+  expectNear(float(touched), 0.f, "pointwise wrote outside its pixels", 0);
+}
+
+// ---------------------------------------------------------------- first layer + planar features
+template <class V>
+void testInputLayers(Rng& r)
+{
+  using namespace cnn::detail;
+  static Buffers b; // zero-initialised pads
+  static std::uint8_t patch[3072];
+  for(int i = 0; i < 3072; ++i)
+    patch[i] = std::uint8_t(r.next(0.f, 256.f));
+  fill(Wk, 27, r, -0.01f, 0.01f);  // dw [3][3][3][1]
+  alignas(64) float l1dw[9][8] = {};
+  for(int tap = 0; tap < 9; ++tap)
+    for(int c = 0; c < 3; ++c)
+      l1dw[tap][c] = l1dw[tap][4 + c] = Wk[tap * 3 + c];
+  cnn::kernels::convertInput<V>(patch, b.x);
+  cnn::kernels::depthwiseInput<V>(b.x, &l1dw[0][0], b.t1);
+  cnn::ref::toFloat(patch, 3072, A);
+  cnn::ref::depthwise3x3s2(A, 32, 32, 3, 1, Wk, D);
+  for(int p = 0; p < 256; ++p)
+  {
+    for(int c = 0; c < 3; ++c)
+      expectNear(b.t1[p * 4 + c], D[p * 3 + c], "convertInput+depthwiseInput", p);
+    expectNear(b.t1[p * 4 + 3], 0.f, "depthwiseInput lane 3", p);
+  }
+  // pointwise 3 -> 8 into planar features
+  const float alpha = r.next(0.f, 0.5f);
+  alignas(64) float w[4][8] = {}, bias[8];
+  fill(&w[0][0], 24, r);
+  fill(bias, 8, r);
+  cnn::kernels::pointwiseInputPlanar<V>(b.t1, &w[0][0], bias, alpha, b.f);
+  for(int p = 0; p < 256; ++p)
+    for(int c = 0; c < 3; ++c)
+      Bf[p * 3 + c] = b.t1[p * 4 + c];
+  cnn::ref::pointwise(Bf, 256, 3, &w[0][0], bias, 8, D);
+  cnn::ref::leakyRelu(D, 2048, alpha);
+  for(int y = 0; y < 16; ++y)
+    for(int x = 0; x < 16; ++x)
+      for(int c = 0; c < 8; ++c)
+        expectNear(b.f[featureOffset(V::W, y, x, c)], D[(y * 16 + x) * 8 + c], "pointwiseInputPlanar", y * 16 + x);
+  // exit head on the planar features
+  fill(Wk, 512, r);
+  const float eb = r.next(-1.f, 1.f);
+  alignas(64) static float ewp[1024];
+  const int nb = 16 / V::W;
+  for(int y = 0; y < 8; ++y)
+    for(int xb = 0; xb < nb; ++xb)
+      for(int c = 0; c < 8; ++c)
+        for(int l = 0; l < V::W; ++l)
+        {
+          const int x = xb * V::W + laneToX(V::W, l);
+          ewp[((y * nb + xb) * 8 + c) * V::W + l] = x % 2 == 0 ? Wk[(y * 8 + x / 2) * 8 + c] : 0.f;
+        }
+  const float logit = cnn::kernels::exitLogitPlanar<V>(b.f, ewp, eb);
+  cnn::ref::maxPool2x2(D, 16, 16, 8, C);
+  float refLogit;
+  cnn::ref::dense(C, 512, Wk, &eb, 1, &refLogit);
+  expectNear(logit, refLogit, "exitLogitPlanar", 0, 1e-4);
+  // conv1 on planar features -> NHWC [17][17][4]
+  alignas(64) float c1w[8][4], c1b[4];
+  fill(&c1w[0][0], 32, r);
+  fill(c1b, 4, r);
+  for(int i = 0; i < 17 * 17 * 4; ++i)
+    b.g[i] = 0.f;
+  cnn::kernels::conv1Planar<V>(b.f, &c1w[0][0], c1b, alpha, b.g);
+  cnn::ref::pointwise(D, 256, 8, &c1w[0][0], c1b, 4, C);
+  cnn::ref::leakyRelu(C, 1024, alpha);
+  for(int y = 0; y < 17; ++y)
+    for(int x = 0; x < 17; ++x)
+      for(int c = 0; c < 4; ++c)
+        expectNear(b.g[(y * 17 + x) * 4 + c], y < 16 && x < 16 ? C[(y * 16 + x) * 4 + c] : 0.f, "conv1Planar",
+                   y * 17 + x);
+}
+
+template <class V4>
+void testDense(Rng& r)
+{
+  fill(A, 64, r, -2.f, 2.f);
+  fill(Wk, 64 * 3, r);
+  fill(Bias, 3, r);
+  alignas(64) float w[64][4] = {}, b[4] = {Bias[0], Bias[1], Bias[2], 0.f}, out[4];
+  for(int i = 0; i < 64; ++i)
+    for(int j = 0; j < 3; ++j)
+      w[i][j] = Wk[i * 3 + j];
+  cnn::kernels::denseHead<V4>(A, &w[0][0], b, out);
+  cnn::ref::dense(A, 64, Wk, Bias, 3, D);
+  for(int j = 0; j < 3; ++j)
+    expectNear(out[j], D[j], "denseHead", j);
+}
+
+template <class V, class V4>
+int run(const char* name, std::uint64_t seed)
+{
+  Rng r{seed};
+  for(int rep = 0; rep < 3; ++rep)
+  {
+    // the engine's shapes
+    testDepthwise<V, 16, 4, 4, 2>(r);
+    testDepthwise<V, 8, 8, 8, 4>(r);
+    testDepthwise<V, 4, 12, 16, 8>(r);
+    // other shapes
+    testDepthwise<V, 6, 8, 8, 2>(r);
+    testDepthwise<V, 10, 4, 8, 4>(r);
+    testDepthwise<V, 12, 12, 12, 2>(r);
+    testDepthwise<V, 2, 4, 4, 8>(r);
+    testDepthwise<V, 14, 16, 20, 2>(r);
+    if constexpr(V::W == 4)
+    {
+      testDepthwise<V, 8, 4, 4, 1>(r);
+      testDepthwise<V, 6, 12, 12, 1>(r);
+    }
+    // the engine's shapes
+    testPointwise<V, 64, 8, 8, 8, 16, 16, 16, 8>(r);
+    testPointwise<V, 64, 8, 16, 16, 8, 8, 8, 9>(r);
+    testPointwise<V, 16, 4, 32, 32, 20, 24, 24, 4>(r);
+    testPointwise<V, 16, 4, 20, 24, 12, 16, 16, 5>(r);
+    testPointwise<V, 4, 2, 96, 96, 32, 32, 32, 2>(r);
+    testPointwise<V, 4, 2, 32, 32, 16, 16, 16, 2>(r);
+    // other shapes (odd channel counts, padded outputs, odd pixel counts)
+    testPointwise<V, 12, 4, 5, 8, 7, 8, 8, 5>(r);
+    testPointwise<V, 6, 3, 13, 16, 3, 8, 8, 4>(r);
+    testPointwise<V, 32, 8, 17, 20, 9, 16, 16, 8>(r);
+    testPointwise<V, 9, 3, 40, 40, 24, 24, 24, 3>(r);
+    testPointwise<V, 7, 7, 3, 4, 8, 8, 8, 7>(r);
+    testPointwise<V4, 20, 5, 8, 8, 4, 4, 4, 6>(r);
+    testInputLayers<V>(r);
+    testDense<V4>(r);
+  }
+  std::printf("cnn_kernel_%s: %d checks, %d failed\n", name, checks, fails);
+  return fails == 0 ? 0 : 1;
+}
+} // namespace
+} // namespace kt
