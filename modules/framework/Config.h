@@ -26,6 +26,10 @@ std::string formatNumber(double value);
 
 /// Parses a TOML file; syntax errors and unreadable files become ConfigError.
 toml::table parseConfigFile(const std::string& path);
+/// Parses TOML text (path only names it in messages). Non-ASCII characters are
+/// accepted only in comments and strings: toml++ 3.3 reaches undefined behaviour
+/// on some of them elsewhere (found by fuzz/config_fuzz).
+toml::table parseConfigText(std::string_view text, const std::string& path);
 
 /// Converts a TOML value to T (int, float, double, bool, std::string), checking
 /// the type and, for numbers with hasRange, the range [lo, hi].

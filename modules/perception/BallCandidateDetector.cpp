@@ -20,20 +20,21 @@ float fit(float ratio, float sigma = 0.35f)
 }
 }  // namespace
 
-BallCandidateDetector::Extent BallCandidateDetector::scan(int x, int y, bool horizontal, int limit, int step) const
+BallCandidateDetector::Extent BallCandidateDetector::scan(int x, int y, bool horizontal, int limit, int step,
+                                                          int stopPx) const
 {
   Extent e;
   const int w = image->width(), h = image->height();
   const int start = horizontal ? x : y;
   const int size = horizontal ? w : h;
-  const uint8_t* lut = color->lut.data();
+  const FieldColor& fc = *color;
   auto cls = [&](int p) {
     const int px = horizontal ? p : x, py = horizontal ? y : p;
     const uint8_t* row = image->yuyv.ptr<uint8_t>(py);
     const uint8_t* pair = row + 4 * (px >> 1);
-    return lut[FieldColor::lutIndex(pair[(px & 1) << 1], pair[1], pair[3])];
+    return static_cast<uint8_t>(fc.classify(pair[(px & 1) << 1], pair[1], pair[3]));
   };
-  const int stopNeed = std::max(1, (params.fieldStop + step - 1) / step);
+  const int stopNeed = std::max(2, (stopPx + step - 1) / step);
   for(int dir = -1; dir <= 1; dir += 2)
   {
     int last = start, streak = 0, k = 1;
@@ -85,7 +86,7 @@ BallCandidateDetector::Extent BallCandidateDetector::scan(int x, int y, bool hor
 void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
 {
   const int w = image->width(), h = image->height();
-  if(x < 0 || x >= w || yc < 0 || yc >= h)
+  if(x < 0 || x >= w || !(yc > -h) || !(yc < 2 * h))
     return;
   auto r0 = camera->expectedBallRadius(x, yc, params.ballRadius);
   if(!r0 || *r0 < params.minRadius)
@@ -100,18 +101,35 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
   const int limit = static_cast<int>(std::ceil(params.maxWidthRatio * 2.f * r / step)) + 1;
 
   // horizontal extent through the hypothesised centre row
-  const Extent eh = scan(static_cast<int>(x), static_cast<int>(yc), true, limit, step);
+  // a centre outside the image (ball cut by the top or bottom border): scan the visible chord
+  const int scanRow = std::clamp(static_cast<int>(yc), 0, h - 1);
+  const int stopPx = std::max(params.fieldStop, static_cast<int>(0.2f * r));
+  const Extent eh = scan(static_cast<int>(x), scanRow, true, limit, step, stopPx);
   TRACE("hyp (%.0f, %.0f) r %.1f: h [%d, %d] cut %d%d long %d%d", x, yc, r, eh.lo, eh.hi, eh.cutLo, eh.cutHi,
         eh.tooLongLo, eh.tooLongHi);
-  if(eh.tooLongLo || eh.tooLongHi)
-  {
-    TRACE(" -> too wide\n");
-    return;
-  }
   const float width = static_cast<float>(eh.hi - eh.lo + step);
   float xc;
   float sW;
-  if(eh.cutLo != eh.cutHi)
+  bool onLine = false;
+  if(eh.tooLongLo && eh.tooLongHi)
+  {
+    // inside a long horizontal non-field stretch (a ball on a line, in front of a robot): keep the column
+    xc = x;
+    sW = 0.35f;
+    onLine = true;
+  }
+  else if(eh.tooLongLo || eh.tooLongHi)
+  {
+    // merged on one side: the ball ends where the field starts on the other
+    if((eh.tooLongHi && eh.cutLo) || (eh.tooLongLo && eh.cutHi))
+    {
+      TRACE(" -> too wide\n");
+      return;
+    }
+    xc = eh.tooLongHi ? eh.lo + r : eh.hi + step - r;
+    sW = 0.5f;
+  }
+  else if(eh.cutLo != eh.cutHi)
   {
     xc = eh.cutLo ? eh.hi + 0.5f * step - r : eh.lo + 0.5f * step + r;
     sW = width >= 0.3f * r ? 0.7f : 0.f;
@@ -136,7 +154,7 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
   const int vstep = std::max(1, static_cast<int>(r / 6.f));
   const int vlimit = static_cast<int>(std::ceil(params.maxRunRatio * 2.f * r / vstep)) + 1;
   const int scanX = std::clamp(static_cast<int>(xc), 0, w - 1);
-  const Extent ev = scan(scanX, static_cast<int>(yc), false, vlimit, vstep);
+  const Extent ev = scan(scanX, scanRow, false, vlimit, vstep, stopPx);
   const float height = static_cast<float>(ev.hi - ev.lo + vstep);
   float ycNew = 0.5f * (ev.lo + ev.hi + vstep);
   float sH;
@@ -168,7 +186,7 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
   else
   {
     const float ratio = height / (2.f * r);
-    if(ratio < params.minRunRatio)
+    if(ratio < (onLine ? params.minOnLineRatio : params.minRunRatio))
     {
       TRACE(" v [%d, %d] -> height ratio %.2f\n", ev.lo, ev.hi, ratio);
       return;
@@ -229,10 +247,14 @@ void BallCandidateDetector::detect(const Image& img, const geometry::CameraModel
           return;
         const float r = static_cast<float>(*rm);
         const float ratio = (y1 - y0) / (2.f * r);
+        const bool cutTop = y0 <= 0;
         if(ratio < params.minRunRatio)
         {
+          // a ball cut by the image border: the centre one radius inside the visible end
           if(cutBottom && (y1 - y0) >= 0.3f * r)
             tryHypothesis(u, static_cast<float>(y0) + r, true);
+          else if(cutTop && y1 >= 0.3f * r)
+            tryHypothesis(u, static_cast<float>(y1) - r, false);
           return;
         }
         if(ratio <= params.maxRunRatio)

@@ -31,7 +31,8 @@ struct BallCandidateParams
   float minWidthRatio = 0.45f;     ///< horizontal extent / expected diameter, lower bound
   float maxWidthRatio = 1.5f;      ///< upper bound
   int maxTriesPerRun = 6;          ///< positions tried along a too-long run
-  int fieldStop = 2;               ///< consecutive field px that end a refinement scan
+  int fieldStop = 2;               ///< consecutive field px (at least; 0.2 * radius for larger balls) that end a refinement scan
+  float minOnLineRatio = 0.75f;    ///< height / expected diameter when the horizontal extent is unbounded
   float mergeRatio = 1.0f;         ///< candidates closer than this * radius are merged
   float boundaryMarginRatio = 1.0f;  ///< runs may start this * radius above the field boundary
   float minScore = 0.05f;          ///< weaker hypotheses are dropped
@@ -49,6 +50,7 @@ struct BallCandidateParams
     v("maxWidthRatio", maxWidthRatio, 0.5f, 10.f);
     v("maxTriesPerRun", maxTriesPerRun, 0, 50);
     v("fieldStop", fieldStop, 1, 10);
+    v("minOnLineRatio", minOnLineRatio, 0.f, 2.f);
     v("mergeRatio", mergeRatio, 0.f, 5.f);
     v("boundaryMarginRatio", boundaryMarginRatio, 0.f, 10.f);
     v("minScore", minScore, 0.f, 1.f);
@@ -73,7 +75,7 @@ private:
     bool tooLongLo = false, tooLongHi = false;  ///< reached the scan limit
     int nonField = 0, whiteDark = 0;
   };
-  Extent scan(int x, int y, bool horizontal, int limit, int step) const;
+  Extent scan(int x, int y, bool horizontal, int limit, int step, int stopPx) const;
   void tryHypothesis(float x, float yc, bool cutBottom);
 
   // per-frame context

@@ -12,6 +12,7 @@ void BallCandidateProvider::init()
   p.maxWidthRatio = maxWidthRatio;
   p.maxTriesPerRun = maxTriesPerRun;
   p.fieldStop = fieldStop;
+  p.minOnLineRatio = minOnLineRatio;
   p.mergeRatio = mergeRatio;
   p.boundaryMarginRatio = boundaryMarginRatio;
   p.minScore = minScore;

@@ -31,7 +31,8 @@ MODULE(BallCandidateProvider,
   PARAMETER(float, minWidthRatio, 0.45f, 0.f, 2.f),       // horizontal extent / expected diameter, lower bound
   PARAMETER(float, maxWidthRatio, 1.5f, 0.5f, 10.f),      // upper bound
   PARAMETER(int, maxTriesPerRun, 6, 0, 50),               // positions tried along a too-long run
-  PARAMETER(int, fieldStop, 2, 1, 10),                    // consecutive field px that end a refinement scan
+  PARAMETER(int, fieldStop, 2, 1, 10),                    // consecutive field px (>= 0.2 radius) ending a refinement scan
+  PARAMETER(float, minOnLineRatio, 0.75f, 0.f, 2.f),      // height / diameter when the width is unbounded (ball on a line)
   PARAMETER(float, mergeRatio, 1.0f, 0.f, 5.f),           // closer than this * radius: duplicates
   PARAMETER(float, boundaryMarginRatio, 1.0f, 0.f, 10.f), // runs may start this * radius above the boundary
   PARAMETER(float, minScore, 0.05f, 0.f, 1.f),            // weaker hypotheses are dropped

@@ -11,22 +11,27 @@ void FieldBoundaryDetector::detect(const ScanLines& lines, int imageWidth, Field
   if(!lines.valid || lines.lines.empty())
     return;
   spots.clear();
-  int scanned = 0;
+  int scanned = 0, withField = 0, full = 0;
+  const int bottom = lines.lines.empty() ? 0 : std::max_element(lines.lines.begin(), lines.lines.end(),
+    [](const ScanLines::Line& a, const ScanLines::Line& b) { return a.yBottom < b.yBottom; })->yBottom;
   for(const ScanLines::Line& line : lines.lines)
   {
-    // only columns that reach far enough down to judge (all columns start at the horizon)
     ++scanned;
+    // the share of field is judged on the columns scanned down to the bottom
+    const bool isFull = line.yBottom >= bottom;
+    full += isFull;
     for(uint32_t s = 0; s < line.segmentCount; ++s)
     {
       const ScanLines::Segment& seg = lines.segments[line.firstSegment + s];
       if(seg.color == ColorClass::field && seg.yEnd - seg.yStart >= params.minFieldRun)
       {
         spots.push_back({static_cast<float>(line.x) + 0.5f, static_cast<float>(seg.yStart)});
+        withField += isFull;
         break;
       }
     }
   }
-  if(scanned == 0 || spots.size() < 2 || static_cast<float>(spots.size()) < params.minColumnsWithField * scanned)
+  if(scanned == 0 || spots.size() < 2 || full == 0 || static_cast<float>(withField) < params.minColumnsWithField * full)
     return;
   // lower hull (monotone chain) of the spots, sorted by x already
   std::vector<FieldBoundary::Point>& hull = out.points;

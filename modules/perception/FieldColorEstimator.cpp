@@ -14,8 +14,7 @@ void FieldColorEstimator::estimate(const Image& image, const geometry::CameraMod
   const int w = image.width(), h = image.height();
   if(!image.valid || image.yuyv.empty() || image.yuyv.type() != CV_8UC2)
   {
-    out.lut.fill(static_cast<uint8_t>(ColorClass::other));
-    lutValid = false;
+    setThresholds(out);
     return;
   }
   const int step = std::max(1, params.sampleStep);
@@ -36,10 +35,8 @@ void FieldColorEstimator::estimate(const Image& image, const geometry::CameraMod
       const uint8_t* p = image.yuyv.ptr<uint8_t>(y) + 4 * (x / 2);
       const int Y = p[(x & 1) * 2], U = p[1], V = p[3];
       ++total;
-      if(Y < 12 || Y > 245 || U > 140 || V > 140)
-        continue;
-      const float cu = U - 128.f, cv = V - 128.f;
-      if(cu * cu + cv * cv < params.minFieldChroma * params.minFieldChroma)
+      // green: below the neutral point in U + V (yellow-green .. blue-green, tinted light)
+      if(Y < 12 || Y > 245 || U > 136 || V > 136 || (128 - U) + (128 - V) < params.minFieldChroma)
         continue;
       ++hist[(U >> 3) * 32 + (V >> 3)];
     }
@@ -47,8 +44,7 @@ void FieldColorEstimator::estimate(const Image& image, const geometry::CameraMod
   out.samples = total;
   if(total == 0)
   {
-    out.lut.fill(static_cast<uint8_t>(ColorClass::other));
-    lutValid = false;
+    setThresholds(out);
     return;
   }
 
@@ -74,7 +70,7 @@ void FieldColorEstimator::estimate(const Image& image, const geometry::CameraMod
     }
 
   // 3. robust mean of the samples around the peak
-  double sy = 0, syy = 0, su = 0, sv = 0;
+  double sy = 0, syy = 0, su = 0, sv = 0, suu = 0, svv = 0;
   int n = 0;
   const int uLo = (bu - 1) * 8, uHi = (bu + 2) * 8, vLo = (bv - 1) * 8, vHi = (bv + 2) * 8;
   for(int x = step / 2; x < w; x += step)
@@ -92,75 +88,52 @@ void FieldColorEstimator::estimate(const Image& image, const geometry::CameraMod
       syy += double(Y) * Y;
       su += U;
       sv += V;
+      suu += double(U) * U;
+      svv += double(V) * V;
       ++n;
     }
   }
   out.support = static_cast<float>(n) / total;
   if(n == 0 || out.support < params.minSupport)
   {
-    out.lut.fill(static_cast<uint8_t>(ColorClass::other));
-    lutValid = false;
+    setThresholds(out);
     return;
   }
   out.y = static_cast<float>(sy / n);
   out.u = static_cast<float>(su / n);
   out.v = static_cast<float>(sv / n);
   out.ySpread = static_cast<float>(std::sqrt(std::max(0.0, syy / n - (sy / n) * (sy / n))));
+  const double vu = std::max(0.0, suu / n - (su / n) * (su / n)), vv = std::max(0.0, svv / n - (sv / n) * (sv / n));
+  out.chromaSpread = static_cast<float>(std::sqrt(0.5 * (vu + vv)));
   out.valid = true;
-
-  // 4. lookup table, rebuilt only when the colour moved noticeably
-  if(!lutValid || std::abs(out.y - lutY) > 1.f || std::abs(out.u - lutU) > 0.5f || std::abs(out.v - lutV) > 0.5f)
-  {
-    buildLut(out);
-    cached = out.lut;
-    lutY = out.y;
-    lutU = out.u;
-    lutV = out.v;
-    lutValid = true;
-  }
-  else
-    out.lut = cached;
+  setThresholds(out);
 }
 
-void FieldColorEstimator::buildLut(FieldColor& out) const
+void FieldColorEstimator::setThresholds(FieldColor& out) const
 {
   const float fy = std::max(out.y, 1.f);
-  const float gu = out.u - 128.f, gv = out.v - 128.f;
-  const float g = std::sqrt(gu * gu + gv * gv);
-  const float tol = params.fieldChromaTolerance + params.fieldChromaToleranceRel * g;
-  const float yMin = std::min(fy * params.fieldYMinFactor, fy - 3.f * out.ySpread);
-  const float yMax = std::max(fy * params.fieldYMaxFactor, fy + 3.f * out.ySpread);
-  const float whiteY = std::max(fy * params.whiteYFactor, fy + params.whiteYMinDelta);
-  const float darkY = fy * params.darkYFactor;
-  const int ys = 8 - FieldColor::yBits, us = 8 - FieldColor::uBits, vs = 8 - FieldColor::vBits;
-  for(int iy = 0; iy < (1 << FieldColor::yBits); ++iy)
+  out.whiteYMin = static_cast<int>(std::ceil(std::max(fy * params.whiteYFactor, fy + params.whiteYMinDelta)));
+  out.whiteChroma2 = static_cast<int>(params.whiteChromaMax * params.whiteChromaMax);
+  out.darkYMax = static_cast<int>(fy * params.darkYFactor);
+  const float gx = out.u - 128.f, gy = out.v - 128.f;
+  const float g = std::sqrt(gx * gx + gy * gy);
+  if(!out.valid || g < 1e-3f)
   {
-    const float Y = (iy << ys) + (1 << ys) * 0.5f;
-    const float scale = Y / fy;
-    for(int iu = 0; iu < (1 << FieldColor::uBits); ++iu)
-    {
-      const float cu = (iu << us) + (1 << us) * 0.5f - 128.f;
-      for(int iv = 0; iv < (1 << FieldColor::vBits); ++iv)
-      {
-        const float cv = (iv << vs) + (1 << vs) * 0.5f - 128.f;
-        ColorClass c;
-        const float du = cu - gu * std::min(scale, 1.5f), dv = cv - gv * std::min(scale, 1.5f);
-        const float chroma = std::sqrt(cu * cu + cv * cv);
-        if(out.valid && Y >= yMin && Y <= yMax && std::sqrt(du * du + dv * dv) <= tol * std::max(0.5f, std::min(scale, 1.5f)) &&
-           // must still look greenish: on the field side of the neutral axis
-           (cu * gu + cv * gv) > 0.3f * chroma * g)
-          c = ColorClass::field;
-        else if(Y >= whiteY && chroma <= params.whiteChromaMax)
-          c = ColorClass::white;
-        else if(Y <= darkY)
-          c = ColorClass::dark;
-        else if(chroma <= params.whiteChromaMax * 0.6f && Y > fy)
-          c = ColorClass::white;  // greyish and brighter than the field (shaded white)
-        else
-          c = ColorClass::other;
-        out.lut[(iy << (FieldColor::uBits + FieldColor::vBits)) | (iu << FieldColor::vBits) | iv] = static_cast<uint8_t>(c);
-      }
-    }
+    out.fieldYMin = 256;  // nothing is field
+    out.fieldYMax = -1;
+    out.gu = out.gv = 0;
+    return;
   }
+  out.fieldYMin = static_cast<int>(std::floor(fy * params.fieldYMinFactor));
+  out.fieldYMax = static_cast<int>(std::ceil(fy * params.fieldYMaxFactor));
+  out.scaleYMin = std::max(1, static_cast<int>(0.5f * fy));
+  out.scaleYMax = std::max(out.scaleYMin, static_cast<int>(1.5f * fy));
+  out.gu = static_cast<int>(std::lround(256.f * gx / g));
+  out.gv = static_cast<int>(std::lround(256.f * gy / g));
+  // along >= minAlong * g * (y / fy) * 256; across <= (tol + k * spread) * 256 + rel * g * (y / fy) * 256
+  out.alongPerY = static_cast<int>(std::lround(256.f * params.minAlong * g / fy));
+  out.acrossBase = static_cast<int>(std::lround(256.f * (params.acrossTolerance + params.acrossSpread * out.chromaSpread)));
+  out.acrossPerY = static_cast<int>(std::lround(256.f * params.acrossRel * g / fy));
 }
+
 }  // namespace eeball

@@ -1,9 +1,7 @@
 #pragma once
 // Field colour estimate per frame from the YUYV image: a chroma histogram of
 // grid samples below the horizon, its green peak, the robust mean there, and
-// a colour-class lookup table derived from it. Lighting changes scale
-// luminance and chroma together, so the field test compares a pixel's chroma
-// with the field chroma scaled by the pixel's luminance ratio.
+// the colour-class thresholds derived from it (see FieldColor.h).
 #include "perception/geometry/CameraGeometry.h"
 #include "representations/FieldColor.h"
 #include "representations/Image.h"
@@ -14,10 +12,12 @@ struct FieldColorParams
 {
   int sampleStep = 8;                  ///< grid spacing of the samples, px
   float minSupport = 0.08f;            ///< share of samples that must match the peak, else invalid
-  float minFieldChroma = 5.f;          ///< |field chroma - 128| below this is not a field colour
-  float fieldChromaTolerance = 12.f;   ///< max chroma distance to the luminance-scaled field chroma
-  float fieldChromaToleranceRel = 0.35f;  ///< ... plus this share of |field chroma|
-  float fieldYMinFactor = 0.4f;        ///< field luminance range: [f * y, ...]
+  float minFieldChroma = 6.f;          ///< greenness (128 - u) + (128 - v) of a field colour sample at least
+  float minAlong = 0.5f;               ///< field: chroma along the field chroma >= this * |g| * s
+  float acrossTolerance = 3.f;         ///< field: chroma across <= this + acrossSpread * spread + acrossRel * |g| * s
+  float acrossSpread = 2.5f;
+  float acrossRel = 0.3f;
+  float fieldYMinFactor = 0.5f;        ///< field luminance range: [f * y, ...]
   float fieldYMaxFactor = 1.8f;        ///< ... [..., f * y]
   float whiteYFactor = 1.3f;           ///< white: y >= max(f * field y, field y + whiteYMinDelta)
   float whiteYMinDelta = 25.f;
@@ -29,8 +29,10 @@ struct FieldColorParams
     v("sampleStep", sampleStep, 1, 64);
     v("minSupport", minSupport, 0.f, 1.f);
     v("minFieldChroma", minFieldChroma, 0.f, 128.f);
-    v("fieldChromaTolerance", fieldChromaTolerance, 0.f, 128.f);
-    v("fieldChromaToleranceRel", fieldChromaToleranceRel, 0.f, 4.f);
+    v("minAlong", minAlong, 0.f, 1.f);
+    v("acrossTolerance", acrossTolerance, 0.f, 128.f);
+    v("acrossSpread", acrossSpread, 0.f, 10.f);
+    v("acrossRel", acrossRel, 0.f, 4.f);
     v("fieldYMinFactor", fieldYMinFactor, 0.f, 1.f);
     v("fieldYMaxFactor", fieldYMaxFactor, 1.f, 10.f);
     v("whiteYFactor", whiteYFactor, 1.f, 10.f);
@@ -48,12 +50,7 @@ public:
   /// camera may be invalid: then the whole image is sampled.
   void estimate(const Image& image, const geometry::CameraModel& camera, FieldColor& out);
 
-  /// Fills out.lut from out.y/u/v and params (also used by tests).
-  void buildLut(FieldColor& out) const;
-
-private:
-  float lutY = -1.f, lutU = -1.f, lutV = -1.f;  ///< colour the cached LUT was built for
-  bool lutValid = false;
-  FieldColor::Lut cached{};
+  /// Sets the classification thresholds of out from out.y/u/v/spreads and params.
+  void setThresholds(FieldColor& out) const;
 };
 }  // namespace eeball

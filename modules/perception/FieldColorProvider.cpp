@@ -6,8 +6,10 @@ void FieldColorProvider::init()
   p.sampleStep = sampleStep;
   p.minSupport = minSupport;
   p.minFieldChroma = minFieldChroma;
-  p.fieldChromaTolerance = fieldChromaTolerance;
-  p.fieldChromaToleranceRel = fieldChromaToleranceRel;
+  p.minAlong = minAlong;
+  p.acrossTolerance = acrossTolerance;
+  p.acrossSpread = acrossSpread;
+  p.acrossRel = acrossRel;
   p.fieldYMinFactor = fieldYMinFactor;
   p.fieldYMaxFactor = fieldYMaxFactor;
   p.whiteYFactor = whiteYFactor;

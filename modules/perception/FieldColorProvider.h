@@ -15,10 +15,12 @@ MODULE(FieldColorProvider,
   PROVIDES(FieldColor),
   PARAMETER(int, sampleStep, 8, 1, 64),                   // px between samples
   PARAMETER(float, minSupport, 0.08f, 0.f, 1.f),          // share of samples at the peak, else invalid
-  PARAMETER(float, minFieldChroma, 5.f, 0.f, 128.f),      // |chroma - 128| of a field colour at least
-  PARAMETER(float, fieldChromaTolerance, 12.f, 0.f, 128.f),  // chroma distance to the scaled field chroma
-  PARAMETER(float, fieldChromaToleranceRel, 0.35f, 0.f, 4.f),  // ... plus this share of |field chroma|
-  PARAMETER(float, fieldYMinFactor, 0.4f, 0.f, 1.f),      // field luminance >= this * field y
+  PARAMETER(float, minFieldChroma, 6.f, 0.f, 128.f),      // greenness (128-u)+(128-v) of a field sample at least
+  PARAMETER(float, minAlong, 0.5f, 0.f, 1.f),            // field: chroma along g >= this * |g| * y/fieldY
+  PARAMETER(float, acrossTolerance, 3.f, 0.f, 128.f),     // field: chroma across g <= this ...
+  PARAMETER(float, acrossSpread, 2.5f, 0.f, 10.f),        // ... + this * field chroma std ...
+  PARAMETER(float, acrossRel, 0.3f, 0.f, 4.f),            // ... + this * |g| * y/fieldY
+  PARAMETER(float, fieldYMinFactor, 0.5f, 0.f, 1.f),      // field luminance >= this * field y
   PARAMETER(float, fieldYMaxFactor, 1.8f, 1.f, 10.f),     // field luminance <= this * field y
   PARAMETER(float, whiteYFactor, 1.3f, 1.f, 10.f),        // white: y >= max(this * field y, field y + delta)
   PARAMETER(float, whiteYMinDelta, 25.f, 0.f, 255.f),

@@ -20,7 +20,6 @@ void ScanLineScanner::scan(const Image& image, const geometry::CameraModel& came
     return;
   const int columns = w / spacing;
   const int maxLevel = std::max(0, params.maxLevel);
-  const uint8_t* lut = color.lut.data();
   const size_t rowStep = image.yuyv.step[0];
   const uint8_t* base = image.yuyv.data;
 
@@ -64,7 +63,7 @@ void ScanLineScanner::scan(const Image& image, const geometry::CameraModel& came
         nextCheck = y + 8;
       }
       const size_t off = static_cast<size_t>(y) * rowStep;
-      const uint8_t c = lut[FieldColor::lutIndex(col[off], chroma[off], chroma[off + 2])];
+      const uint8_t c = static_cast<uint8_t>(color.classify(col[off], chroma[off], chroma[off + 2]));
       if(c != current)
       {
         if(current != 255)

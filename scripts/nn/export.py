@@ -205,8 +205,11 @@ def _concrete(model, shape):
 
 
 def write_tflite(model, shape, path: Path) -> None:
+    """Float32 .tflite of the model with frozen weights (BN folded by the converter)."""
     import tensorflow as tf
-    conv = tf.lite.TFLiteConverter.from_concrete_functions([_concrete(model, shape)], model)
+    from tensorflow.python.framework.convert_to_constants import convert_variables_to_constants_v2
+    frozen = convert_variables_to_constants_v2(_concrete(model, shape))
+    conv = tf.lite.TFLiteConverter.from_concrete_functions([frozen])
     Path(path).write_bytes(conv.convert())
 
 

@@ -44,7 +44,9 @@ def file_utime(index: int) -> int:
 def render_frame_full(seed: int, index: int, camera: int, clean: bool = False,
                       renderer: Renderer | None = None) -> Frame:
     scene = random_scene(seed, index)
-    return (renderer or _renderer).render(scene, camera, camera_rng(seed, index, camera), clean=clean)
+    f = (renderer or _renderer).render(scene, camera, camera_rng(seed, index, camera), clean=clean)
+    f.gt["scenario"] = "random"
+    return f
 
 
 def render_frame(seed: int, index: int, camera: int, clean: bool = False):

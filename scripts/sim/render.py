@@ -275,11 +275,12 @@ class Renderer:
             ra, rb = max(ra - r0, 0), max(rb - r0, 0)
             if ra >= rb:
                 continue
-            dx = X[ra:rb, c0:c1] - float(c[0])
-            dy = Y[ra:rb, c0:c1] - float(c[1])
-            ct, st = math.cos(th), math.sin(th)
-            q = ((ct * dx + st * dy) / a) ** 2 + ((-st * dx + ct * dy) / b) ** 2
-            light[ra:rb, c0:c1] *= 1 - strength * np.exp(-0.5 * q)
+            with np.errstate(invalid="ignore", over="ignore"):
+                dx = X[ra:rb, c0:c1] - float(c[0])
+                dy = Y[ra:rb, c0:c1] - float(c[1])
+                ct, st = math.cos(th), math.sin(th)
+                q = ((ct * dx + st * dy) / a) ** 2 + ((-st * dx + ct * dy) / b) ** 2
+                light[ra:rb, c0:c1] *= 1 - strength * np.exp(-0.5 * q)
 
     def _robot(self, robot, view, img, depth, obj, dX, dY, dZ, lig):
         """A robot: all its ellipsoids at once (vectorised over parts) when it is small in

@@ -1,11 +1,15 @@
-"""YUYV (YUV 4:2:2) packing and unpacking, BT.601 full range ("JPEG" YUV).
+"""YUYV (YUV 4:2:2) packing and unpacking, BT.601 full range ("JPEG" YCbCr).
 
-Encoding is OpenCV's ``COLOR_RGB2YUV`` (Y = 0.299 R + 0.587 G + 0.114 B,
-U = 0.564 (B - Y) + 128, V = 0.713 (R - Y) + 128, all in 0..255), the chroma of
-each horizontal pixel pair averaged.  Decoding repeats each pair's chroma and uses
-OpenCV's ``COLOR_YUV2RGB`` (full range).  NOTE: OpenCV's ``COLOR_YUV2RGB_YUYV``
-is *limited range* (Y 16..235) and must not be used for these images; decode as
-``yuyv_to_rgb`` does (C++: split, repeat chroma, full-range BT.601).
+  Y = 0.299 R + 0.587 G + 0.114 B,  U = Cb = 128 + 0.564 (B - Y),  V = Cr = 128 + 0.713 (R - Y)
+  R = Y + 1.403 (V - 128),  G = Y - 0.714 (V - 128) - 0.344 (U - 128),  B = Y + 1.773 (U - 128)
+
+all in 0..255 (no 16..235 head/foot room), which is OpenCV's ``COLOR_RGB2YCrCb`` /
+``COLOR_YCrCb2RGB`` with the channels reordered.  The chroma of each horizontal pixel
+pair is the rounded mean of the pair; decoding repeats it for both pixels.
+
+NOTE: OpenCV's ``COLOR_RGB2YUV`` is *not* this (it uses the analogue 0.492 / 0.877
+scaling), and ``COLOR_YUV2RGB_YUYV`` is *limited range* (Y 16..235): neither matches
+these images.
 """
 from __future__ import annotations
 
@@ -16,10 +20,10 @@ import numpy as np
 def rgb_to_yuv422(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """uint8 RGB (H, W, 3), W even -> (Y (H, W), U (H, W/2), V (H, W/2)), uint8; the chroma
     of each horizontal pixel pair is the rounded mean of the pair."""
-    yuv = cv2.cvtColor(rgb, cv2.COLOR_RGB2YUV)
-    h, w = yuv.shape[:2]
-    half = cv2.resize(yuv, (w // 2, h), interpolation=cv2.INTER_AREA)
-    return yuv[:, :, 0], half[:, :, 1], half[:, :, 2]
+    ycc = cv2.cvtColor(rgb, cv2.COLOR_RGB2YCrCb)
+    h, w = ycc.shape[:2]
+    half = cv2.resize(ycc, (w // 2, h), interpolation=cv2.INTER_AREA)
+    return ycc[:, :, 0], half[:, :, 2], half[:, :, 1]
 
 
 def pack_yuyv(y: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -46,4 +50,5 @@ def yuyv_to_rgb(yuyv: np.ndarray, width: int | None = None, height: int | None =
     q = a.reshape(h, w2 // 4, 4)
     y = q[:, :, 0::2].reshape(h, w2 // 2)
     uv = cv2.resize(np.ascontiguousarray(q[:, :, 1::2]), (w2 // 2, h), interpolation=cv2.INTER_NEAREST)
-    return cv2.cvtColor(cv2.merge([np.ascontiguousarray(y), uv[:, :, 0], uv[:, :, 1]]), cv2.COLOR_YUV2RGB)
+    return cv2.cvtColor(cv2.merge([np.ascontiguousarray(y), uv[:, :, 1], uv[:, :, 0]]),
+                        cv2.COLOR_YCrCb2RGB)

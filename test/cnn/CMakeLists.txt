@@ -29,3 +29,13 @@ foreach(level ${EEBALL_CNN_LEVELS})
     set_tests_properties(cnn.kernels.${level} PROPERTIES SKIP_RETURN_CODE 77)
   endif()
 endforeach()
+
+add_executable(cnn_model_file_test cnn_model_file_test.cpp)
+target_link_libraries(cnn_model_file_test PRIVATE eeball_cnn)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+add_test(NAME cnn.model_file COMMAND cnn_model_file_test ${CNN_MODELS}/ball_stage1.eenn ${CNN_MODELS}/ball_stage2.eenn
+                                     ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+
+add_executable(cnn_api_test cnn_api_test.cpp)
+target_link_libraries(cnn_api_test PRIVATE eeball_cnn Threads::Threads)
+add_test(NAME cnn.api COMMAND cnn_api_test ${CNN_MODELS}/ball_stage1.eenn ${CNN_MODELS}/ball_stage2.eenn)

@@ -153,6 +153,14 @@ void testParameters()
   CHECK_THROWS_WITH(framework::ModuleManager mm(writeConfig("p_module", "[providers]\nRepA = \"ProviderA\"\n[parameters.Nobody]\nx = 1\n")),
                     "p_module.toml:", "[parameters.Nobody]: unknown module");
   CHECK_THROWS_WITH(framework::ModuleManager mm("/nonexistent/dir/none.toml"), "/nonexistent/dir/none.toml", "cannot open");
+  // Non-ASCII is fine in comments and strings, an error elsewhere (toml++ 3.3 has undefined behaviour there).
+  {
+    framework::ModuleManager mm(writeConfig("utf8_ok", "# Zeit in µs\n[providers]\nRepA = \"ProviderA\"\n"
+                                                       "[parameters.ProviderA]\nlabel = \"Ballgröße\" # ok\n"));
+    CHECK(mm.describe().find("Ballgröße") != std::string::npos);
+  }
+  CHECK_THROWS_WITH(framework::ModuleManager mm(writeConfig("utf8_bad", "[providers]\nRepA = \"ProviderA\"\n\xc6\x98\n")),
+                    "utf8_bad.toml:3:1:", "non-ASCII character outside a comment or string");
   CHECK_THROWS_WITH(framework::ModuleManager mm(writeConfig("no_providers", "[parameters]\n")), "no_providers.toml", "missing table [providers]");
 }
 

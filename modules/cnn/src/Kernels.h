@@ -22,10 +22,12 @@ struct VSse
   static constexpr int W = 4;
   static EEB_INLINE T zero() { return _mm_setzero_ps(); }
   static EEB_INLINE T set1(float v) { return _mm_set1_ps(v); }
-  static EEB_INLINE T load(const float* p) { return _mm_loadu_ps(p); }
+  // every 4-float access of the kernels is 16-byte aligned (Layout.h), so legacy-SSE
+  // instructions can take them as memory operands
+  static EEB_INLINE T load(const float* p) { return _mm_load_ps(p); }
   static EEB_INLINE T bcast(const float* p) { return _mm_set1_ps(*p); }
-  static EEB_INLINE T bcast4(const float* p) { return _mm_loadu_ps(p); }
-  static EEB_INLINE void store(float* p, T v) { _mm_storeu_ps(p, v); }
+  static EEB_INLINE T bcast4(const float* p) { return _mm_load_ps(p); }
+  static EEB_INLINE void store(float* p, T v) { _mm_store_ps(p, v); }
   static EEB_INLINE T fma(T a, T b, T c) { return _mm_add_ps(_mm_mul_ps(a, b), c); }
   static EEB_INLINE T max(T a, T b) { return _mm_max_ps(a, b); }
   static EEB_INLINE T mul(T a, T b) { return _mm_mul_ps(a, b); }

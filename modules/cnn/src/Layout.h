@@ -19,42 +19,53 @@ constexpr int kXSize = 33 * kXRowStride;
 
 struct alignas(64) Buffers
 {
-  float x[kXSize];            // input as float, pixel-parity split (see above)
-  float t1[16 * 16 * 4];      // sep1 depthwise out (lane 3 zero)
-  float f[16 * 16 * 8];       // FEATURES (SIMD levels): sep1 out, planar blocks, see featureOffset()
-  float fRef[16 * 16 * 8];    // FEATURES (scalar level): NHWC [16][16][8]
-  float g[17 * 17 * 4];       // conv1 out, [17][17][4] zero row/col 16
-  float t2[8 * 8 * 8];        // sep2 depthwise out
-  float h[8 * 8 * 16];        // sep2 out
-  float c3[9 * 9 * 8];        // conv2 out, [9][9][8] zero row/col 8
-  float t3[4 * 4 * 32];       // sep3 depthwise out
-  float m[4 * 4 * 24];        // sep3 out (20 used)
-  float c4[5 * 5 * 16];       // conv3 out, [5][5][16] (12 used) zero row/col 4
-  float t4[2 * 2 * 96];       // sep4 depthwise out
-  float n[2 * 2 * 32];        // sep4 out
-  float p[2 * 2 * 16];        // conv4 out = flatten(64)
-  float pooled[8 * 8 * 8];    // exit max pool
-  float out[8];
+  alignas(32) float x[kXSize]; // input as float, pixel-parity split (see above)
+  alignas(32) float t1[16 * 16 * 4]; // sep1 depthwise out (lane 3 zero)
+  alignas(32) float f[16 * 16 * 8]; // FEATURES (SIMD levels): sep1 out, planar blocks, see featureOffset()
+  alignas(32) float fRef[16 * 16 * 8]; // FEATURES (scalar level): NHWC [16][16][8]
+  alignas(32) float g[17 * 17 * 4]; // conv1 out, [17][17][4] zero row/col 16
+  alignas(32) float t2[8 * 8 * 8]; // sep2 depthwise out
+  alignas(32) float h[8 * 8 * 16]; // sep2 out
+  alignas(32) float c3[9 * 9 * 8]; // conv2 out, [9][9][8] zero row/col 8
+  alignas(32) float t3[4 * 4 * 32]; // sep3 depthwise out
+  alignas(32) float m[4 * 4 * 24]; // sep3 out (20 used)
+  alignas(32) float c4[5 * 5 * 16]; // conv3 out, [5][5][16] (12 used) zero row/col 4
+  alignas(32) float t4[2 * 2 * 96]; // sep4 depthwise out
+  alignas(32) float n[2 * 2 * 32]; // sep4 out
+  alignas(32) float p[2 * 2 * 16]; // conv4 out = flatten(64)
+  alignas(32) float pooled[8 * 8 * 8]; // exit max pool
+  alignas(32) float out[8];
 };
 
 struct alignas(64) Packed
 {
   float alpha;
   float exitBias;
-  float l1dw[9][8];        // tap (dy*3+dx) x [w_r w_g w_b 0] duplicated for two pixels
-  float l1pw[4][8];        // rows r,g,b,0 x 8
-  float l1b[8];
-  float c1w[8][4], c1b[4];
-  float s2dw[9][8], s2pw[8][16], s2b[16];
-  float c2w[16][8], c2b[8];
-  float s3dw[9][32], s3pw[32][24], s3b[24];
-  float c3w[20][16], c3b[16];
-  float s4dw[9][96], s4pw[96][32], s4b[32];
-  float c4w[32][16], c4b[16];
-  float dw[64][4], db[4];
-  float ew[512];            // exit dense, Keras order (y, x, c) of the pooled 8x8x8
-  float ew8[8 * 2 * 8 * 8];  // exit dense for the planar features, W = 8: [y'][xb][c][lane]
-  float ew4[8 * 4 * 8 * 4];  // the same for W = 4
+  alignas(32) float l1dw[9][8]; // tap (dy*3+dx) x [w_r w_g w_b 0] duplicated for two pixels
+  alignas(32) float l1pw[4][8]; // rows r,g,b,0 x 8
+  alignas(32) float l1b[8];
+  alignas(32) float c1w[8][4];
+  alignas(32) float c1b[4];
+  alignas(32) float s2dw[9][8];
+  alignas(32) float s2pw[8][16];
+  alignas(32) float s2b[16];
+  alignas(32) float c2w[16][8];
+  alignas(32) float c2b[8];
+  alignas(32) float s3dw[9][32];
+  alignas(32) float s3pw[32][24];
+  alignas(32) float s3b[24];
+  alignas(32) float c3w[20][16];
+  alignas(32) float c3b[16];
+  alignas(32) float s4dw[9][96];
+  alignas(32) float s4pw[96][32];
+  alignas(32) float s4b[32];
+  alignas(32) float c4w[32][16];
+  alignas(32) float c4b[16];
+  alignas(32) float dw[64][4];
+  alignas(32) float db[4];
+  alignas(32) float ew[512]; // exit dense, Keras order (y, x, c) of the pooled 8x8x8
+  alignas(32) float ew8[8 * 2 * 8 * 8]; // exit dense for the planar features, W = 8: [y'][xb][c][lane]
+  alignas(32) float ew4[8 * 4 * 8 * 4]; // the same for W = 4
 };
 
 // Stage-1 features of the SIMD levels (vector width W = 4 or 8): blocks of W pixels of one row,

@@ -130,7 +130,26 @@ int main(int argc, char** argv)
         sink = net.stage1(vec.patch(i), scratch);
         sink = net.stage2(scratch).x;
       });
+      // mean per patch over the patch distribution: whole passes over all patches, one clock pair
+      // per pass (robust to preemption outliers: the median pass is reported)
+      auto passes = [&](auto&& fn) {
+        std::vector<double> t;
+        for(int rep = 0; rep < std::max(5, n / np); ++rep)
+        {
+          const auto a = Clock::now();
+          for(int i = 0; i < np; ++i)
+            fn(i);
+          const auto b = Clock::now();
+          if(rep > 0)
+            t.push_back(std::chrono::duration<double, std::micro>(b - a).count() / np);
+        }
+        return stats(t);
+      };
+      const Stats eePass = passes([&](int i) { sink = float(net.detect(vec.patch(i), scratch, r)); });
+      const Stats fullPass = passes([&](int i) { sink = net.full(vec.patch(i), scratch).x; });
       std::printf("%s\"%s\": {", first ? "" : ", ", cnn::levelName(l));
+      print("ee_pass_mean", eePass, true);
+      print("full_pass_mean", fullPass, true);
       print("full", full, true);
       print("stage1", st1, true);
       print("stage2", st2, true);

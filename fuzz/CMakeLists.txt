@@ -1,0 +1,16 @@
+# libFuzzer targets (configure with clang and -DEEBALL_FUZZ=ON; scripts/fuzz.sh does it).
+if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  message(FATAL_ERROR "EEBALL_FUZZ needs clang (CXX=clang++)")
+endif()
+set(FUZZ_FLAGS -fsanitize=fuzzer,address,undefined -fno-omit-frame-pointer)
+
+function(eeball_fuzzer name)
+  add_executable(${name} ${name}.cpp)
+  target_compile_options(${name} PRIVATE ${FUZZ_FLAGS})
+  target_link_options(${name} PRIVATE ${FUZZ_FLAGS})
+  target_link_libraries(${name} PRIVATE ${ARGN})
+endfunction()
+
+eeball_fuzzer(image_receiver_fuzz "$<LINK_LIBRARY:WHOLE_ARCHIVE,eeball_infrastructure>" eeball_framework)
+eeball_fuzzer(config_fuzz "$<LINK_LIBRARY:WHOLE_ARCHIVE,eeball_infrastructure>"
+              "$<LINK_LIBRARY:WHOLE_ARCHIVE,eeball_modeling>" "$<LINK_LIBRARY:WHOLE_ARCHIVE,eeball_behaviour>" eeball_framework)
