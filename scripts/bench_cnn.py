@@ -11,8 +11,9 @@ Python timing overhead is measured and reported separately (python_overhead_us) 
 subtracted for the speed-up figures (speedup_* use the peer's median minus that overhead).
 
 Early-exit mean (ee_mean_us): ours is the measured mean per patch of the full pipeline
-(stage 1, stage 2 only when the exit does not reject) over whole passes through the test-vector
-patches (median pass; full_pass_mean_us is the same for the full CNN);
+(stage 1, stage 2 only when the exit does not reject) over the test-vector patches (each patch
+timed in 7 rounds, its median taken, then the mean over patches; full_pass_mean_us is the same
+for the full CNN);
 for the peers it is stage1 + (1 - exit_rate) * stage2 with the same exit rate. Until a trained
 model and a real validation set exist, the exit rate is the one measured on the exported
 test-vector patches (see "exit_rate_source").

@@ -110,7 +110,7 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
   const float width = static_cast<float>(eh.hi - eh.lo + step);
   float xc;
   float sW;
-  bool onLine = false;
+  bool onLine = false, mergedSide = false;
   if(eh.tooLongLo && eh.tooLongHi)
   {
     // inside a long horizontal non-field stretch (a ball on a line, in front of a robot): keep the column
@@ -128,6 +128,7 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
     }
     xc = eh.tooLongHi ? eh.lo + r : eh.hi + step - r;
     sW = 0.5f;
+    mergedSide = true;
   }
   else if(eh.cutLo != eh.cutHi)
   {
@@ -168,20 +169,17 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
     ycNew = ev.hi + vstep - r;  // cut by the image top
     sH = height >= 0.3f * r ? 0.7f : 0.f;
   }
-  else if(ev.tooLongLo && !ev.tooLongHi)
+  else if(ev.tooLongLo || ev.tooLongHi)
   {
-    ycNew = ev.hi + vstep - r;  // merged with something above: rests on the ground below
+    // merged vertically too: only a ball in front of something above it (resting on the field
+    // below) is plausible, and only when the horizontal extent was bounded
+    if(onLine || !ev.tooLongLo || ev.tooLongHi || ev.cutHi || mergedSide)
+    {
+      TRACE(" v [%d, %d] long %d%d -> no bounded extent\n", ev.lo, ev.hi, ev.tooLongLo, ev.tooLongHi);
+      return;
+    }
+    ycNew = ev.hi + vstep - r;
     sH = 0.5f;
-  }
-  else if(ev.tooLongHi && !ev.tooLongLo)
-  {
-    ycNew = ev.lo + r;
-    sH = 0.3f;
-  }
-  else if(ev.tooLongHi && ev.tooLongLo)
-  {
-    ycNew = yc;
-    sH = 0.2f;
   }
   else
   {
@@ -189,6 +187,11 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
     if(ratio < (onLine ? params.minOnLineRatio : params.minRunRatio))
     {
       TRACE(" v [%d, %d] -> height ratio %.2f\n", ev.lo, ev.hi, ratio);
+      return;
+    }
+    if(onLine && ratio > params.maxRunRatio)
+    {
+      TRACE(" v [%d, %d] -> on-line height ratio %.2f\n", ev.lo, ev.hi, ratio);
       return;
     }
     sH = ratio > params.maxRunRatio ? 0.3f : fit(ratio);

@@ -3,6 +3,7 @@
 // deciding on a timer with an invalid model, so the robot searches.
 //
 //   build/bin/behaviour [--config config/behaviour.modules.toml] [--url URL] [--print-graph]
+#include <cerrno>
 #include <cstdio>
 #include <lcm/lcm-cpp.hpp>
 
@@ -101,6 +102,10 @@ int main(int argc, char** argv)
   {
     if(lcm.handleTimeout(staleMs) < 0)
     {
+      if(processes::stopRequested())
+        break;  // the stop signal interrupted the wait
+      if(errno == EINTR)
+        continue;  // another signal: wait again
       std::fprintf(stderr, "behaviour: LCM receive failed\n");
       return 3;
     }

@@ -3,6 +3,7 @@
 // percepts come, on a timer so that the model's timeout fires.
 //
 //   build/bin/localization [--config config/localization.modules.toml] [--url URL] [--print-graph]
+#include <cerrno>
 #include <cstdio>
 #include <lcm/lcm-cpp.hpp>
 
@@ -108,6 +109,10 @@ int main(int argc, char** argv)
     const int64_t before = loc.lastPerceptWall;
     if(lcm.handleTimeout(tickMs) < 0)
     {
+      if(processes::stopRequested())
+        break;  // the stop signal interrupted the wait
+      if(errno == EINTR)
+        continue;  // another signal: wait again
       std::fprintf(stderr, "localization: LCM receive failed\n");
       return 3;
     }

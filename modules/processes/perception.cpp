@@ -7,6 +7,7 @@
 // Exits 2 with one message naming the file and line when the configuration or a
 // model file is unusable, before subscribing to anything. SIGINT/SIGTERM stop it.
 #include <atomic>
+#include <cerrno>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -136,7 +137,7 @@ int main(int argc, char** argv)
 
   std::thread receiver([&] {
     while(!processes::stopRequested())
-      if(lcm.handleTimeout(50) < 0)
+      if(lcm.handleTimeout(50) < 0 && !processes::stopRequested() && errno != EINTR)
       {
         std::fprintf(stderr, "perception: LCM receive failed\n");
         processes::requestStop();

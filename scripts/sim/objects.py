@@ -184,6 +184,17 @@ _NAO_PARTS = [
 ]
 
 
+_P_NAMES = [p[0] for p in _NAO_PARTS]
+_P_C = np.array([p[1] for p in _NAO_PARTS], float)
+_P_S = np.array([p[2] for p in _NAO_PARTS], float)
+_P_KEY = [p[3] for p in _NAO_PARTS]
+_P_KS = np.array([0.06 if p[4] == "matte" else 0.35 for p in _NAO_PARTS], np.float32)
+_P_HEAD = np.array([p[4] == "head" for p in _NAO_PARTS])
+_P_LOWER = np.array([n.startswith(("foot", "sole", "ankle", "shin", "knee")) for n in _P_NAMES])
+_P_KNEE = np.array([n.startswith(("knee", "thigh")) for n in _P_NAMES])
+_P_ARM = np.array([n.startswith(("uarm", "farm")) for n in _P_NAMES])
+
+
 @dataclass
 class Robot:
     x: float
@@ -217,6 +228,23 @@ class Robot:
             out.append(Prim("ellipsoid", base + rb @ c, rb, np.array(s, float), cols[ck],
                             self.obj, mat))
         return out
+
+    def part_arrays(self):
+        """Vectorised parts: (R local->field, centres (K, 3) field, semi-axes (K, 3),
+        albedo (K, 3), specular (K,), head mask (K,))."""
+        rb = rot_z(self.theta)
+        base = np.array([self.x, self.y, 0.0])
+        if self.fallen:
+            rb = rb @ rot_y(-self.fallen * math.pi / 2)
+            base = base + np.array([0, 0, 0.075])
+        c = _P_C.copy()
+        c[~_P_LOWER, 2] -= self.crouch
+        c[_P_KNEE, 0] += self.crouch * 0.6
+        c[_P_ARM, 1] += np.sign(c[_P_ARM, 1]) * self.arm_out
+        cols = {"white": (self.white,) * 3, "grey": (self.grey,) * 3, "dark": (0.13,) * 3,
+                "jersey": JERSEY_COLOURS[self.jersey]}
+        alb = np.array([cols[k] for k in _P_KEY], np.float32)
+        return rb, base + c @ rb.T, _P_S, alb, _P_KS, _P_HEAD
 
     def bounds(self) -> np.ndarray:
         """Corners of a box (field frame) that contains the whole robot."""

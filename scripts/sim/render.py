@@ -282,70 +282,141 @@ class Renderer:
                 q = ((ct * dx + st * dy) / a) ** 2 + ((-st * dx + ct * dy) / b) ** 2
                 light[ra:rb, c0:c1] *= 1 - strength * np.exp(-0.5 * q)
 
-    def _robot(self, robot, view, img, depth, obj, dX, dY, dZ, lig):
-        """A robot: all its ellipsoids at once (vectorised over parts) when it is small in
-        the image, part by part (each in its own box) when it is large."""
+    def _robot(self, robot, view, img, depth, obj, dX, dY, dZ, lig, max_px=40000):
+        """One robot: its ellipsoids (sharing the robot's rotation) are intersected in the
+        robot's image box (a coarser grid when the box is large), nearest hit kept, then
+        shaded once (deferred)."""
         h, w = depth.shape
-        prims = robot.prims()
-        box = robot.bounds()
-        rect = _rect(view, box, w, h)
+        rect = _rect(view, robot.bounds(), w, h)
         if rect is None:
             return
         r0, r1, c0, c1 = rect
-        if (r1 - r0) * (c1 - c0) > 6000:
-            self._group(prims, view, img, depth, obj, dX, dY, dZ, lig)
-            return
-        o = np.array([float(a) for a in view.t_f])
-        Rb = prims[0].R                      # all parts share the robot's rotation
-        C = np.array([p.c for p in prims])   # (K, 3) field
-        S = np.array([p.size for p in prims])
-        Cl = (C - o) @ Rb                    # part centres relative to the camera, robot axes
-        DX, DY, DZ = dX[r0:r1, c0:c1].ravel(), dY[r0:r1, c0:c1].ravel(), dZ[r0:r1, c0:c1].ravel()
+        Rb, C, S, alb_k, ks_k, head_k = robot.part_arrays()
+        K = len(C)
+        s = max(1, int(math.ceil(math.sqrt((r1 - r0) * (c1 - c0) / max_px))))
+        intr = view.intr
+        if s == 1:
+            DX, DY, DZ = dX[r0:r1, c0:c1], dY[r0:r1, c0:c1], dZ[r0:r1, c0:c1]
+        else:
+            hc, wc = -(-(r1 - r0) // s), -(-(c1 - c0) // s)
+            u = c0 + (np.arange(wc) + 0.5) * s
+            v = r0 + (np.arange(hc) + 0.5) * s
+            DX, DY, DZ = _dirs(view.R_f, (-(u - intr.cx) / intr.fx).astype(np.float32),
+                               (-(v - intr.cy) / intr.fy).astype(np.float32))
+        gh, gw = DX.shape
+        o = view.t_f
         Rf = Rb.astype(np.float32)
         lx = DX * Rf[0, 0] + DY * Rf[1, 0] + DZ * Rf[2, 0]
         ly = DX * Rf[0, 1] + DY * Rf[1, 1] + DZ * Rf[2, 1]
         lz = DX * Rf[0, 2] + DY * Rf[1, 2] + DZ * Rf[2, 2]
-        inv = (1.0 / S).astype(np.float32)
-        ox, oy, oz = [(-Cl[:, k] * inv[:, k]).astype(np.float32)[:, None] for k in range(3)]
-        ex, ey, ez = lx[None, :] * inv[:, 0:1], ly[None, :] * inv[:, 1:2], lz[None, :] * inv[:, 2:3]
-        a = ex * ex + ey * ey + ez * ez
-        b = ex * ox + ey * oy + ez * oz
-        cc = ox * ox + oy * oy + oz * oz - 1
-        disc = b * b - cc * a
-        with np.errstate(invalid="ignore"):
-            t = (-b - np.sqrt(disc)) / a
-        t[~((disc >= 0) & (t > 0))] = np.inf
-        k = np.argmin(t, axis=0)
-        tmin = t[k, np.arange(t.shape[1])]
-        dsub = depth[r0:r1, c0:c1].ravel()
-        m = tmin < dsub
-        if not m.any():
+        Cl = (C - o) @ Rb                     # part centres from the camera, robot axes
+        inv = 1.0 / S
+        oxyz = (-Cl * inv).astype(np.float32)  # ray origin in each part's unit-sphere frame
+        cc = (oxyz ** 2).sum(1) - 1
+        tbest = np.full((gh, gw), np.inf, np.float32)
+        kbest = np.zeros((gh, gw), np.int16)
+        if K * gh * gw <= 120_000:
+            ex = lx.ravel()[None, :] * inv[:, 0:1].astype(np.float32)
+            ey = ly.ravel()[None, :] * inv[:, 1:2].astype(np.float32)
+            ez = lz.ravel()[None, :] * inv[:, 2:3].astype(np.float32)
+            a = ex * ex + ey * ey + ez * ez
+            b = ex * oxyz[:, 0:1] + ey * oxyz[:, 1:2] + ez * oxyz[:, 2:3]
+            disc = b * b - cc[:, None].astype(np.float32) * a
+            with np.errstate(invalid="ignore"):
+                t = (-b - np.sqrt(disc)) / a
+            t[~((disc >= 0) & (t > 0))] = np.inf
+            k = np.argmin(t, axis=0)
+            tbest = t[k, np.arange(t.shape[1])].reshape(gh, gw)
+            kbest = k.reshape(gh, gw).astype(np.int16)
+        else:
+            # each part only in its own box: project its bounding-box corners
+            sgn = np.array([[a, b, c] for a in (-1, 1) for b in (-1, 1) for c in (-1, 1)], float)
+            corners = C[:, None, :] + (sgn[None, :, :] * S[:, None, :]) @ Rb.T
+            pc = view.field_to_cam(corners.reshape(-1, 3)).reshape(K, 8, 3)
+            for k in range(K):
+                if (pc[k, :, 0] <= 0.02).any():
+                    if (pc[k, :, 0] <= 0.02).all():
+                        continue
+                    a0, a1, b0, b1 = 0, gh, 0, gw
+                else:
+                    uv = view.project_cam(pc[k])
+                    a0 = max(int(math.floor((uv[:, 1].min() - r0) / s)) - 1, 0)
+                    a1 = min(int(math.ceil((uv[:, 1].max() - r0) / s)) + 1, gh)
+                    b0 = max(int(math.floor((uv[:, 0].min() - c0) / s)) - 1, 0)
+                    b1 = min(int(math.ceil((uv[:, 0].max() - c0) / s)) + 1, gw)
+                    if a0 >= a1 or b0 >= b1:
+                        continue
+                win = (slice(a0, a1), slice(b0, b1))
+                ix, iy, iz = (float(q) for q in inv[k])
+                ex, ey, ez = lx[win] * ix, ly[win] * iy, lz[win] * iz
+                a = ex * ex + ey * ey + ez * ez
+                b = ex * oxyz[k, 0] + ey * oxyz[k, 1] + ez * oxyz[k, 2]
+                disc = b * b - float(cc[k]) * a
+                with np.errstate(invalid="ignore"):
+                    t = (-b - np.sqrt(disc)) / a
+                m = (disc >= 0) & (t > 0) & (t < tbest[win])
+                np.copyto(tbest[win], t, where=m)
+                kbest[win][m] = k
+        hit = np.isfinite(tbest)
+        if s == 1:
+            hit &= tbest < depth[r0:r1, c0:c1]
+        if not hit.any():
             return
-        idx = np.nonzero(m)[0]
-        kk = k[idx]
-        tm = tmin[idx]
-        pl = np.stack([lx[idx], ly[idx], lz[idx]], 1) * tm[:, None] - Cl[kk].astype(np.float32)
-        n = (pl * (inv[kk] ** 2)) @ Rf.T
+        idx = np.nonzero(hit.ravel())[0]
+        kk = kbest.ravel()[idx]
+        tm = tbest.ravel()[idx]
+        L = np.stack([lx.ravel()[idx], ly.ravel()[idx], lz.ravel()[idx]], 1)
+        pl = L * tm[:, None] - Cl[kk].astype(np.float32)
+        invk = inv[kk].astype(np.float32)
+        n = (pl * invk * invk) @ Rf.T
         n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-9)
-        dd = np.stack([DX[idx], DY[idx], DZ[idx]], 1)
-        alb = np.array([p.colour for p in prims], np.float32)[kk]
-        heads = np.array([p.material == "head" for p in prims])[kk]
-        if heads.any():
-            nl = pl[heads] * inv[kk[heads]]
+        dd = np.stack([DX.ravel()[idx], DY.ravel()[idx], DZ.ravel()[idx]], 1)
+        alb = alb_k[kk]
+        hm = head_k[kk]
+        if hm.any():
+            nl = pl[hm] * invk[hm]
             face = (nl[:, 0] > 0.55) & (np.abs(nl[:, 2] + 0.1) < 0.55)
-            ah = alb[heads]
+            ah = alb[hm]
             ah[face] = 0.22
-            alb[heads] = ah
-        ks = np.array([0.35 if p.material != "matte" else 0.06 for p in prims], np.float32)[kk]
-        col = self._shade(n, dd, alb, ks, o[2] + tm * dd[:, 2], lig)
-        sub = img[r0:r1, c0:c1].reshape(-1, 3)
-        sub[idx] = col
-        img[r0:r1, c0:c1] = sub.reshape(r1 - r0, c1 - c0, 3)
-        dsub[idx] = tm
-        depth[r0:r1, c0:c1] = dsub.reshape(r1 - r0, c1 - c0)
-        osub = obj[r0:r1, c0:c1].ravel()
-        osub[idx] = robot.obj
-        obj[r0:r1, c0:c1] = osub.reshape(r1 - r0, c1 - c0)
+            alb[hm] = ah
+        col = self._shade(n, dd, alb, ks_k[kk], float(o[2]) + tm * dd[:, 2], lig)
+        if s == 1:
+            sub = img[r0:r1, c0:c1].reshape(-1, 3)
+            sub[idx] = col
+            img[r0:r1, c0:c1] = sub.reshape(r1 - r0, c1 - c0, 3)
+            dsub = depth[r0:r1, c0:c1].ravel()
+            dsub[idx] = tm
+            depth[r0:r1, c0:c1] = dsub.reshape(r1 - r0, c1 - c0)
+            osub = obj[r0:r1, c0:c1].ravel()
+            osub[idx] = robot.obj
+            obj[r0:r1, c0:c1] = osub.reshape(r1 - r0, c1 - c0)
+            return
+        cg = np.zeros((gh * gw, 3), np.float32)
+        cg[idx] = col
+        dep = np.where(hit, tbest, np.float32(np.inf))
+        self._composite_coarse(img, depth, obj, r0, r1, c0, c1, cg.reshape(gh, gw, 3), dep,
+                               np.where(hit, np.int16(robot.obj), np.int16(0)))
+
+    @staticmethod
+    def _composite_coarse(img, depth, obj, r0, r1, c0, c1, col, dep, ob):
+        """Upsample a coarse object rendering (colour, depth, id) into the image box with
+        soft edges and a per-pixel depth test."""
+        size = (c1 - c0, r1 - r0)
+        hit = np.isfinite(dep).astype(np.float32)
+        hit_up = cv2.resize(hit, size, interpolation=cv2.INTER_LINEAR)
+        col_up = cv2.resize(col, size, interpolation=cv2.INTER_LINEAR)
+        # misses take their nearest hit's depth so that the soft edge passes the z-test
+        dfill = cv2.erode(np.where(np.isfinite(dep), dep, 1e9).astype(np.float32),
+                          np.ones((3, 3), np.uint8))
+        dep_up = cv2.resize(dfill, size, interpolation=cv2.INTER_NEAREST)
+        ob_up = cv2.resize(ob, size, interpolation=cv2.INTER_NEAREST)
+        alpha = hit_up * (dep_up < depth[r0:r1, c0:c1])
+        col_up /= np.maximum(hit_up, 1e-3)[..., None]
+        sub = img[r0:r1, c0:c1]
+        sub += alpha[..., None] * (col_up - sub)
+        m = alpha > 0.5
+        np.copyto(depth[r0:r1, c0:c1], dep_up, where=m)
+        np.copyto(obj[r0:r1, c0:c1], ob_up, where=m)
 
     @staticmethod
     def _shade(n, dd, alb, ks, z, lig):
@@ -397,22 +468,7 @@ class Renderer:
             sl = (slice(a0, a1), slice(b0, b1))
             self._cast(p, o, DX[sl], DY[sl], DZ[sl], col[sl], dep[sl], ob[sl], lig)
         if s > 1:
-            size = (c1 - c0, r1 - r0)
-            hit = np.isfinite(dep).astype(np.float32)
-            hit_up = cv2.resize(hit, size, interpolation=cv2.INTER_LINEAR)
-            col_up = cv2.resize(col, size, interpolation=cv2.INTER_LINEAR)
-            # misses take their nearest hit's depth so that the soft edge passes the z-test
-            dfill = cv2.erode(np.where(np.isfinite(dep), dep, 1e9).astype(np.float32),
-                              np.ones((3, 3), np.uint8))
-            dep_up = cv2.resize(dfill, size, interpolation=cv2.INTER_NEAREST)
-            ob_up = cv2.resize(ob, size, interpolation=cv2.INTER_NEAREST)
-            alpha = hit_up * (dep_up < depth[r0:r1, c0:c1])
-            col_up /= np.maximum(hit_up, 1e-3)[..., None]
-            sub = img[r0:r1, c0:c1]
-            sub += alpha[..., None] * (col_up - sub)
-            m = alpha > 0.5
-            np.copyto(depth[r0:r1, c0:c1], dep_up, where=m)
-            np.copyto(obj[r0:r1, c0:c1], ob_up, where=m)
+            self._composite_coarse(img, depth, obj, r0, r1, c0, c1, col, dep, ob)
 
     @staticmethod
     def _cast(p, o, DX, DY, DZ, col, dep, ob, lig):

@@ -159,15 +159,22 @@ void testInputLayers(Rng& r)
   fill(Wk, 512, r);
   const float eb = r.next(-1.f, 1.f);
   alignas(64) static float ewp[1024];
-  const int nb = 16 / V::W;
-  for(int y = 0; y < 8; ++y)
-    for(int xb = 0; xb < nb; ++xb)
-      for(int c = 0; c < 8; ++c)
-        for(int l = 0; l < V::W; ++l)
-        {
-          const int x = xb * V::W + laneToX(V::W, l);
-          ewp[((y * nb + xb) * 8 + c) * V::W + l] = x % 2 == 0 ? Wk[(y * 8 + x / 2) * 8 + c] : 0.f;
-        }
+  if constexpr(V::W == 8)
+  {
+    for(int y = 0; y < 8; ++y)
+      for(int xb = 0; xb < 2; ++xb)
+        for(int c = 0; c < 8; ++c)
+          for(int l = 0; l < 4; ++l)
+            ewp[((y * 2 + xb) * 4 + c / 2) * 8 + (c % 2) * 4 + l] = Wk[(y * 8 + xb * 4 + l) * 8 + c];
+  }
+  else
+  {
+    for(int y = 0; y < 8; ++y)
+      for(int xb = 0; xb < 4; ++xb)
+        for(int c = 0; c < 8; ++c)
+          for(int l = 0; l < 4; ++l)
+            ewp[((y * 4 + xb) * 8 + c) * 4 + l] = l % 2 == 0 ? Wk[(y * 8 + xb * 2 + l / 2) * 8 + c] : 0.f;
+  }
   const float logit = cnn::kernels::exitLogitPlanar<V>(b.f, ewp, eb);
   cnn::ref::maxPool2x2(D, 16, 16, 8, C);
   float refLogit;

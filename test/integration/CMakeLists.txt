@@ -15,3 +15,4 @@ endfunction()
 
 eeball_pytest(messages.cpp_python_java_roundtrip test_messages.py)
 eeball_pytest(perception.process_counters test_perception_process.py NETNS)
+eeball_pytest(faults test_faults.py NETNS)

@@ -275,20 +275,17 @@ std::shared_ptr<PackedWeights> pack(const FoldedWeights& f)
   packConv(f.dw, f.db, 64, 3, &p->dw[0][0], 4, p->db);
   for(int i = 0; i < 512; ++i)
     p->ew[i] = f.ew[i];
-  // planar exit weights: the pooled value of a pixel pair sits in the lane of its left pixel
-  for(int w : {4, 8})
-  {
-    float* ewp = w == 8 ? p->ew8 : p->ew4;
-    const int nb = 16 / w;
-    for(int y = 0; y < 8; ++y)
-      for(int xb = 0; xb < nb; ++xb)
-        for(int c = 0; c < 8; ++c)
-          for(int l = 0; l < w; ++l)
-          {
-            const int x = xb * w + detail::laneToX(w, l);
-            ewp[((y * nb + xb) * 8 + c) * w + l] = x % 2 == 0 ? f.ew[(y * 8 + x / 2) * 8 + c] : 0.f;
-          }
-  }
+  // planar exit weights (see exitLogitPlanar)
+  for(int y = 0; y < 8; ++y)
+    for(int xb = 0; xb < 2; ++xb)
+      for(int c = 0; c < 8; ++c)
+        for(int l = 0; l < 4; ++l)
+          p->ew8[((y * 2 + xb) * 4 + c / 2) * 8 + (c % 2) * 4 + l] = f.ew[(y * 8 + xb * 4 + l) * 8 + c];
+  for(int y = 0; y < 8; ++y)
+    for(int xb = 0; xb < 4; ++xb)
+      for(int c = 0; c < 8; ++c)
+        for(int l = 0; l < 4; ++l)
+          p->ew4[((y * 4 + xb) * 8 + c) * 4 + l] = l % 2 == 0 ? f.ew[(y * 8 + xb * 2 + l / 2) * 8 + c] : 0.f;
   return p;
 }
 } // namespace

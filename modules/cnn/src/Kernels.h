@@ -288,24 +288,47 @@ EEB_INLINE void pointwiseInputPlanar(const float* t1, const float* w, const floa
 }
 
 // ---------------------------------------------------------------- exit head (planar features)
-/// 2x2 max pool of the planar features and dot with ewp ([8][16/W][8][W], zero at partner lanes).
+/// 2x2 max pool of the planar features and dot with the exit weights: W = 8: ewp [8 y][2 xb][4 c-pair][2][4]
+/// (pooled columns xb*4..+3 of channels c, c+1); W = 4: [8 y][4 xb][8 c][4], zero at partner lanes.
 template <class V>
 EEB_INLINE float exitLogitPlanar(const float* f, const float* ewp, float bias)
 {
   constexpr int W = V::W, NB = 16 / W;
   typename V::T acc[4] = {V::zero(), V::zero(), V::zero(), V::zero()};
-  EEB_UNROLL
-  for(int y = 0; y < 8; ++y)
+  if constexpr(W == 8)
+  {
+    // lanes l and l+4 are horizontal neighbours: pair two channels so no lane is wasted
     EEB_UNROLL
-    for(int xb = 0; xb < NB; ++xb)
+    for(int y = 0; y < 8; ++y)
       EEB_UNROLL
-      for(int c = 0; c < 8; ++c)
-      {
-        const typename V::T v = V::max(V::load(f + (((2 * y) * NB + xb) * 8 + c) * W),
-                                       V::load(f + (((2 * y + 1) * NB + xb) * 8 + c) * W));
-        const typename V::T m = V::max(v, V::poolPartner(v));
-        acc[c & 3] = V::fma(m, V::load(ewp + ((y * NB + xb) * 8 + c) * W), acc[c & 3]);
-      }
+      for(int xb = 0; xb < NB; ++xb)
+        EEB_UNROLL
+        for(int c = 0; c < 8; c += 2)
+        {
+          const float* r0 = f + (((2 * y) * NB + xb) * 8 + c) * W;
+          const float* r1 = f + (((2 * y + 1) * NB + xb) * 8 + c) * W;
+          const __m256 v0 = _mm256_max_ps(_mm256_loadu_ps(r0), _mm256_loadu_ps(r1));
+          const __m256 v1 = _mm256_max_ps(_mm256_loadu_ps(r0 + W), _mm256_loadu_ps(r1 + W));
+          const __m256 m = _mm256_max_ps(_mm256_permute2f128_ps(v0, v1, 0x20), _mm256_permute2f128_ps(v0, v1, 0x31));
+          // m = [pooled c | pooled c+1] for the pooled columns xb*4 .. xb*4+3
+          acc[(c / 2) & 3] = V::fma(m, _mm256_loadu_ps(ewp + ((y * NB + xb) * 4 + c / 2) * 8), acc[(c / 2) & 3]);
+        }
+  }
+  else
+  {
+    EEB_UNROLL
+    for(int y = 0; y < 8; ++y)
+      EEB_UNROLL
+      for(int xb = 0; xb < NB; ++xb)
+        EEB_UNROLL
+        for(int c = 0; c < 8; ++c)
+        {
+          const typename V::T v = V::max(V::load(f + (((2 * y) * NB + xb) * 8 + c) * W),
+                                         V::load(f + (((2 * y + 1) * NB + xb) * 8 + c) * W));
+          const typename V::T m = V::max(v, V::poolPartner(v));
+          acc[c & 3] = V::fma(m, V::load(ewp + ((y * NB + xb) * 8 + c) * W), acc[c & 3]);
+        }
+  }
   return V::hsum(V::add(V::add(acc[0], acc[1]), V::add(acc[2], acc[3]))) + bias;
 }
 

@@ -64,7 +64,7 @@ struct alignas(64) Packed
   alignas(32) float dw[64][4];
   alignas(32) float db[4];
   alignas(32) float ew[512]; // exit dense, Keras order (y, x, c) of the pooled 8x8x8
-  alignas(32) float ew8[8 * 2 * 8 * 8]; // exit dense for the planar features, W = 8: [y'][xb][c][lane]
+  alignas(32) float ew8[8 * 2 * 4 * 8]; // exit dense for the planar features, W = 8: [y'][xb][c/2][c%2][4]
   alignas(32) float ew4[8 * 4 * 8 * 4]; // the same for W = 4
 };
 

@@ -130,20 +130,27 @@ int main(int argc, char** argv)
         sink = net.stage1(vec.patch(i), scratch);
         sink = net.stage2(scratch).x;
       });
-      // mean per patch over the patch distribution: whole passes over all patches, one clock pair
-      // per pass (robust to preemption outliers: the median pass is reported)
+      // mean per patch over the patch distribution: every patch timed in 7 rounds (per call), its
+      // median taken (robust to preemption on a shared machine), then the mean over the patches
       auto passes = [&](auto&& fn) {
-        std::vector<double> t;
-        for(int rep = 0; rep < std::max(5, n / np); ++rep)
-        {
-          const auto a = Clock::now();
+        constexpr int rounds = 7;
+        std::vector<double> t(std::size_t(np) * rounds), per(np);
+        for(int rep = 0; rep < rounds; ++rep)
           for(int i = 0; i < np; ++i)
+          {
+            const auto a = Clock::now();
             fn(i);
-          const auto b = Clock::now();
-          if(rep > 0)
-            t.push_back(std::chrono::duration<double, std::micro>(b - a).count() / np);
+            const auto b = Clock::now();
+            t[std::size_t(i) * rounds + rep] = std::chrono::duration<double, std::micro>(b - a).count();
+          }
+        for(int i = 0; i < np; ++i)
+        {
+          std::sort(t.begin() + std::ptrdiff_t(i) * rounds, t.begin() + std::ptrdiff_t(i + 1) * rounds);
+          per[i] = t[std::size_t(i) * rounds + rounds / 2];
         }
-        return stats(t);
+        Stats s = stats(per);
+        s.median = s.mean; // the figure reported is the mean over patches
+        return s;
       };
       const Stats eePass = passes([&](int i) { sink = float(net.detect(vec.patch(i), scratch, r)); });
       const Stats fullPass = passes([&](int i) { sink = net.full(vec.patch(i), scratch).x; });
