@@ -5,9 +5,10 @@ Renders ``--frames N`` scenes of seed ``--seed S`` (top and bottom camera each,
 so 2N images), runs ``build/bin/extract_candidates`` on them (the C++ module
 code; nothing is re-implemented here) and reports
 
-* candidate recall: the share of balls at least 25 % visible and at least 3 px
-  in radius for which some candidate's patch box contains the ball centre,
-  broken down by visibility (0.25 .. 1.0) and by distance;
+* candidate recall: the share of balls at least 25 % visible (ground truth
+  ``visible_fraction`` >= 0.25: inside the image and not hidden) and at least
+  3 px in radius for which some candidate's patch box contains the ball centre,
+  broken down by the quantised ``visibility`` (0.25 .. 1.0) and by distance;
 * candidates per frame (mean, std, max) per camera and overall;
 * run time per frame of the candidate stage (field colour, scan lines, field
   boundary, candidates; median and p99) for the upper and the lower camera,
@@ -128,16 +129,19 @@ def evaluate(frames: list[dict]) -> dict:
         gt = fr.get("ground_truth") or {}
         if not gt.get("ball_visible"):
             continue
+        # "at least 25 % visible": the exact visible share (image border and occlusion), when the
+        # simulator gives it; the quantised visibility (any visible ball is >= 0.25) is the bucket
         vis = float(gt.get("visibility", 0.0))
+        frac = float(gt.get("visible_fraction", vis))
         radius = float(gt.get("radius", 0.0))
-        if vis < MIN_VISIBILITY or radius < MIN_RADIUS:
+        if frac < MIN_VISIBILITY or radius < MIN_RADIUS:
             continue
         u, v = gt["center"]
         k = next((i for i, c in enumerate(cands) if contains(c, u, v)), -1)
         hit = k >= 0
         balls += 1
         hits += hit
-        if vis >= 0.5:
+        if frac >= 0.5:
             balls50 += 1
             hits50 += hit
         if hit:

@@ -139,12 +139,20 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
   {
     xc = 0.5f * (eh.lo + eh.hi + step);
     const float ratio = width / (2.f * r);
-    if(ratio < params.minWidthRatio || ratio > params.maxWidthRatio)
+    if(ratio < params.minWidthRatio)
     {
       TRACE(" -> width ratio %.2f\n", ratio);
       return;
     }
-    sW = fit(ratio);
+    if(ratio > params.maxWidthRatio)
+    {
+      // wider than a ball (on a line, beside a robot's foot): keep the column, the height must fit
+      xc = x;
+      sW = 0.35f;
+      onLine = true;
+    }
+    else
+      sW = fit(ratio);
   }
   // the centre may lie outside the image (a ball cut by the border), by less than a radius
   xc = std::clamp(xc, -r, w + r);
@@ -173,18 +181,19 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
   {
     // merged vertically too: only a ball in front of something above it (resting on the field
     // below) is plausible, and only when the horizontal extent was bounded
-    if(onLine || !ev.tooLongLo || ev.tooLongHi || ev.cutHi || mergedSide)
+    if(onLine || !ev.tooLongLo || ev.tooLongHi || ev.cutHi)
     {
       TRACE(" v [%d, %d] long %d%d -> no bounded extent\n", ev.lo, ev.hi, ev.tooLongLo, ev.tooLongHi);
       return;
     }
     ycNew = ev.hi + vstep - r;
-    sH = 0.5f;
+    sH = mergedSide ? 0.3f : 0.5f;  // in front of a goal or robot: merged above (and on one side)
   }
   else
   {
     const float ratio = height / (2.f * r);
-    if(ratio < (onLine ? params.minOnLineRatio : params.minRunRatio))
+    const bool sideCut = eh.cutLo || eh.cutHi;
+    if(ratio < (onLine ? params.minOnLineRatio : sideCut ? params.minBorderRatio : params.minRunRatio))
     {
       TRACE(" v [%d, %d] -> height ratio %.2f\n", ev.lo, ev.hi, ratio);
       return;
@@ -251,6 +260,12 @@ void BallCandidateDetector::detect(const Image& img, const geometry::CameraModel
         const float r = static_cast<float>(*rm);
         const float ratio = (y1 - y0) / (2.f * r);
         const bool cutTop = y0 <= 0;
+        const bool borderColumn = line.x < lines.spacing || line.x >= img.width() - lines.spacing;
+        if(borderColumn && ratio >= params.minBorderRatio && ratio < params.minRunRatio)
+        {
+          tryHypothesis(u, mid, cutBottom);  // a chord of a ball cut by the left or right border
+          return;
+        }
         if(ratio < params.minRunRatio)
         {
           // a ball cut by the image border: the centre one radius inside the visible end

@@ -26,6 +26,7 @@ struct BallCandidateParams
   float ballRadius = 0.05f;        ///< m
   float minRadius = 2.0f;          ///< px: smaller expected balls are not looked for
   float minRunRatio = 0.3f;        ///< run length / expected diameter, lower bound
+  float minBorderRatio = 0.12f;    ///< lower bound for chords of balls cut by the left or right image border
   float maxRunRatio = 1.4f;        ///< upper bound; longer runs get the "resting on the ground" tries
   float maxGapRatio = 0.2f;        ///< field gaps inside a run up to this * radius (>= 1 px) are bridged
   float minWidthRatio = 0.45f;     ///< horizontal extent / expected diameter, lower bound
@@ -44,6 +45,7 @@ struct BallCandidateParams
     v("ballRadius", ballRadius, 0.01f, 1.f);
     v("minRadius", minRadius, 0.f, 100.f);
     v("minRunRatio", minRunRatio, 0.f, 2.f);
+    v("minBorderRatio", minBorderRatio, 0.f, 2.f);
     v("maxRunRatio", maxRunRatio, 0.5f, 10.f);
     v("maxGapRatio", maxGapRatio, 0.f, 2.f);
     v("minWidthRatio", minWidthRatio, 0.f, 2.f);

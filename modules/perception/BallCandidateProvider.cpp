@@ -6,6 +6,7 @@ void BallCandidateProvider::init()
   p.ballRadius = ballRadius;
   p.minRadius = minRadius;
   p.minRunRatio = minRunRatio;
+  p.minBorderRatio = minBorderRatio;
   p.maxRunRatio = maxRunRatio;
   p.maxGapRatio = maxGapRatio;
   p.minWidthRatio = minWidthRatio;

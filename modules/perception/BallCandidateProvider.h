@@ -26,6 +26,7 @@ MODULE(BallCandidateProvider,
   PARAMETER(float, ballRadius, 0.05f, 0.01f, 1.f),        // m
   PARAMETER(float, minRadius, 2.0f, 0.f, 100.f),          // px: smaller expected balls are not looked for
   PARAMETER(float, minRunRatio, 0.3f, 0.f, 2.f),          // run length / expected diameter, lower bound
+  PARAMETER(float, minBorderRatio, 0.12f, 0.f, 2.f),      // lower bound for chords of balls cut by the side borders
   PARAMETER(float, maxRunRatio, 1.4f, 0.5f, 10.f),        // upper bound; longer runs: tried from the bottom up
   PARAMETER(float, maxGapRatio, 0.2f, 0.f, 2.f),          // field gaps up to this * radius are bridged
   PARAMETER(float, minWidthRatio, 0.45f, 0.f, 2.f),       // horizontal extent / expected diameter, lower bound

@@ -48,26 +48,33 @@ void FieldColorEstimator::estimate(const Image& image, const geometry::CameraMod
     return;
   }
 
-  // 2. peak of the 3x3-smoothed histogram
+  // 2. peak of the 3x3-smoothed histogram; clearly green bins first (robots, walls and tinted
+  //    light give large slightly-green areas), any greenish bin when those have too little support
   int best = -1, bu = 0, bv = 0;
-  for(int iu = 0; iu < 32; ++iu)
-    for(int iv = 0; iv < 32; ++iv)
-    {
-      int s = 0;
-      for(int du = -1; du <= 1; ++du)
-        for(int dv = -1; dv <= 1; ++dv)
-        {
-          const int a = iu + du, b = iv + dv;
-          if(a >= 0 && a < 32 && b >= 0 && b < 32)
-            s += hist[a * 32 + b];
-        }
-      if(s > best)
+  for(int pass = 0; pass < 2 && best < params.minSupport * total; ++pass)
+  {
+    best = -1;
+    for(int iu = 0; iu < 32; ++iu)
+      for(int iv = 0; iv < 32; ++iv)
       {
-        best = s;
-        bu = iu;
-        bv = iv;
+        if(pass == 0 && (128 - (iu * 8 + 4)) + (128 - (iv * 8 + 4)) < params.strongFieldChroma)
+          continue;
+        int s = 0;
+        for(int du = -1; du <= 1; ++du)
+          for(int dv = -1; dv <= 1; ++dv)
+          {
+            const int a = iu + du, b = iv + dv;
+            if(a >= 0 && a < 32 && b >= 0 && b < 32)
+              s += hist[a * 32 + b];
+          }
+        if(s > best)
+        {
+          best = s;
+          bu = iu;
+          bv = iv;
+        }
       }
-    }
+  }
 
   // 3. robust mean of the samples around the peak
   double sy = 0, syy = 0, su = 0, sv = 0, suu = 0, svv = 0;

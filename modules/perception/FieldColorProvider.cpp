@@ -6,6 +6,7 @@ void FieldColorProvider::init()
   p.sampleStep = sampleStep;
   p.minSupport = minSupport;
   p.minFieldChroma = minFieldChroma;
+  p.strongFieldChroma = strongFieldChroma;
   p.minAlong = minAlong;
   p.acrossTolerance = acrossTolerance;
   p.acrossSpread = acrossSpread;

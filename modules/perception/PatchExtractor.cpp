@@ -5,7 +5,6 @@
 
 #include <opencv2/imgproc.hpp>
 
-#include "perception/image/YuyvConversion.h"
 
 namespace eeball
 {
@@ -15,27 +14,59 @@ void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallP
   patch.originY = static_cast<float>(y0);
   patch.size = static_cast<float>(s);
   const int w = image.width(), h = image.height();
-  box.create(s, s, CV_8UC3);
   const uint8_t fill = static_cast<uint8_t>(std::clamp(params.fillValue, 0, 255));
-  // visible part of the box, widened to whole YUYV pixel pairs for the conversion
-  const int ix0 = std::max(0, x0), iy0 = std::max(0, y0);
-  const int ix1 = std::min(w, x0 + s), iy1 = std::min(h, y0 + s);
-  if(ix1 <= ix0 || iy1 <= iy0 || image.yuyv.empty())
-    box.setTo(cv::Scalar(fill, fill, fill));
-  else
+  // The box is sampled at n x n points (pixel nearest to each cell centre): n = s below 32 px
+  // (then enlarged bilinearly), else n = 32 * m with m = min(4, s / 32) (then averaged m x m,
+  // an exact integer area reduction). YUV is resampled and converted to RGB at 32 x 32 (the
+  // full-range BT.601 conversion is affine, so averaging commutes with it up to rounding).
+  const int m = std::clamp(s / BallPatch::side, 1, 4);
+  const int n = s < BallPatch::side ? s : BallPatch::side * m;
+  const double cell = static_cast<double>(s) / n;
+  box.create(n, n, CV_8UC3);
+  const bool haveImage = !image.yuyv.empty() && image.yuyv.type() == CV_8UC2;
+  xs.resize(n);
+  for(int i = 0; i < n; ++i)
+    xs[i] = x0 + static_cast<int>(std::floor((i + 0.5) * cell));
+  for(int j = 0; j < n; ++j)
   {
-    const bool partial = ix0 != x0 || iy0 != y0 || ix1 != x0 + s || iy1 != y0 + s;
-    if(partial)
-      box.setTo(cv::Scalar(fill, fill, fill));
-    const int px0 = ix0 & ~1, px1 = std::min(w, (ix1 + 1) & ~1);
-    yuyvToRgb(image.yuyv(cv::Rect(px0, iy0, px1 - px0, iy1 - iy0)), rgb);
-    rgb(cv::Rect(ix0 - px0, 0, ix1 - ix0, iy1 - iy0)).copyTo(box(cv::Rect(ix0 - x0, iy0 - y0, ix1 - ix0, iy1 - iy0)));
+    uint8_t* out = box.ptr<uint8_t>(j);
+    const int iy = y0 + static_cast<int>(std::floor((j + 0.5) * cell));
+    if(!haveImage || iy < 0 || iy >= h)
+    {
+      for(int i = 0; i < n; ++i, out += 3)
+      {
+        out[0] = fill;
+        out[1] = 128;
+        out[2] = 128;
+      }
+      continue;
+    }
+    const uint8_t* row = image.yuyv.ptr<uint8_t>(iy);
+    for(int i = 0; i < n; ++i, out += 3)
+    {
+      const int ix = xs[i];
+      if(ix < 0 || ix >= w)
+      {
+        out[0] = fill;
+        out[1] = 128;
+        out[2] = 128;
+      }
+      else
+      {
+        const uint8_t* pair = row + 4 * (ix >> 1);
+        out[0] = pair[(ix & 1) << 1];
+        out[1] = pair[1];
+        out[2] = pair[3];
+      }
+    }
   }
-  cv::Mat dst(BallPatch::side, BallPatch::side, CV_8UC3, patch.rgb.data());
-  if(s == BallPatch::side)
-    box.copyTo(dst);
+  if(n == BallPatch::side)
+    yuv32 = box;
   else
-    cv::resize(box, dst, dst.size(), 0, 0, s > BallPatch::side ? cv::INTER_AREA : cv::INTER_LINEAR);
+    cv::resize(box, yuv32, cv::Size(BallPatch::side, BallPatch::side), 0, 0,
+               n > BallPatch::side ? cv::INTER_AREA : cv::INTER_LINEAR);
+  cv::Mat dst(BallPatch::side, BallPatch::side, CV_8UC3, patch.rgb.data());
+  cv::cvtColor(yuv32, dst, cv::COLOR_YUV2RGB);
 }
 
 void PatchExtractor::extract(const Image& image, const BallCandidates& candidates, BallPatches& out)

@@ -1,9 +1,12 @@
 #pragma once
 // A square box around each candidate (side = 2 * patchScale * radius, integer
-// aligned), converted from YUYV to RGB and resampled to 32x32 (area averaging
-// when shrinking, bilinear when enlarging). Parts outside the image are filled
-// with a neutral value. The patch keeps the exact box it was cut from, so
+// aligned), resampled to 32x32 in YUV (sampled at 32 m x 32 m cell centres and
+// averaged m x m, m = 1..4, when shrinking; bilinear when enlarging) and
+// converted to RGB (full-range BT.601, as YuyvConversion). Parts outside the
+// image are filled with a neutral value. The patch keeps the exact box it was cut from, so
 // patch coordinates map back: image = origin + patch * size / 32.
+#include <vector>
+
 #include <opencv2/core.hpp>
 
 #include "representations/BallCandidates.h"
@@ -35,6 +38,7 @@ public:
   void extractBox(const Image& image, int x0, int y0, int s, BallPatch& patch);
 
 private:
-  cv::Mat box, rgb;  ///< reused buffers
+  cv::Mat box, yuv32;  ///< reused buffers
+  std::vector<int> xs;
 };
 }  // namespace eeball

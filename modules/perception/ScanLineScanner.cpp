@@ -25,8 +25,9 @@ void ScanLineScanner::scan(const Image& image, const geometry::CameraModel& came
 
   for(int i = 0; i < columns; ++i)
   {
+    // the first and the last column run fully, so balls cut by the left or right border are seen
     int level = maxLevel;
-    if(i != 0)
+    if(i != 0 && i != columns - 1)
       level = std::min(maxLevel, __builtin_ctz(static_cast<unsigned>(i)));
     const int x = i * spacing + spacing / 2;
     const double u = x + 0.5;
@@ -60,7 +61,7 @@ void ScanLineScanner::scan(const Image& image, const geometry::CameraModel& came
         if(rr >= rStop && yEnd == h)
           yEnd = std::min(h, y + static_cast<int>(std::ceil(rStop)) + 1);  // finish the ball just crossing
         yStep = std::clamp(static_cast<int>(params.yStepPerRadius * rr), 1, std::max(1, params.maxYStep));
-        nextCheck = y + 8;
+        nextCheck = y + 16;
       }
       const size_t off = static_cast<size_t>(y) * rowStep;
       const uint8_t c = static_cast<uint8_t>(color.classify(col[off], chroma[off], chroma[off + 2]));

@@ -9,6 +9,7 @@
 
 #include "framework/Stopwatch.h"
 #include "infrastructure/MessageConversion.h"
+#include "infrastructure/RawSubscription.h"
 #include "processes/ProcessConfig.h"
 #include "processes/ProcessMain.h"
 #include "representations/BehaviourInput.h"
@@ -36,10 +37,10 @@ struct Behaviour
     lcm->publish(statusChannel, &msg);
   }
 
-  void onModel(const lcm::ReceiveBuffer* rbuf, const std::string&)
+  void onModel(const uint8_t* data, std::size_t size)
   {
     spl::ball_model_t m;
-    if(!infrastructure::decodeFixed(rbuf->data, rbuf->data_size, m))
+    if(!infrastructure::decodeFixed(data, size, m))
     {
       if(++rejected % 100 == 1)
         std::fprintf(stderr, "behaviour: %lld undecodable messages on the model channel\n", static_cast<long long>(rejected));
@@ -96,7 +97,8 @@ int main(int argc, char** argv)
   b.lcm = &lcm;
   b.lastModelWall = framework::wallMicros();
   b.lastModelUtime = b.lastModelWall;
-  lcm.subscribe(modelChannel, &Behaviour::onModel, &b);
+  infrastructure::RawSubscriptions subscriptions(lcm);
+  subscriptions.subscribe(modelChannel, [&b](const uint8_t* data, std::size_t size, const char*) { b.onModel(data, size); });
   std::fprintf(stderr, "behaviour: listening on %s (%s -> %s)\n", url.c_str(), modelChannel.c_str(), b.statusChannel.c_str());
   while(!processes::stopRequested())
   {

@@ -9,6 +9,7 @@
 
 #include "framework/Stopwatch.h"
 #include "infrastructure/MessageConversion.h"
+#include "infrastructure/RawSubscription.h"
 #include "processes/ProcessConfig.h"
 #include "processes/ProcessMain.h"
 #include "representations/BallModel.h"
@@ -38,10 +39,10 @@ struct Localization
     lcm->publish(modelChannel, &msg);
   }
 
-  void onPercept(const lcm::ReceiveBuffer* rbuf, const std::string&)
+  void onPercept(const uint8_t* data, std::size_t size)
   {
     spl::ball_percept_t m;
-    if(!infrastructure::decodeFixed(rbuf->data, rbuf->data_size, m))
+    if(!infrastructure::decodeFixed(data, size, m))
     {
       if(++rejected % 100 == 1)
         std::fprintf(stderr, "localization: %lld undecodable messages on the percept channel\n", static_cast<long long>(rejected));
@@ -101,7 +102,8 @@ int main(int argc, char** argv)
   loc.lcm = &lcm;
   loc.lastPerceptWall = framework::wallMicros();
   loc.lastPerceptUtime = loc.lastPerceptWall;
-  lcm.subscribe(perceptChannel, &Localization::onPercept, &loc);
+  infrastructure::RawSubscriptions subscriptions(lcm);
+  subscriptions.subscribe(perceptChannel, [&loc](const uint8_t* data, std::size_t size, const char*) { loc.onPercept(data, size); });
   std::fprintf(stderr, "localization: listening on %s (%s -> %s)\n", url.c_str(), perceptChannel.c_str(), loc.modelChannel.c_str());
   int64_t lastUpdateWall = framework::wallMicros();
   while(!processes::stopRequested())

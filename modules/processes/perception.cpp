@@ -21,6 +21,7 @@
 #include "framework/Stopwatch.h"
 #include "infrastructure/FrameQueue.h"
 #include "infrastructure/MessageConversion.h"
+#include "infrastructure/RawSubscription.h"
 #include "infrastructure/PerceptionCounters.h"
 #include "infrastructure/TimingPublisher.h"
 #include "processes/ProcessConfig.h"
@@ -46,23 +47,6 @@ struct CameraPipeline
   const BallCandidateDecisions* decisions = nullptr;
 };
 
-class ImageSubscriber
-{
-public:
-  ImageSubscriber(infrastructure::FrameQueue& queue, infrastructure::PerceptionCounters& counters)
-    : queue_(queue), counters_(counters) {}
-  void onTop(const lcm::ReceiveBuffer* rbuf, const std::string&) { push(CameraId::top, rbuf); }
-  void onBottom(const lcm::ReceiveBuffer* rbuf, const std::string&) { push(CameraId::bottom, rbuf); }
-  std::atomic<int64_t> received{0};
-private:
-  void push(CameraId camera, const lcm::ReceiveBuffer* rbuf)
-  {
-    ++received;
-    queue_.push(camera, framework::wallMicros(), rbuf->data, rbuf->data_size);
-  }
-  infrastructure::FrameQueue& queue_;
-  infrastructure::PerceptionCounters& counters_;
-};
 } // namespace
 
 int main(int argc, char** argv)
@@ -131,9 +115,17 @@ int main(int argc, char** argv)
   }
   infrastructure::FrameQueue queue(static_cast<std::size_t>(queueCapacity));
   infrastructure::PerceptionCounters counters;
-  ImageSubscriber subscriber(queue, counters);
-  lcm.subscribe(channelTop, &ImageSubscriber::onTop, &subscriber);
-  lcm.subscribe(channelBottom, &ImageSubscriber::onBottom, &subscriber);
+  std::atomic<int64_t> received{0};
+  infrastructure::RawSubscriptions subscriptions(lcm);
+  for(const auto& [channel, camera] : {std::pair{channelTop, CameraId::top}, std::pair{channelBottom, CameraId::bottom}})
+    if(!subscriptions.subscribe(channel, [&queue, &received, cam = camera](const uint8_t* data, std::size_t size, const char*) {
+         ++received;
+         queue.push(cam, framework::wallMicros(), data, size);
+       }))
+    {
+      std::fprintf(stderr, "perception: cannot subscribe to %s\n", channel.c_str());
+      return 3;
+    }
 
   std::thread receiver([&] {
     while(!processes::stopRequested())
@@ -163,7 +155,7 @@ int main(int argc, char** argv)
       ++counters.moduleErrors;
       std::fprintf(stderr, "perception: frame abandoned, a module failed: %s\n", e.what());
     }
-    counters.framesReceived = subscriber.received;
+    counters.framesReceived = received;
     counters.framesDropped = queue.dropped();
     infrastructure::FrameWork work;
     if(ran)

@@ -53,7 +53,7 @@ class EffectParams:
         p.noise_y = rng.uniform(0.5, 4.5)
         p.noise_shot = rng.uniform(0.0, 3.0)
         p.noise_c = rng.uniform(0.3, 3.0)
-        p.jpeg_quality = int(rng.integers(35, 93)) if rng.random() < 0.5 else 0
+        p.jpeg_quality = int(rng.integers(35, 93)) if rng.random() < 0.3 else 0
         return p
 
     def to_dict(self) -> dict:
@@ -109,12 +109,7 @@ def _noise_window(rng, h, w):
     bank = noise_bank()
     y0 = int(rng.integers(0, bank.shape[0] - h))
     x0 = int(rng.integers(0, bank.shape[1] - w))
-    win = bank[y0:y0 + h, x0:x0 + w]
-    if rng.random() < 0.5:
-        win = win[::-1]
-    if rng.random() < 0.5:
-        win = win[:, ::-1]
-    return win
+    return bank[y0:y0 + h, x0:x0 + w]
 
 
 def colour_matrix(p: EffectParams) -> np.ndarray:
@@ -127,19 +122,18 @@ def colour_matrix(p: EffectParams) -> np.ndarray:
 def apply(img: np.ndarray, p: EffectParams, rng: np.random.Generator) -> tuple[np.ndarray, np.ndarray]:
     """Float RGB (0..1, modified in place) -> (uint8 RGB after the YUYV round trip, YUYV (H, 2W)).
 
-    Order: lens blur, head-motion blur, vignetting/gradient, exposure + white balance +
-    saturation, gamma, JPEG-like compression, RGB -> YUV 4:2:2, sensor noise on Y and
-    on the subsampled chroma, YUYV packing; the RGB returned is the YUYV decoded."""
+    Order: exposure + white balance + saturation, lens blur, head-motion blur, gamma,
+    JPEG-like compression, RGB -> YUV 4:2:2, vignetting/gradient (on Y), sensor noise on
+    Y and on the subsampled chroma, YUYV packing; the RGB returned is the YUYV decoded."""
     h, w = img.shape[:2]
-    if p.lens_sigma > 0.05:
-        img = cv2.GaussianBlur(img, (0, 0), p.lens_sigma)
-    if p.motion_len > 0.5:
-        img = motion_blur(img, p.motion_len, p.motion_angle)
-    if p.vignette > 0 or p.gradient > 0:
-        img *= shading_field(p, w, h)[..., None]
     img = cv2.transform(img, colour_matrix(p))
     np.clip(img, 0, 255, out=img)
     rgb = img.astype(np.uint8)
+    # optics (on the linear 8-bit signal, before the gamma curve): lens and motion blur
+    if p.lens_sigma > 0.05:
+        rgb = cv2.GaussianBlur(rgb, (0, 0), p.lens_sigma)
+    if p.motion_len > 0.5:
+        rgb = motion_blur(rgb, p.motion_len, p.motion_angle)
     if p.gamma != 1.0:
         lut = np.clip(255.0 * (np.arange(256) / 255.0) ** (1.0 / p.gamma) + 0.5, 0, 255).astype(np.uint8)
         rgb = cv2.LUT(rgb, lut)
@@ -148,16 +142,29 @@ def apply(img: np.ndarray, p: EffectParams, rng: np.random.Generator) -> tuple[n
                                [cv2.IMWRITE_JPEG_QUALITY, int(p.jpeg_quality)])
         rgb = cv2.cvtColor(cv2.imdecode(buf, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
     y, u, v = yuv.rgb_to_yuv422(rgb)
-    if p.noise_y > 0 or p.noise_shot > 0:
+    shading = p.vignette > 0 or p.gradient > 0
+    if p.noise_y > 0 or p.noise_shot > 0 or shading:
+        # vignetting and gradients fall off in luminance (on Y, cheaper than on RGB)
         yf = y.astype(np.float32)
-        n = _noise_window(rng, h, w)
-        yf += n * (p.noise_y + (p.noise_shot / 255.0) * yf) + 0.5
+        if shading:
+            sh = shading_field(p, w, h)
+            yf *= sh
+        if p.noise_y > 0 or p.noise_shot > 0:
+            n = _noise_window(rng, h, w)
+            yf += n * (p.noise_y + (p.noise_shot / 255.0) * yf)
+        yf += 0.5
         np.clip(yf, 0, 255, out=yf)
         y = yf.astype(np.uint8)
-    if p.noise_c > 0:
+    if p.noise_c > 0 or shading:
         for k, c in enumerate((u, v)):
             cf = c.astype(np.float32)
-            cf += _noise_window(rng, h, w // 2) * p.noise_c + 0.5
+            if shading:        # the chroma scales with the signal, too (stays in gamut)
+                cf -= 128
+                cf *= sh[:, 0::2]
+                cf += 128
+            if p.noise_c > 0:
+                cf += _noise_window(rng, h, w // 2) * p.noise_c
+            cf += 0.5
             np.clip(cf, 0, 255, out=cf)
             if k == 0:
                 u = cf.astype(np.uint8)

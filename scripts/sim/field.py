@@ -4,11 +4,13 @@ Field frame: origin at the centre spot, x towards the opponent goal, y left, z u
 Texture channels (uint8), chosen so that the colour is a linear function of them
 (one cv2.transform per frame): 0 grass brightness (128 = nominal) times (1 - line),
 1 line coverage (255 = white line), 2 carpet coverage (255 on the carpet, 0 on the
-hall floor), 3 grass hue variation 128 + hue * (1 - line).
+hall floor).  The grass hue varies slowly; it lives in a small separate map
+(``hue_map``) that is sampled on the renderer's coarse grid.
 """
 from __future__ import annotations
 
 import functools
+import math
 
 import cv2
 import numpy as np
@@ -55,6 +57,18 @@ def line_segments() -> list[tuple[tuple[float, float], tuple[float, float]]]:
     return segs
 
 
+HUE_TEXEL = 0.05
+
+
+@functools.lru_cache(maxsize=N_FIELD_VARIANTS)
+def hue_map(variant: int) -> np.ndarray:
+    """Slow grass hue variation (float32, about -1..1) at HUE_TEXEL metres per texel."""
+    rng = np.random.default_rng([7332, variant])
+    w = int(round(2 * CARPET_X / HUE_TEXEL))
+    h = int(round(2 * CARPET_Y / HUE_TEXEL))
+    return np.clip(0.6 * _noise(rng, (h, w), 6.0) + 0.25 * _noise(rng, (h, w), 1.5), -2, 2)
+
+
 def _noise(rng, shape, sigma):
     n = rng.standard_normal(shape, dtype=np.float32)
     if sigma > 0:
@@ -72,7 +86,7 @@ def field_texture(variant: int) -> tuple[np.ndarray, ...]:
     # grass brightness: fine fibres, tufts, patches, carpet-roll stripes
     small = (h // 4, w // 4)
     g = 0.55 * _noise(rng, (h, w), 0.6) + 0.35 * _noise(rng, (h, w), 2.0)
-    g += cv2.resize(0.45 * _noise(rng, small, 6.0) + 0.5 * _noise(rng, small, 40.0), (w, h))
+    g += cv2.resize(0.4 * _noise(rng, small, 6.0) + rng.uniform(0.15, 0.45) * _noise(rng, small, 40.0), (w, h))
     xs = (np.arange(w) + 0.5) * TEXEL - CARPET_X
     ys = CARPET_Y - (np.arange(h) + 0.5) * TEXEL
     stripe_w = rng.uniform(0.6, 2.0)
@@ -83,8 +97,6 @@ def field_texture(variant: int) -> tuple[np.ndarray, ...]:
         stripes = np.sign(np.sin(np.pi * ys / stripe_w))[:, None] * np.ones((1, w), np.float32)
     g += amp * cv2.GaussianBlur(stripes.astype(np.float32), (0, 0), 3.0)
     grass = np.clip(128 + 13.0 * g, 0, 255).astype(np.uint8)
-    hue = np.clip(128 + 20 * cv2.resize(_noise(rng, small, 25.0), (w, h))
-                  + 6 * _noise(rng, (h, w), 1.0), 0, 255).astype(np.uint8)
     # lines, anti-aliased, sub-texel precise (shift = 4 bits)
     lines = np.zeros((h, w), np.uint8)
     sh = 16
@@ -104,9 +116,39 @@ def field_texture(variant: int) -> tuple[np.ndarray, ...]:
     carpet = np.full((h, w), 255, np.uint8)
     keep = 1.0 - lines.astype(np.float32) / 255.0
     grass = (grass * keep + 0.5).astype(np.uint8)
-    hue = (128 + (hue.astype(np.float32) - 128) * keep + 0.5).astype(np.uint8)
-    tex = np.dstack([grass, lines, carpet, hue])
+    tex = np.dstack([grass, lines, carpet])
     pyr = [tex]
     for _ in range(1, MIP_LEVELS):
         pyr.append(cv2.pyrDown(pyr[-1]))
     return tuple(pyr)
+
+
+CLAMP = 0.6   # ground coordinates beyond the carpet are clamped this far out (all floor)
+
+
+@functools.lru_cache(maxsize=N_FIELD_VARIANTS)
+def field_atlas(variant: int) -> tuple[np.ndarray, np.ndarray]:
+    """All mip levels of a variant in one texture, each surrounded by a zero margin wide
+    enough for coordinates clamped to CLAMP metres outside the carpet, so that one
+    cv2.remap samples every pixel at its own level. Returns (atlas, offsets) with
+    offsets[k] = (x, y) of level k's first texel in the atlas."""
+    pyr = field_texture(variant)
+    margins = [int(math.ceil(CLAMP / (TEXEL * (1 << k)))) + 3 for k in range(len(pyr))]
+    h0, w0 = pyr[0].shape[:2]
+    m0 = margins[0]
+    offsets = np.zeros((len(pyr), 2), np.float32)
+    offsets[0] = (m0, m0)
+    x = 0
+    y = h0 + 2 * m0
+    row_h = 0
+    for k in range(1, len(pyr)):
+        m = margins[k]
+        offsets[k] = (x + m, y + m)
+        x += pyr[k].shape[1] + 2 * m
+        row_h = max(row_h, pyr[k].shape[0] + 2 * m)
+    W = max(w0 + 2 * m0, x)
+    atlas = np.zeros((y + row_h, W, 3), np.uint8)
+    for k, p in enumerate(pyr):
+        ox, oy = int(offsets[k, 0]), int(offsets[k, 1])
+        atlas[oy:oy + p.shape[0], ox:ox + p.shape[1]] = p
+    return atlas, offsets

@@ -188,7 +188,7 @@ def hall_panorama(variant: int) -> np.ndarray:
                 _rect(img, s + 0.1 + k * 0.6, 0.76, s + 0.45 + k * 0.6, 0.98, (30, 30, 35))
         s += length + rng.uniform(0.0, 0.6)
     # people in front of it all
-    for _ in range(int(rng.integers(12, 40))):
+    for _ in range(int(rng.integers(25, 70))):
         _person(img, rng, rng.uniform(0, PANO_LENGTH), sitting=bool(rng.random() < 0.25))
     img = cv2.GaussianBlur(img, (0, 0), 0.6)
     return img

@@ -18,6 +18,7 @@ from .scene import Scene
 
 _GOALS = goal_prims()
 _NETS = net_planes()
+_MIP_SCALE = np.array([1.0 / (1 << k) for k in range(F.MIP_LEVELS)], np.float32)
 _GOAL_BOXES = [np.array([[s * x, y, z] for x in (F.FIELD_LENGTH / 2 - 0.1, F.FIELD_LENGTH / 2 + F.GOAL_DEPTH + 0.05)
                          for y in (-1.0, 1.0) for z in (0.0, F.GOAL_HEIGHT + 0.1)]) for s in (-1, 1)]
 LOW = 8          # low-resolution grid step for smooth per-pixel quantities
@@ -139,6 +140,13 @@ class Renderer:
         light_l = np.full_like(Xl, lig.brightness * (lig.ambient + lig.diffuse * max(lig.sun_dir[2], 0)))
         for sx, sy, sig, gain in lig.spots:
             light_l *= 1 + gain * np.exp(-((Xl - sx) ** 2 + (Yl - sy) ** 2) / (2 * sig * sig))
+        # grass hue (slow): a per-channel factor on the same coarse grid
+        hmap = F.hue_map(scene.field_variant)
+        hue_l = cv2.remap(hmap, ((Xl + F.CARPET_X) / F.HUE_TEXEL - 0.5).astype(np.float32),
+                          ((F.CARPET_Y - Yl) / F.HUE_TEXEL - 0.5).astype(np.float32),
+                          cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+        hv = np.array([0.9, 0.25, -0.6], np.float32) * scene.grass_hue_amp
+        light3_l = light_l[..., None] * (1 + hue_l[..., None] * hv) * np.asarray(lig.tint, np.float32)
         crop = (slice(0, (h + LOW - 1) // LOW + 1), slice(0, (w + LOW - 1) // LOW + 1))
         size_up = (int(lev_l[crop].shape[1] * LOW), int(lev_l[crop].shape[0] * LOW))
 
@@ -150,41 +158,26 @@ class Renderer:
             r0, r1 = int(grows[0]), int(grows[-1]) + 1
             X = Xb[r0 - b0:r1 - b0]
             Y = Yb[r0 - b0:r1 - b0]
-            col0 = (X + F.CARPET_X) * (1 / F.TEXEL)
-            row0 = (F.CARPET_Y - Y) * (1 / F.TEXEL)
             lev = np.clip(up(lev_l, r0, r1), 0, F.MIP_LEVELS - 1)
-            pyr = F.field_texture(scene.field_variant)
-            # one mip level per pixel, chosen with a random dither (no seams, no blending)
-            acc = np.empty((r1 - r0, w, 4), np.uint8)
-            dith = E._noise_window(rng, r1 - r0, w)
-            L = np.clip(lev + 0.35 * dith + 0.5, 0, F.MIP_LEVELS - 1).astype(np.int8)
-            ks = np.unique(L[::4, ::4]).tolist()
-            Lmin, Lmax = int(L.min()), int(L.max())
-            ks = sorted(set(ks) | {Lmin, Lmax})
-            first = True
-            for k in ks:
-                m = L == k
-                rows = np.nonzero(m.any(axis=1))[0]
-                if len(rows) == 0:
-                    continue
-                a0, a1 = int(rows[0]), int(rows[-1]) + 1
-                sc = 1.0 / (1 << k)
-                samp = cv2.remap(pyr[k], col0[a0:a1] * sc - 0.5, row0[a0:a1] * sc - 0.5,
-                                 cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
-                                 borderValue=(0, 0, 0, 128))
-                if first:
-                    acc[a0:a1] = samp
-                    if a0 > 0 or a1 < r1 - r0:
-                        acc[:a0] = 0
-                        acc[a1:] = 0
-                    first = False
-                else:
-                    np.copyto(acc[a0:a1], samp, where=m[a0:a1, :, None])
+            # one mip level per pixel, chosen with a random dither (no seams, no blending),
+            # all levels in one atlas: a single remap
+            dith = np.clip(E._noise_window(rng, r1 - r0, w) * np.float32(0.35), -0.5, 0.5)
+            L = np.clip(lev + dith + 0.5, 0, F.MIP_LEVELS - 1).astype(np.int8)
+            atlas, offs = F.field_atlas(scene.field_variant)
+            scale = _MIP_SCALE[L]
+            col0 = (np.clip(X, -F.CARPET_X - F.CLAMP, F.CARPET_X + F.CLAMP) + F.CARPET_X) * (1 / F.TEXEL)
+            row0 = (F.CARPET_Y - np.clip(Y, -F.CARPET_Y - F.CLAMP, F.CARPET_Y + F.CLAMP)) * (1 / F.TEXEL)
+            col0 *= scale
+            col0 += (offs[:, 0] - 0.5)[L]
+            row0 *= scale
+            row0 += (offs[:, 1] - 0.5)[L]
+            acc = cv2.remap(atlas, col0, row0, cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT,
+                            borderValue=(0, 0, 0))
             g = cv2.transform(acc, self._ground_matrix(scene) * 255.0)
-            light = up(light_l, r0, r1).copy()
+            light = up(light3_l * np.float32(1 / 255.0), r0, r1)
             if not clean:
                 self._shadows(scene, view, light, X, Y, r0, w, lig)
-            np.multiply(g, light[..., None] * np.float32(1 / 255.0), out=img[r0:r1])
+            np.multiply(g, light, out=img[r0:r1])
         if len(wrows):
             a0, a1 = int(wrows[0]), int(wrows[-1]) + 1
             self._walls(scene, img, ground, a0, a1, dXl, dYl, dZl, o, up)
@@ -192,7 +185,7 @@ class Renderer:
         # --- robots, goals (opaque), then nets (transparent), then the ball
         goals_seen = [_rect(view, gb, w, h) is not None for gb in _GOAL_BOXES]
         self._group([p for p in _GOALS if goals_seen[p.obj - 100]], view, img, depth, obj,
-                    dX, dY, dZ, lig)
+                    dX, dY, dZ, lig, max_px=60000)
         for robot in scene.robots:
             self._robot(robot, view, img, depth, obj, dX, dY, dZ, lig)
         for k, (P, A, B) in enumerate(_NETS):
@@ -207,18 +200,15 @@ class Renderer:
     # ------------------------------------------------------------------ parts
     @staticmethod
     def _ground_matrix(scene) -> np.ndarray:
-        """Texture channels (grass*(1-line), line, carpet, 128+hue*(1-line)) -> RGB (0..1)."""
+        """Texture channels (grass*(1-line), line, carpet) -> RGB (0..1)."""
         G = np.asarray(scene.grass_rgb, np.float64)
         L = np.asarray(scene.line_rgb, np.float64)
         Fl = np.asarray(scene.floor_rgb, np.float64)
-        hv = np.array([0.9, 0.25, -0.6]) * scene.grass_hue_amp
-        M = np.zeros((3, 5))
+        M = np.zeros((3, 4))
         M[:, 0] = G / 128
         M[:, 1] = L / 255
         M[:, 2] = -Fl / 255
-        M[:, 3] = hv * G / 128
-        M[:, 4] = Fl - 128 * hv * G / 128
-        M *= np.asarray(scene.lighting.tint)[:, None]
+        M[:, 3] = Fl
         return M.astype(np.float32)
 
     def _walls(self, scene, img, ground, a0, a1, dXl, dYl, dZl, o, up):
@@ -235,22 +225,32 @@ class Renderer:
                      np.where(xw > 0, yw + WY, 3 * WY + 2 * WX - yw),
                      np.where(yw > 0, 2 * WY + WX - xw, 4 * WY + 3 * WX + xw))
         pano = H.hall_panorama(scene.hall_variant)
-        mx = up(((s + scene.hall_offset) / H.PANO_TEXEL - 0.5).astype(np.float32), a0, a1)
-        zf = up(zw.astype(np.float32), a0, a1)
-        my = np.clip((H.PANO_HEIGHT - zf) / H.PANO_TEXEL - 0.5, 0, pano.shape[0] - 1)
-        col = cv2.remap(pano, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_WRAP).astype(np.float32)
+        # the hall is sampled at half resolution (it is far and blurred anyway) and
+        # upsampled; the ground/wall boundary stays exact (full-resolution mask)
+        h, w = ground.shape
+        q = LOW // 2
+        n = (dXl.shape[1] * q, dXl.shape[0] * q)
+        h0, h1 = a0 // 2, (a1 + 1) // 2
+
+        def half(a):
+            return cv2.resize(a.astype(np.float32), n, interpolation=cv2.INTER_LINEAR)[
+                q // 2 + h0:q // 2 + h1, q // 2:q // 2 + w // 2]
+        mx = half((scene.hall_offset + 200.0 - s) / H.PANO_TEXEL - 0.5)
+        zh = half(zw)
+        my = np.clip((H.PANO_HEIGHT - zh) / H.PANO_TEXEL - 0.5, 0, pano.shape[0] - 1)
+        colh = cv2.remap(pano, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_WRAP)
+        col = cv2.resize(colh, (w, 2 * (h1 - h0)), interpolation=cv2.INTER_LINEAR)[a0 - 2 * h0:a1 - 2 * h0]
+        zf = cv2.resize(zh, (w, 2 * (h1 - h0)), interpolation=cv2.INTER_LINEAR)[a0 - 2 * h0:a1 - 2 * h0]
         tint = np.asarray(scene.lighting.tint, np.float32)
-        col *= (scene.hall_brightness / 255.0) * tint
-        ceil = zf > scene.wall_height
+        sl = slice(a0, a1)
+        wall = ~ground[sl]
+        np.multiply(col, tint * np.float32(scene.hall_brightness / 255.0), out=img[sl],
+                    where=wall[..., None])
+        ceil = (zf > scene.wall_height) & wall
         if ceil.any():
             cz = np.clip((zf - scene.wall_height) / 3.0, 0, 1)
             ceil_col = np.asarray(scene.ceiling_rgb, np.float32) * tint * (1 - 0.5 * cz)[..., None]
-            col = np.where(ceil[..., None], ceil_col, col)
-        sl = slice(a0, a1)
-        g = ground[sl]
-        if g.any():
-            np.copyto(col, img[sl], where=g[..., None])
-        img[sl] = col
+            np.copyto(img[sl], ceil_col, where=ceil[..., None])
 
     def _shadows(self, scene, view, light, X, Y, r0, w, lig):
         h = light.shape[0]
@@ -259,14 +259,14 @@ class Renderer:
         casters = []
         for r in scene.robots:
             c, a, b = r.footprint()
-            casters.append((c + off * 0.12, a * 1.4, b * 1.4, lig.shadow_strength, r.theta))
-            casters.append((c, a * 0.9, b * 0.9, lig.shadow_strength * 0.6, r.theta))
+            casters.append((c + off * 0.08, a * 1.25, b * 1.25, lig.shadow_strength, r.theta))
         if scene.ball is not None:
             bc = np.array([scene.ball.x, scene.ball.y])
             casters.append((bc, 0.03, 0.03, 0.7, 0.0))
             casters.append((bc + off * scene.ball.radius, 0.05, 0.05, lig.shadow_strength * 0.8, 0.0))
+        shade = None
         for c, a, b, strength, th in casters:
-            ext = 2.5 * max(a, b)
+            ext = 2.3 * max(a, b)
             pts = np.array([[c[0] + sx * ext, c[1] + sy * ext, 0.0] for sx in (-1, 1) for sy in (-1, 1)])
             rect = _rect(view, pts, w, h + r0)
             if rect is None:
@@ -279,8 +279,14 @@ class Renderer:
                 dx = X[ra:rb, c0:c1] - float(c[0])
                 dy = Y[ra:rb, c0:c1] - float(c[1])
                 ct, st = math.cos(th), math.sin(th)
-                q = ((ct * dx + st * dy) / a) ** 2 + ((-st * dx + ct * dy) / b) ** 2
-                light[ra:rb, c0:c1] *= 1 - strength * np.exp(-0.5 * q)
+                p1 = ct / a * dx + st / a * dy
+                p2 = (-st / b) * dx + (ct / b) * dy
+                q = p1 * p1 + p2 * p2
+                if shade is None:
+                    shade = np.ones(light.shape[:2], np.float32)
+                shade[ra:rb, c0:c1] *= 1 - strength * np.exp(-0.5 * q)
+        if shade is not None:
+            light *= shade[..., None]
 
     def _robot(self, robot, view, img, depth, obj, dX, dY, dZ, lig, max_px=40000):
         """One robot: its ellipsoids (sharing the robot's rotation) are intersected in the
@@ -512,18 +518,21 @@ class Renderer:
         if rect is None:
             return
         r0, r1, c0, c1 = rect
+        st = 2 if (r1 - r0) * (c1 - c0) > 20000 else 1      # big: every other pixel, upsampled
+        sl = (slice(r0, r1, st), slice(c0, c1, st))
         n = [float(a) for a in np.cross(A, B)]
         P, A, B = [float(a) for a in P], [float(a) for a in A], [float(a) for a in B]
-        dn = dX[r0:r1, c0:c1] * n[0] + dY[r0:r1, c0:c1] * n[1] + dZ[r0:r1, c0:c1] * n[2]
+        DX, DY, DZ = dX[sl], dY[sl], dZ[sl]
+        dn = DX * n[0] + DY * n[1] + DZ * n[2]
         with np.errstate(divide="ignore", invalid="ignore"):
             t = sum((P[k] - o[k]) * n[k] for k in range(3)) / dn
-        qx = o[0] + t * dX[r0:r1, c0:c1] - P[0]
-        qy = o[1] + t * dY[r0:r1, c0:c1] - P[1]
-        qz = o[2] + t * dZ[r0:r1, c0:c1] - P[2]
+        qx = o[0] + t * DX - P[0]
+        qy = o[1] + t * DY - P[1]
+        qz = o[2] + t * DZ - P[2]
         la, lb = math.hypot(*A), math.hypot(*B)
         a = (qx * A[0] + qy * A[1] + qz * A[2]) / la
         b = (qx * B[0] + qy * B[1] + qz * B[2]) / lb
-        inside = (t > 0) & (t < depth[r0:r1, c0:c1]) & (a >= 0) & (a <= la) & (b >= 0) & (b <= lb)
+        inside = (t > 0) & (t < depth[sl]) & (a >= 0) & (a <= la) & (b >= 0) & (b <= lb)
         if not inside.any():
             return
         sp, th = 0.05, 0.005
@@ -534,7 +543,9 @@ class Renderer:
                          np.clip((th / 2 + fpx / 2 - (sp / 2 - fb)) / np.maximum(fpx, 1e-4), 0, 1))
         mean = 2 * th / sp
         blend = np.clip(fpx / sp * 2, 0, 1)
-        alpha = (pat * (1 - blend) + mean * blend) * 0.9 * inside
+        alpha = ((pat * (1 - blend) + mean * blend) * 0.9 * inside).astype(np.float32)
+        if st > 1:
+            alpha = cv2.resize(alpha, (c1 - c0, r1 - r0), interpolation=cv2.INTER_LINEAR)
         col = np.float32(0.85 * lig.brightness * (lig.ambient + 0.5 * lig.diffuse))
         sub = img[r0:r1, c0:c1]
         sub += alpha[..., None] * (col - sub)
@@ -583,7 +594,7 @@ class Renderer:
         if motion_px < 1.0:
             ns = 4
         else:
-            ns = int(min(16 if gt["radius"] < 12 else 8, 4 + 2 * math.ceil(motion_px)))
+            ns = int(min(12 if gt["radius"] < 12 else 8, 4 + 2 * math.ceil(motion_px)))
         pad = int(math.ceil(motion_px / 2)) + 2
         u0 = int(math.floor(gt["bbox"][0])) - pad
         u1 = int(math.ceil(gt["bbox"][2])) + pad
@@ -682,7 +693,8 @@ class Renderer:
 def warm_up() -> None:
     """Build every cached texture (field variants, hall panoramas, noise bank) now."""
     for v in range(F.N_FIELD_VARIANTS):
-        F.field_texture(v)
+        F.field_atlas(v)
+        F.hue_map(v)
     for v in range(H.N_HALL_VARIANTS):
         H.hall_panorama(v)
     E.noise_bank()

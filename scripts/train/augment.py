@@ -120,18 +120,35 @@ def geometric(images, targets, p: AugmentParams, seed):
     return out, new_t
 
 
-def motion_blur(images, length, angle):
-    """Average of 5 copies shifted along a line of the given length (px) and angle (rad)."""
+def blur_kernels(max_len: float) -> np.ndarray:
+    """Bank of line kernels [7, 7, 1, K]: 4 directions x lengths 3, 5 and 7 px (clipped to max_len)."""
+    ks = []
+    for length in (3, 5, 7):
+        length = min(length, max(2.0, max_len))
+        for a in (0.0, math.pi / 4, math.pi / 2, 3 * math.pi / 4):
+            k = np.zeros((7, 7), np.float64)
+            for f in np.linspace(-0.5, 0.5, 15):
+                x, y = 3 + f * (length - 1) * math.cos(a), 3 + f * (length - 1) * math.sin(a)
+                x0, y0 = int(math.floor(x)), int(math.floor(y))
+                fx, fy = x - x0, y - y0
+                for dx, dy, w in ((0, 0, (1 - fx) * (1 - fy)), (1, 0, fx * (1 - fy)), (0, 1, (1 - fx) * fy),
+                                  (1, 1, fx * fy)):
+                    if 0 <= x0 + dx < 7 and 0 <= y0 + dy < 7:
+                        k[y0 + dy, x0 + dx] += w
+            ks.append(k / k.sum())
+    return np.stack(ks, -1)[:, :, None, :].astype(np.float32)
+
+
+def motion_blur(images, which, max_len: float = 7.0):
+    """Motion blur with kernel `which` (int [B], index into blur_kernels) per sample."""
+    bank = tf.constant(np.transpose(blur_kernels(max_len)[:, :, 0, :], [2, 0, 1]))  # [K, 7, 7]
     b = tf.shape(images)[0]
-    acc = tf.zeros_like(images)
-    z, o = tf.zeros([b]), tf.ones([b])
-    for k in range(5):
-        f = k / 4.0 - 0.5
-        dx, dy = f * length * tf.cos(angle), f * length * tf.sin(angle)
-        tr = tf.stack([o, z, dx, z, o, dy, z, z], 1)
-        acc += tf.raw_ops.ImageProjectiveTransformV3(images=images, transforms=tr, output_shape=tf.constant([32, 32]),
-                                                     fill_value=0.0, interpolation="BILINEAR", fill_mode="NEAREST")
-    return acc / 5.0
+    kern = tf.gather(bank, which)                                                   # [B, 7, 7]
+    kern = tf.repeat(tf.transpose(kern, [1, 2, 0]), 3, axis=2)[:, :, :, None]      # [7, 7, B*3, 1]
+    x = tf.reshape(tf.transpose(images, [1, 2, 0, 3]), [1, 32, 32, -1])            # [1, 32, 32, B*3]
+    x = tf.pad(x, [[0, 0], [3, 3], [3, 3], [0, 0]], mode="SYMMETRIC")
+    y = tf.nn.depthwise_conv2d(x, kern, [1, 1, 1, 1], "VALID")                      # [1, 32, 32, B*3]
+    return tf.transpose(tf.reshape(y, [32, 32, b, 3]), [2, 0, 1, 3])
 
 
 def photometric(images, p: AugmentParams, seed):
@@ -150,9 +167,8 @@ def photometric(images, p: AugmentParams, seed):
     x = tf.clip_by_value(x, 0.0, 255.0)
     if p.p_blur > 0 and p.blur_px > 0:
         blur_on = _u([b], 0, 1, s[5]) < p.p_blur
-        length = _u([b], 1.0, max(1.0, p.blur_px) + 1e-6, s[6])
-        angle = _u([b], 0.0, math.pi, s[7])
-        x = tf.where(blur_on[:, None, None, None], motion_blur(x, length, angle), x)
+        which = tf.random.stateless_uniform([b], s[6], 0, 12, dtype=tf.int32)
+        x = tf.where(blur_on[:, None, None, None], motion_blur(x, which, p.blur_px), x)
     if p.p_jpeg > 0:
         jpeg_on = _u([b], 0, 1, s[8]) < p.p_jpeg
         q = tf.cast(_u([b], float(p.jpeg_min_quality), 96.0, s[9]), tf.int32)

@@ -145,7 +145,15 @@ void testInputLayers(Rng& r)
   alignas(64) float w[4][8] = {}, bias[8];
   fill(&w[0][0], 24, r);
   fill(bias, 8, r);
-  cnn::kernels::pointwiseInputPlanar<V>(b.t1, &w[0][0], bias, alpha, b.f);
+  alignas(64) static float wb[36][8];
+  for(int l = 0; l < 8; ++l)
+  {
+    for(int i = 0; i < 24; ++i)
+      wb[i][l] = (&w[0][0])[i];
+    for(int o = 0; o < 8; ++o)
+      wb[24 + o][l] = bias[o];
+  }
+  cnn::kernels::pointwiseInputPlanar<V>(b.t1, &wb[0][0], alpha, b.f);
   for(int p = 0; p < 256; ++p)
     for(int c = 0; c < 3; ++c)
       Bf[p * 3 + c] = b.t1[p * 4 + c];
@@ -186,7 +194,14 @@ void testInputLayers(Rng& r)
   fill(c1b, 4, r);
   for(int i = 0; i < 17 * 17 * 4; ++i)
     b.g[i] = 0.f;
-  cnn::kernels::conv1Planar<V>(b.f, &c1w[0][0], c1b, alpha, b.g);
+  for(int l = 0; l < 8; ++l)
+  {
+    for(int i = 0; i < 32; ++i)
+      wb[i][l] = (&c1w[0][0])[i];
+    for(int k = 0; k < 4; ++k)
+      wb[32 + k][l] = c1b[k];
+  }
+  cnn::kernels::conv1Planar<V>(b.f, &wb[0][0], alpha, b.g);
   cnn::ref::pointwise(D, 256, 8, &c1w[0][0], c1b, 4, C);
   cnn::ref::leakyRelu(C, 1024, alpha);
   for(int y = 0; y < 17; ++y)

@@ -266,6 +266,18 @@ std::shared_ptr<PackedWeights> pack(const FoldedWeights& f)
       p->l1dw[tap][ch] = p->l1dw[tap][4 + ch] = f.s1dw[tap * 3 + ch];
   packConv(f.s1pw, f.s1b, 3, 8, &p->l1pw[0][0], 8, p->l1b);
   packConv(f.c1w, f.c1b, 8, 4, &p->c1w[0][0], 4, p->c1b);
+  for(int l = 0; l < 8; ++l)
+  {
+    for(int c = 0; c < 3; ++c)
+      for(int o = 0; o < 8; ++o)
+        p->l1pwB[c * 8 + o][l] = f.s1pw[c * 8 + o];
+    for(int o = 0; o < 8; ++o)
+      p->l1pwB[24 + o][l] = f.s1b[o];
+    for(int i = 0; i < 32; ++i)
+      p->c1wB[i][l] = f.c1w[i];
+    for(int k = 0; k < 4; ++k)
+      p->c1wB[32 + k][l] = f.c1b[k];
+  }
   packSep(f.s2dw, f.s2pw, f.s2b, 4, 2, 16, &p->s2dw[0][0], &p->s2pw[0][0], 16, p->s2b);
   packConv(f.c2w, f.c2b, 16, 8, &p->c2w[0][0], 8, p->c2b);
   packSep(f.s3dw, f.s3pw, f.s3b, 8, 4, 20, &p->s3dw[0][0], &p->s3pw[0][0], 24, p->s3b);

@@ -27,6 +27,18 @@ struct VSse
   static EEB_INLINE T load(const float* p) { return _mm_load_ps(p); }
   static EEB_INLINE T bcast(const float* p) { return _mm_set1_ps(*p); }
   static EEB_INLINE T bcast4(const float* p) { return _mm_load_ps(p); }
+  /// base[c] in every lane; base 16-byte aligned: one aligned load serves 4 consecutive c
+  static EEB_INLINE T bcastC(const float* base, int c)
+  {
+    const T v = _mm_load_ps(base + (c & ~3));
+    switch(c & 3)
+    {
+      case 0: return _mm_shuffle_ps(v, v, 0x00);
+      case 1: return _mm_shuffle_ps(v, v, 0x55);
+      case 2: return _mm_shuffle_ps(v, v, 0xAA);
+      default: return _mm_shuffle_ps(v, v, 0xFF);
+    }
+  }
   static EEB_INLINE void store(float* p, T v) { _mm_store_ps(p, v); }
   static EEB_INLINE T fma(T a, T b, T c) { return _mm_add_ps(_mm_mul_ps(a, b), c); }
   static EEB_INLINE T max(T a, T b) { return _mm_max_ps(a, b); }
@@ -53,6 +65,7 @@ struct VSseFma : VSse
 {
   static EEB_INLINE T fma(T a, T b, T c) { return _mm_fmadd_ps(a, b, c); }
   static EEB_INLINE T bcast(const float* p) { return _mm_broadcast_ss(p); }
+  static EEB_INLINE T bcastC(const float* base, int c) { return _mm_broadcast_ss(base + c); }
 };
 
 /// 8-wide AVX2 + FMA.
@@ -65,6 +78,7 @@ struct VAvx
   static EEB_INLINE T load(const float* p) { return _mm256_loadu_ps(p); }
   static EEB_INLINE T bcast(const float* p) { return _mm256_broadcast_ss(p); }
   static EEB_INLINE T bcast4(const float* p) { return _mm256_broadcast_ps(reinterpret_cast<const __m128*>(p)); }
+  static EEB_INLINE T bcastC(const float* base, int c) { return _mm256_broadcast_ss(base + c); }
   static EEB_INLINE void store(float* p, T v) { _mm256_storeu_ps(p, v); }
   static EEB_INLINE T fma(T a, T b, T c) { return _mm256_fmadd_ps(a, b, c); }
   static EEB_INLINE T max(T a, T b) { return _mm256_max_ps(a, b); }
@@ -216,6 +230,7 @@ EEB_INLINE void pointwise(const float* in, const float* w, const float* bias, fl
 {
   constexpr int NV = (COUT + V::W - 1) / V::W;
   static_assert(NV * V::W <= WS && NV * V::W <= OUT_STRIDE, "pointwise: padded widths");
+  static_assert(IN_STRIDE % 4 == 0 && WS % 4 == 0 && OUT_STRIDE % 4 == 0, "pointwise: 16-byte aligned rows");
   constexpr int PB = pixelBlock(NV, NPIX);
   static_assert(NPIX % PB == 0, "pointwise: pixel block");
   const typename V::T a = V::set1(alpha);
@@ -240,7 +255,7 @@ EEB_INLINE void pointwise(const float* in, const float* w, const float* bias, fl
       EEB_UNROLL
       for(int b = 0; b < PB; ++b)
       {
-        const typename V::T xb = V::bcast(in + (p0 + b) * IN_STRIDE + c);
+        const typename V::T xb = V::bcastC(in + (p0 + b) * IN_STRIDE, c);
         EEB_UNROLL
         for(int k = 0; k < NV; ++k)
           acc[b][k] = V::fma(xb, wk[k], acc[b][k]);
@@ -260,9 +275,10 @@ EEB_INLINE void pointwise(const float* in, const float* w, const float* bias, fl
 
 // ---------------------------------------------------------------- sep1 pointwise (planar out)
 /// t1 [256][4] (RGB0 per pixel) -> 1x1 conv 3->8 + bias + LeakyReLU, pixel-vectorised, written as
-/// planar feature blocks (Layout.h featureOffset). w: [3..][8] (row stride 8), b: [8].
+/// planar feature blocks (Layout.h featureOffset). wb: [32][8] pre-broadcast: weight (c, o) at
+/// row c*8+o (c < 3), bias o at row 24+o.
 template <class V>
-EEB_INLINE void pointwiseInputPlanar(const float* t1, const float* w, const float* bias, float alpha, float* f)
+EEB_INLINE void pointwiseInputPlanar(const float* t1, const float* wb, float alpha, float* f)
 {
   constexpr int W = V::W, NB = 16 / W, PPV = W / 4;
   const typename V::T a = V::set1(alpha);
@@ -279,9 +295,9 @@ EEB_INLINE void pointwiseInputPlanar(const float* t1, const float* w, const floa
     EEB_UNROLL
     for(int o = 0; o < 8; ++o)
     {
-      typename V::T acc = V::fma(r, V::bcast(w + o), V::bcast(bias + o));
-      acc = V::fma(g, V::bcast(w + 8 + o), acc);
-      acc = V::fma(b, V::bcast(w + 16 + o), acc);
+      typename V::T acc = V::fma(r, V::load(wb + o * 8), V::load(wb + (24 + o) * 8));
+      acc = V::fma(g, V::load(wb + (8 + o) * 8), acc);
+      acc = V::fma(b, V::load(wb + (16 + o) * 8), acc);
       V::store(dst + o * W, V::leaky(acc, a));
     }
   }
@@ -334,9 +350,10 @@ EEB_INLINE float exitLogitPlanar(const float* f, const float* ewp, float bias)
 
 // ---------------------------------------------------------------- conv1 on planar features
 /// 1x1 conv 8->4 + bias + LeakyReLU on the planar features, pixel-vectorised; output NHWC
-/// [17][17][4] (zero last row/col for the next stride-2 depthwise). w: [8][4], b: [4].
+/// [17][17][4] (zero last row/col for the next stride-2 depthwise). wb: [36][8] pre-broadcast:
+/// weight (c, k) at row c*4+k, bias k at row 32+k.
 template <class V>
-EEB_INLINE void conv1Planar(const float* f, const float* w, const float* bias, float alpha, float* g)
+EEB_INLINE void conv1Planar(const float* f, const float* wb, float alpha, float* g)
 {
   constexpr int W = V::W, NB = 16 / W, PPV = W / 4;
   const typename V::T a = V::set1(alpha);
@@ -351,13 +368,13 @@ EEB_INLINE void conv1Planar(const float* f, const float* w, const float* bias, f
     EEB_UNROLL
     for(int k = 0; k < 4; ++k)
     {
-      typename V::T acc0 = V::fma(x[0], V::bcast(w + k), V::bcast(bias + k));
-      typename V::T acc1 = V::mul(x[1], V::bcast(w + 4 + k));
+      typename V::T acc0 = V::fma(x[0], V::load(wb + k * 8), V::load(wb + (32 + k) * 8));
+      typename V::T acc1 = V::mul(x[1], V::load(wb + (4 + k) * 8));
       EEB_UNROLL
       for(int c = 2; c < 8; c += 2)
       {
-        acc0 = V::fma(x[c], V::bcast(w + c * 4 + k), acc0);
-        acc1 = V::fma(x[c + 1], V::bcast(w + (c + 1) * 4 + k), acc1);
+        acc0 = V::fma(x[c], V::load(wb + (c * 4 + k) * 8), acc0);
+        acc1 = V::fma(x[c + 1], V::load(wb + ((c + 1) * 4 + k) * 8), acc1);
       }
       o[k] = V::leaky(V::add(acc0, acc1), a);
     }
@@ -401,13 +418,13 @@ EEB_INLINE void features(const detail::Packed& P, const std::uint8_t* patch, det
 {
   convertInput<V>(patch, B.x);
   depthwiseInput<V>(B.x, &P.l1dw[0][0], B.t1);
-  pointwiseInputPlanar<V>(B.t1, &P.l1pw[0][0], P.l1b, P.alpha, B.f);
+  pointwiseInputPlanar<V>(B.t1, &P.l1pwB[0][0], P.alpha, B.f);
 }
 
 template <class V, class V4>
 EEB_INLINE void stage2(const detail::Packed& P, detail::Buffers& B, float* out4)
 {
-  conv1Planar<V>(B.f, &P.c1w[0][0], P.c1b, P.alpha, B.g);
+  conv1Planar<V>(B.f, &P.c1wB[0][0], P.alpha, B.g);
   depthwise<V, 16, 4, 4, 2>(B.g, &P.s2dw[0][0], B.t2);
   pointwise<V, 64, 8, 8, 8, 16, 16, 16, 8>(B.t2, &P.s2pw[0][0], P.s2b, P.alpha, B.h);
   pointwise<V, 64, 8, 16, 16, 8, 8, 8, 9>(B.h, &P.c2w[0][0], P.c2b, P.alpha, B.c3);

@@ -44,6 +44,8 @@ struct alignas(64) Packed
   alignas(32) float l1dw[9][8]; // tap (dy*3+dx) x [w_r w_g w_b 0] duplicated for two pixels
   alignas(32) float l1pw[4][8]; // rows r,g,b,0 x 8
   alignas(32) float l1b[8];
+  alignas(32) float l1pwB[32][8]; // l1pw/l1b pre-broadcast for the pixel-vectorised kernel
+  alignas(32) float c1wB[36][8];  // c1w/c1b pre-broadcast
   alignas(32) float c1w[8][4];
   alignas(32) float c1b[4];
   alignas(32) float s2dw[9][8];

@@ -19,6 +19,7 @@
 #include <vector>
 
 #include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
@@ -245,6 +246,9 @@ int main(int argc, char** argv)
     return 2;
   }
 
+  // one thread, as on the robot (one core per camera process): OpenCV's thread pool costs more
+  // than it saves on 32x32 patches
+  cv::setNumThreads(1);
   try
   {
     std::vector<Frame> frames = !simDir.empty()
