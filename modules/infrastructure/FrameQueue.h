@@ -6,6 +6,7 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdint>
+#include <algorithm>
 #include <cstring>
 #include <deque>
 #include <mutex>
@@ -47,6 +48,10 @@ public:
     }
     frame.camera = camera;
     frame.receiveUtime = receiveUtime;
+    // every buffer grows to the largest message seen, so recycling settles into no allocation at all
+    largest_ = std::max(largest_, size);
+    if(frame.bytes.capacity() < largest_)
+      frame.bytes.reserve(largest_);
     frame.bytes.resize(size);
     if(size)
       std::memcpy(frame.bytes.data(), data, size);
@@ -81,5 +86,6 @@ private:
   std::deque<RawFrame> queue_;
   std::vector<RawFrame> free_;
   int64_t dropped_ = 0;
+  std::size_t largest_ = 0;
 };
 } // namespace infrastructure

@@ -13,7 +13,7 @@ struct FieldColorParams
   int sampleStep = 8;                  ///< grid spacing of the samples, px
   float minSupport = 0.08f;            ///< share of samples that must match the peak, else invalid
   float minFieldChroma = 6.f;          ///< greenness (128 - u) + (128 - v) of a field colour sample at least
-  float strongFieldChroma = 14.f;      ///< bins at least this green are preferred for the peak
+  float strongFieldChroma = 25.f;      ///< bins at least this green are preferred for the peak
   float minAlong = 0.5f;               ///< field: chroma along the field chroma >= this * |g| * s
   float acrossTolerance = 3.f;         ///< field: chroma across <= this + acrossSpread * spread + acrossRel * |g| * s
   float acrossSpread = 2.5f;

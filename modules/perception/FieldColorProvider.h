@@ -16,7 +16,7 @@ MODULE(FieldColorProvider,
   PARAMETER(int, sampleStep, 8, 1, 64),                   // px between samples
   PARAMETER(float, minSupport, 0.08f, 0.f, 1.f),          // share of samples at the peak, else invalid
   PARAMETER(float, minFieldChroma, 6.f, 0.f, 128.f),      // greenness (128-u)+(128-v) of a field sample at least
-  PARAMETER(float, strongFieldChroma, 14.f, 0.f, 255.f),  // peak search prefers bins at least this green
+  PARAMETER(float, strongFieldChroma, 25.f, 0.f, 255.f),  // peak search prefers bins at least this green
   PARAMETER(float, minAlong, 0.5f, 0.f, 1.f),            // field: chroma along g >= this * |g| * y/fieldY
   PARAMETER(float, acrossTolerance, 3.f, 0.f, 128.f),     // field: chroma across g <= this ...
   PARAMETER(float, acrossSpread, 2.5f, 0.f, 10.f),        // ... + this * field chroma std ...

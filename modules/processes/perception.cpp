@@ -16,6 +16,7 @@
 #include <thread>
 
 #include <lcm/lcm-cpp.hpp>
+#include <malloc.h>
 
 #include "framework/ModuleManager.h"
 #include "framework/Stopwatch.h"
@@ -106,6 +107,10 @@ int main(int argc, char** argv)
   }
 
   processes::installStopHandlers();
+  // Frame-sized buffers (LCM reassembles every fragmented message into a fresh one) always come from
+  // mmap and go back on free: a fixed threshold stops glibc from moving them onto the heap, where
+  // fragmentation makes resident memory drift.
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
 
   lcm::LCM lcm(url);
   if(!lcm.good())

@@ -126,9 +126,9 @@ def apply(img: np.ndarray, p: EffectParams, rng: np.random.Generator) -> tuple[n
     JPEG-like compression, RGB -> YUV 4:2:2, vignetting/gradient (on Y), sensor noise on
     Y and on the subsampled chroma, YUYV packing; the RGB returned is the YUYV decoded."""
     h, w = img.shape[:2]
-    img = cv2.transform(img, colour_matrix(p))
-    np.clip(img, 0, 255, out=img)
-    rgb = img.astype(np.uint8)
+    # (convertScaleAbs saturates to 0..255; the rare slightly negative values of an
+    # over-saturated dark colour come out as their small absolute value)
+    rgb = cv2.convertScaleAbs(cv2.transform(img, colour_matrix(p)))
     # optics (on the linear 8-bit signal, before the gamma curve): lens and motion blur
     if p.lens_sigma > 0.05:
         rgb = cv2.GaussianBlur(rgb, (0, 0), p.lens_sigma)

@@ -62,11 +62,11 @@ HUE_TEXEL = 0.05
 
 @functools.lru_cache(maxsize=N_FIELD_VARIANTS)
 def hue_map(variant: int) -> np.ndarray:
-    """Slow grass hue variation (float32, about -1..1) at HUE_TEXEL metres per texel."""
+    """Slow grass hue variation (float32, std ~0.17) at HUE_TEXEL metres per texel."""
     rng = np.random.default_rng([7332, variant])
     w = int(round(2 * CARPET_X / HUE_TEXEL))
     h = int(round(2 * CARPET_Y / HUE_TEXEL))
-    return np.clip(0.6 * _noise(rng, (h, w), 6.0) + 0.25 * _noise(rng, (h, w), 1.5), -2, 2)
+    return np.clip(0.16 * _noise(rng, (h, w), 6.0) + 0.06 * _noise(rng, (h, w), 1.5), -0.5, 0.5)
 
 
 def _noise(rng, shape, sigma):

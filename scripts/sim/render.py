@@ -144,7 +144,7 @@ class Renderer:
         hmap = F.hue_map(scene.field_variant)
         hue_l = cv2.remap(hmap, ((Xl + F.CARPET_X) / F.HUE_TEXEL - 0.5).astype(np.float32),
                           ((F.CARPET_Y - Yl) / F.HUE_TEXEL - 0.5).astype(np.float32),
-                          cv2.INTER_LINEAR, borderMode=cv2.BORDER_REPLICATE)
+                          cv2.INTER_LINEAR, borderMode=cv2.BORDER_CONSTANT, borderValue=0)
         hv = np.array([0.9, 0.25, -0.6], np.float32) * scene.grass_hue_amp
         light3_l = light_l[..., None] * (1 + hue_l[..., None] * hv) * np.asarray(lig.tint, np.float32)
         crop = (slice(0, (h + LOW - 1) // LOW + 1), slice(0, (w + LOW - 1) // LOW + 1))
@@ -275,16 +275,22 @@ class Renderer:
             ra, rb = max(ra - r0, 0), max(rb - r0, 0)
             if ra >= rb:
                 continue
+            # soft shadows are smooth: big ones are evaluated every 4th pixel and upsampled
+            stp = 4 if (rb - ra) > 48 and (c1 - c0) > 48 else 1
             with np.errstate(invalid="ignore", over="ignore"):
-                dx = X[ra:rb, c0:c1] - float(c[0])
-                dy = Y[ra:rb, c0:c1] - float(c[1])
+                dx = X[ra:rb:stp, c0:c1:stp] - float(c[0])
+                dy = Y[ra:rb:stp, c0:c1:stp] - float(c[1])
                 ct, st = math.cos(th), math.sin(th)
                 p1 = ct / a * dx + st / a * dy
                 p2 = (-st / b) * dx + (ct / b) * dy
                 q = p1 * p1 + p2 * p2
-                if shade is None:
-                    shade = np.ones(light.shape[:2], np.float32)
-                shade[ra:rb, c0:c1] *= 1 - strength * np.exp(-0.5 * q)
+                f = 1 - strength * np.exp(-0.5 * q)
+            if stp > 1:
+                f = cv2.resize(np.nan_to_num(f, nan=1.0).astype(np.float32), (c1 - c0, rb - ra),
+                               interpolation=cv2.INTER_LINEAR)
+            if shade is None:
+                shade = np.ones(light.shape[:2], np.float32)
+            shade[ra:rb, c0:c1] *= f
         if shade is not None:
             light *= shade[..., None]
 
@@ -630,6 +636,23 @@ class Renderer:
         g = int(math.ceil(math.sqrt(ns)))
         rng_off = np.random.default_rng(ns)   # fixed stratified jitter
         jit = rng_off.random((ns, 2)) if ns > 4 else np.full((ns, 2), 0.5)
+        sunf = sun.astype(np.float32)
+        tint = np.asarray(lig.tint, np.float32)
+
+        def shade_ball(n, dvis, Rs):
+            black = ball_pattern(n @ Rs.astype(np.float32))
+            alb = np.where(black, np.float32(b.black), np.float32(b.white))
+            lam = np.maximum(n @ sunf, 0)
+            vdir = -dvis / np.linalg.norm(dvis, axis=1, keepdims=True)
+            hv = sunf + vdir
+            hv /= np.linalg.norm(hv, axis=1, keepdims=True)
+            spec = 0.25 * np.maximum((n * hv).sum(1), 0) ** 25
+            ao = 0.6 + 0.4 * np.clip(n[:, 2] + 0.6, 0, 1)
+            sh = (lig.ambient * ao + lig.diffuse * lam) * lig.brightness
+            return (alb * sh)[:, None] * tint + spec[:, None]
+
+        # a big static ball is shaded once per pixel (coverage still from every sample)
+        shared = speed == 0 and gt["radius"] > 12
         for s in range(ns):
             ox = ((s % g) + jit[s, 0]) / g
             oy = (((s // g) % g) + jit[s, 1]) / g
@@ -650,21 +673,23 @@ class Renderer:
             cover_all += hit
             cover_vis += vis
             hidden += hit & inside & ~front & (objs > 0)
-            if vis.any():
+            if not shared and vis.any():
                 tv = t[vis]
                 dvis = np.stack([d[0][vis], d[1][vis], d[2][vis]], 1)
                 n = (dvis * tv[:, None] - np.asarray(cs - o, np.float32)) * np.float32(1.0 / R)
-                black = ball_pattern(n @ Rs.astype(np.float32))
-                alb = np.where(black, np.float32(b.black), np.float32(b.white))
-                sunf = sun.astype(np.float32)
-                lam = np.maximum(n @ sunf, 0)
-                vdir = -dvis / np.linalg.norm(dvis, axis=1, keepdims=True)
-                hv = sunf + vdir
-                hv /= np.linalg.norm(hv, axis=1, keepdims=True)
-                spec = 0.25 * np.maximum((n * hv).sum(1), 0) ** 25
-                ao = 0.6 + 0.4 * np.clip(n[:, 2] + 0.6, 0, 1)
-                shade = (lig.ambient * ao + lig.diffuse * lam) * lig.brightness
-                col_acc[vis] += (alb * shade)[:, None] * np.asarray(lig.tint, np.float32) + spec[:, None]
+                col_acc[vis] += shade_ball(n, dvis, Rs)
+        if shared and cover_vis.any():
+            m = cover_vis > 0
+            d = [(D0[k] + np.float32(0.5 * du[k] + 0.5 * dv[k]))[m] for k in range(3)]
+            dvis = np.stack(d, 1)
+            oc = np.asarray(o - c, np.float32)
+            bq = dvis @ oc
+            aq = (dvis * dvis).sum(1)
+            disc = bq * bq - aq * float(oc @ oc - R * R)
+            t = (-bq - np.sqrt(np.maximum(disc, 0))) / aq   # closest approach on a miss
+            n = dvis * t[:, None] + oc
+            n /= np.linalg.norm(n, axis=1, keepdims=True)
+            col_acc[m] = shade_ball(n.astype(np.float32), dvis, b.rotation) * cover_vis[m][:, None]
         total = cover_all.sum() / ns
         visible = cover_vis.sum() / ns
         alpha = cover_vis / ns

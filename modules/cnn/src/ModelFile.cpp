@@ -178,8 +178,10 @@ std::vector<std::uint8_t> serializeModel(const RawModel& model)
 {
   std::vector<std::uint8_t> b;
   auto put = [&](const void* p, std::size_t n) {
-    const auto* c = static_cast<const std::uint8_t*>(p);
-    b.insert(b.end(), c, c + n);
+    const std::size_t at = b.size();
+    b.resize(at + n);
+    if(n)
+      std::memcpy(b.data() + at, p, n);
   };
   auto u32 = [&](std::uint32_t v) { put(&v, 4); };
   auto str = [&](const std::string& s) {
