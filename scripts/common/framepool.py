@@ -55,6 +55,29 @@ def simulated_pool(size: int, seed: int, cameras=(0, 1), progress: bool = False)
     return frames
 
 
+def scenario_pool(name: str, ticks: int, seed: int, cameras=(0, 1), rate: float = 30.0,
+                  progress: bool = False) -> list[PooledFrame]:
+    """ticks consecutive ticks of a simulator scenario (e.g. 'rolling'), both cameras per tick, in order."""
+    sim = _simulator()
+    from sim.render import Renderer  # noqa: PLC0415
+    from sim.scenarios import Scenario  # noqa: PLC0415
+    scenario, renderer = Scenario(name, seed, rate=rate), Renderer()
+    frames = []
+    ticks_iter = range(ticks)
+    if progress:
+        from tqdm import tqdm
+        ticks_iter = tqdm(ticks_iter, desc=f"rendering {name}", unit="tick", file=sys.stderr)
+    for tick in ticks_iter:
+        scene = scenario.scene_at(tick)
+        for cam in cameras:
+            f = renderer.render(scene, cam, sim.camera_rng(seed, tick, cam))
+            fields = f.fields
+            m = image_msg(rgb_to_yuyv(f.rgb), frame_id=0, camera=cam, pose=(fields["rotation"], fields["translation"]),
+                          fx=fields["fx"], fy=fields["fy"], cx=fields["cx"], cy=fields["cy"])
+            frames.append(PooledFrame(cam, bytearray(m.encode()), f.gt))
+    return frames
+
+
 def synthetic_pool(size: int, cameras=(0, 1)) -> list[PooledFrame]:
     """Plain field frames without a ball (when the simulator is not wanted)."""
     from common.images import field_frame, pitched_pose

@@ -1,29 +1,34 @@
-"""YUYV (YUV 4:2:2) packing and unpacking, BT.601 full range ("JPEG" YCbCr).
+"""YUYV (YUV 4:2:2) packing and unpacking, full-range BT.601 luma with OpenCV's YUV
+chroma scaling, i.e. exactly OpenCV's ``COLOR_RGB2YUV`` / ``COLOR_YUV2RGB`` (the project
+contract; the perception's YuyvConversion and scripts/train/dataset.py use the same):
 
-  Y = 0.299 R + 0.587 G + 0.114 B,  U = Cb = 128 + 0.564 (B - Y),  V = Cr = 128 + 0.713 (R - Y)
-  R = Y + 1.403 (V - 128),  G = Y - 0.714 (V - 128) - 0.344 (U - 128),  B = Y + 1.773 (U - 128)
+  Y = 0.299 R + 0.587 G + 0.114 B,  U = 128 + 0.492 (B - Y),  V = 128 + 0.877 (R - Y)
+  R = Y + 1.140 (V - 128),  G = Y - 0.395 (U - 128) - 0.581 (V - 128),  B = Y + 2.032 (U - 128)
 
-all in 0..255 (no 16..235 head/foot room), which is OpenCV's ``COLOR_RGB2YCrCb`` /
-``COLOR_YCrCb2RGB`` with the channels reordered.  The chroma of each horizontal pixel
-pair is the rounded mean of the pair; decoding repeats it for both pixels.
+all in 0..255 (no 16..235 head/foot room). The chroma of each horizontal pixel pair is
+the rounded mean of the pair; decoding repeats it for both pixels.
 
-NOTE: OpenCV's ``COLOR_RGB2YUV`` is *not* this (it uses the analogue 0.492 / 0.877
-scaling), and ``COLOR_YUV2RGB_YUYV`` is *limited range* (Y 16..235): neither matches
-these images.
+NOTE: this is not JPEG YCbCr (0.564 / 0.713, OpenCV ``COLOR_RGB2YCrCb``), which is
+what modules/infrastructure/ImageConversion assumes; and OpenCV's
+``COLOR_YUV2RGB_YUYV`` is *limited range* (Y 16..235): neither matches these images.
+Switching the whole simulator to YCbCr is the two constants below.
 """
 from __future__ import annotations
 
 import cv2
 import numpy as np
 
+ENCODE = cv2.COLOR_RGB2YUV     # channels Y, U, V
+DECODE = cv2.COLOR_YUV2RGB
+
 
 def rgb_to_yuv422(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """uint8 RGB (H, W, 3), W even -> (Y (H, W), U (H, W/2), V (H, W/2)), uint8; the chroma
     of each horizontal pixel pair is the rounded mean of the pair."""
-    ycc = cv2.cvtColor(rgb, cv2.COLOR_RGB2YCrCb)
-    h, w = ycc.shape[:2]
-    half = cv2.resize(ycc, (w // 2, h), interpolation=cv2.INTER_AREA)
-    return ycc[:, :, 0], half[:, :, 2], half[:, :, 1]
+    yuv = cv2.cvtColor(rgb, ENCODE)
+    h, w = yuv.shape[:2]
+    half = cv2.resize(yuv, (w // 2, h), interpolation=cv2.INTER_AREA)
+    return yuv[:, :, 0], half[:, :, 1], half[:, :, 2]
 
 
 def pack_yuyv(y: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -50,5 +55,4 @@ def yuyv_to_rgb(yuyv: np.ndarray, width: int | None = None, height: int | None =
     q = a.reshape(h, w2 // 4, 4)
     y = q[:, :, 0::2].reshape(h, w2 // 2)
     uv = cv2.resize(np.ascontiguousarray(q[:, :, 1::2]), (w2 // 2, h), interpolation=cv2.INTER_NEAREST)
-    return cv2.cvtColor(cv2.merge([np.ascontiguousarray(y), uv[:, :, 1], uv[:, :, 0]]),
-                        cv2.COLOR_YCrCb2RGB)
+    return cv2.cvtColor(cv2.merge([np.ascontiguousarray(y), uv[:, :, 0], uv[:, :, 1]]), DECODE)
