@@ -63,6 +63,45 @@ def render_tick(scenario: Scenario, renderer: R.Renderer, seed: int, tick: int, 
     return frame
 
 
+# ----------------------------------------------------------------------------- workers
+
+_WORKER = {}
+
+
+def _worker_init(scenario: str, seed: int, rate: float):
+    cv2.setNumThreads(1)
+    _WORKER["scenario"] = Scenario(scenario, seed, rate=rate)
+    _WORKER["renderer"] = R.Renderer()
+    _WORKER["seed"] = seed
+
+
+def _worker_tick(job):
+    tick, cams = job
+    out = []
+    for c in cams:
+        f = render_tick(_WORKER["scenario"], _WORKER["renderer"], _WORKER["seed"], tick, c)
+        f.ball_alpha = None
+        out.append((c, f))
+    return out
+
+
+def rendered_ticks(scenario: Scenario, seed: int, ticks, cams, workers: int, rate: float):
+    """Yield [(camera, Frame), ...] per tick, in order; with workers > 1 in parallel processes
+    (each renders a contiguous chunk, so the scenario physics only steps forward)."""
+    ticks = list(ticks)
+    if workers <= 1:
+        renderer = R.Renderer()
+        for t in ticks:
+            yield [(c, render_tick(scenario, renderer, seed, t, c)) for c in cams]
+        return
+    import multiprocessing as mp
+    R.warm_up()                    # textures built once, shared copy-on-write by the workers
+    ctx = mp.get_context("fork")
+    chunk = max(1, min(32, len(ticks) // (4 * workers) or 1))
+    with ctx.Pool(workers, _worker_init, (scenario.name, seed, rate)) as pool:
+        yield from pool.imap(_worker_tick, [(t, cams) for t in ticks], chunksize=chunk)
+
+
 # ----------------------------------------------------------------------------- files
 
 def write_files(args) -> int:
@@ -70,20 +109,20 @@ def write_files(args) -> int:
     (out / "images").mkdir(parents=True, exist_ok=True)
     cams = parse_cameras(args.cameras)
     scenario = Scenario(args.scenario or "random", args.seed, rate=sim.FILE_RATE)
-    renderer = R.Renderer()
     meta = {"format": sim.FORMAT, "seed": args.seed, "frames": args.frames, "start": args.start,
             "cameras": [CAMERA_NAMES[c] for c in cams], "scenario": scenario.name,
-            "rate": sim.FILE_RATE, "yuv": "BT.601 full range (OpenCV COLOR_RGB2YUV / COLOR_YUV2RGB), "
-            "4:2:2 chroma = mean of each horizontal pixel pair",
+            "rate": sim.FILE_RATE, "yuv": "BT.601 full range as OpenCV COLOR_RGB2YUV / COLOR_YUV2RGB (U = 128 + 0.492 (B - Y), "
+            "V = 128 + 0.877 (R - Y)); 4:2:2 chroma = rounded mean of each horizontal pixel pair",
             "png": "8-bit RGB after the YUYV 4:2:2 round trip",
             "conventions": "messages/image_t.lcm; pixel (i, j) covers [i, i+1) x [j, j+1)"}
     (out / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
     bar = progress(args.frames * len(cams), args.quiet, "render")
     t0 = time.perf_counter()
     with open(out / "frames.jsonl", "w") as fj:
-        for index in range(args.start, args.start + args.frames):
-            for cam in cams:
-                f = render_tick(scenario, renderer, args.seed, index, cam)
+        ticks = range(args.start, args.start + args.frames)
+        for index, frames in zip(ticks, rendered_ticks(scenario, args.seed, ticks, cams, args.workers,
+                                                        sim.FILE_RATE)):
+            for cam, f in frames:
                 name = f"images/{index:06d}_{CAMERA_NAMES[cam]}.png"
                 cv2.imwrite(str(out / name), cv2.cvtColor(f.rgb, cv2.COLOR_RGB2BGR),
                             [cv2.IMWRITE_PNG_COMPRESSION, 1])
@@ -166,8 +205,9 @@ def publish(args) -> int:
     pool = []
     if args.pool:
         bar = progress(args.pool, args.quiet, "pre-render")
-        for tick in range(args.pool):
-            pool.append([(c, render_tick(scenario, renderer, args.seed, tick, c)) for c in cams])
+        for frames in rendered_ticks(scenario, args.seed, range(args.pool), cams, args.workers,
+                                     args.rate):
+            pool.append(frames)
             bar.update(1)
             if stop.flag:
                 return 0
@@ -267,6 +307,8 @@ def main(argv=None) -> int:
     ap.add_argument("--pool", type=int, default=0,
                     help="pre-render N ticks and replay them with fresh frame ids/utimes")
     ap.add_argument("--url", default=None, help="LCM URL (default DEFAULT_LCM_URL, ttl=0)")
+    ap.add_argument("--workers", type=int, default=1,
+                    help="render files / the --pool in N processes (same output as 1)")
     ap.add_argument("--json", action="store_true", help="print one JSON summary on stdout")
     ap.add_argument("--quiet", action="store_true", help="no progress output")
     args = ap.parse_args(argv)

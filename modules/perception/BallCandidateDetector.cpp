@@ -111,6 +111,7 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
   float xc;
   float sW;
   bool onLine = false, mergedSide = false;
+  float widthRatio = 0.f;  ///< of a horizontal extent bounded on both sides, else 0
   if(eh.tooLongLo && eh.tooLongHi)
   {
     // inside a long horizontal non-field stretch (a ball on a line, in front of a robot): keep the column
@@ -152,7 +153,10 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
       onLine = true;
     }
     else
+    {
       sW = fit(ratio);
+      widthRatio = ratio;
+    }
   }
   // the centre may lie outside the image (a ball cut by the border), by less than a radius
   xc = std::clamp(xc, -r, w + r);
@@ -204,6 +208,14 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
       return;
     }
     sH = ratio > params.maxRunRatio ? 0.3f : fit(ratio);
+  }
+  // a full-width chord is (nearly) through the centre: trust it over a vertical extent that was
+  // cut by the border or merged with a shadow, a line or a robot
+  const bool verticalBounded = !(ev.cutLo || ev.cutHi || ev.tooLongLo || ev.tooLongHi);
+  if(!verticalBounded && widthRatio >= params.centreChordRatio && widthRatio <= 1.25f && yc >= 0 && yc < h)
+  {
+    ycNew = yc;
+    sH = std::max(sH, 0.6f);
   }
   ycNew = std::clamp(ycNew, -r, h + r);
   auto r2 = camera->expectedBallRadius(xc, ycNew, params.ballRadius);

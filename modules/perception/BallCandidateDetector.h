@@ -33,6 +33,7 @@ struct BallCandidateParams
   float maxWidthRatio = 1.5f;      ///< upper bound
   int maxTriesPerRun = 6;          ///< positions tried along a too-long run
   int fieldStop = 2;               ///< consecutive field px (at least; 0.2 * radius for larger balls) that end a refinement scan
+  float centreChordRatio = 0.85f;  ///< a bounded horizontal chord this wide (of the diameter) fixes the centre row
   float minOnLineRatio = 0.75f;    ///< height / expected diameter when the horizontal extent is unbounded
   float mergeRatio = 1.0f;         ///< candidates closer than this * radius are merged
   float boundaryMarginRatio = 1.0f;  ///< runs may start this * radius above the field boundary
@@ -52,6 +53,7 @@ struct BallCandidateParams
     v("maxWidthRatio", maxWidthRatio, 0.5f, 10.f);
     v("maxTriesPerRun", maxTriesPerRun, 0, 50);
     v("fieldStop", fieldStop, 1, 10);
+    v("centreChordRatio", centreChordRatio, 0.f, 2.f);
     v("minOnLineRatio", minOnLineRatio, 0.f, 2.f);
     v("mergeRatio", mergeRatio, 0.f, 5.f);
     v("boundaryMarginRatio", boundaryMarginRatio, 0.f, 10.f);

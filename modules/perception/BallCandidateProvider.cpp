@@ -13,6 +13,7 @@ void BallCandidateProvider::init()
   p.maxWidthRatio = maxWidthRatio;
   p.maxTriesPerRun = maxTriesPerRun;
   p.fieldStop = fieldStop;
+  p.centreChordRatio = centreChordRatio;
   p.minOnLineRatio = minOnLineRatio;
   p.mergeRatio = mergeRatio;
   p.boundaryMarginRatio = boundaryMarginRatio;

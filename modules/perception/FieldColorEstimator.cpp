@@ -133,7 +133,7 @@ void FieldColorEstimator::setThresholds(FieldColor& out) const
   }
   out.fieldYMin = static_cast<int>(std::floor(fy * params.fieldYMinFactor));
   out.fieldYMax = static_cast<int>(std::ceil(fy * params.fieldYMaxFactor));
-  out.scaleYMin = std::max(1, static_cast<int>(0.5f * fy));
+  out.scaleYMin = std::max(1, std::min(static_cast<int>(0.5f * fy), out.fieldYMin));
   out.scaleYMax = std::max(out.scaleYMin, static_cast<int>(1.5f * fy));
   out.gu = static_cast<int>(std::lround(256.f * gx / g));
   out.gv = static_cast<int>(std::lround(256.f * gy / g));

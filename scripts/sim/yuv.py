@@ -24,11 +24,11 @@ DECODE = cv2.COLOR_YUV2RGB
 
 def rgb_to_yuv422(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """uint8 RGB (H, W, 3), W even -> (Y (H, W), U (H, W/2), V (H, W/2)), uint8; the chroma
-    of each horizontal pixel pair is the rounded mean of the pair."""
+    of each horizontal pixel pair is (a + b + 1) >> 1."""
     yuv = cv2.cvtColor(rgb, ENCODE)
-    h, w = yuv.shape[:2]
-    half = cv2.resize(yuv, (w // 2, h), interpolation=cv2.INTER_AREA)
-    return yuv[:, :, 0], half[:, :, 1], half[:, :, 2]
+    uv = yuv[:, :, 1:].astype(np.uint16)
+    uv = ((uv[:, 0::2] + uv[:, 1::2] + 1) >> 1).astype(np.uint8)    # (a + b + 1) >> 1, as the C++
+    return yuv[:, :, 0], uv[:, :, 0], uv[:, :, 1]
 
 
 def pack_yuyv(y: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:

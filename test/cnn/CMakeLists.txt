@@ -42,8 +42,9 @@ add_test(NAME cnn.api COMMAND cnn_api_test ${CNN_MODELS}/ball_stage1.eenn ${CNN_
 
 # The SSE4.2 level must run on the NAO V6's Atom (Silvermont: SSE4.2, no AVX): no VEX code in it.
 find_program(CNN_OBJDUMP objdump)
+find_program(CNN_NM nm)
 if("sse42" IN_LIST EEBALL_CNN_LEVELS AND CNN_OBJDUMP)
   add_test(NAME cnn.sse42_no_avx
-           COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${CNN_OBJDUMP} "-DOBJECTS=$<TARGET_OBJECTS:eeball_cnn>"
+           COMMAND ${CMAKE_COMMAND} -DOBJDUMP=${CNN_OBJDUMP} -DNM=${CNN_NM} "-DOBJECTS=$<TARGET_OBJECTS:eeball_cnn>"
                    -P ${CMAKE_CURRENT_SOURCE_DIR}/check_no_avx.cmake)
 endif()

@@ -1,4 +1,4 @@
-# cmake -DOBJDUMP=... -DOBJECTS="a.o;b.o" -P check_no_avx.cmake
+# cmake -DOBJDUMP=... [-DNM=...] -DOBJECTS="a.o;b.o" -P check_no_avx.cmake
 # Fails if the SSE4.2 level's object (built with -march=silvermont) contains any VEX/AVX instruction,
 # i.e. something the NAO V6's Atom E3845 could not execute.
 foreach(o ${OBJECTS})
@@ -25,3 +25,16 @@ if(nsse LESS 100)
   message(FATAL_ERROR "${obj}: only ${nsse} SSE mulps/addps - not the kernels?")
 endif()
 message(STATUS "${obj}: no AVX/VEX instructions, ${nsse} SSE mulps/addps")
+# No level object may define weak/COMDAT symbols: the linker could otherwise pick an AVX2-compiled
+# copy of a shared inline function for baseline or SSE code.
+if(NM)
+  foreach(o ${OBJECTS})
+    if(o MATCHES "Level_")
+      execute_process(COMMAND ${NM} ${o} OUTPUT_VARIABLE syms)
+      if(syms MATCHES "\n[0-9a-f]* [WVu] ([^\n]*)")
+        message(FATAL_ERROR "${o}: weak symbol ${CMAKE_MATCH_1} (ISA-specific code could be shared)")
+      endif()
+      message(STATUS "${o}: no weak symbols")
+    endif()
+  endforeach()
+endif()

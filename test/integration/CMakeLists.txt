@@ -16,3 +16,8 @@ endfunction()
 eeball_pytest(messages.cpp_python_java_roundtrip test_messages.py)
 eeball_pytest(perception.process_counters test_perception_process.py NETNS)
 eeball_pytest(faults test_faults.py NETNS)
+# the whole stack needs the candidate and detector modules
+if(TARGET eeball_perception)
+  eeball_pytest(stack.e2e_and_replay test_stack.py NETNS)
+  set_tests_properties(stack.e2e_and_replay PROPERTIES TIMEOUT 600)
+endif()

@@ -108,12 +108,12 @@ constexpr int pixelBlock(int vectorsPerPixel, int pixels)
 // ---------------------------------------------------------------- input conversion
 /// uint8 RGB 32x32 HWC -> float, layout detail::Buffers::x (pixel-parity split, RGB0).
 template <class V>
-EEB_INLINE void convertInput(const std::uint8_t* patch, float* x)
+EEB_INLINE void convertInputRows(const std::uint8_t* patch, float* x, int r0, int r1)
 {
   // 16 bytes at 12k hold cols 4k..4k+3 (+4 spare): E gets cols 4k, 4k+2, O gets 4k+1, 4k+3
   const __m128i mask = _mm_setr_epi8(0, 1, 2, -1, 6, 7, 8, -1, 3, 4, 5, -1, 9, 10, 11, -1);
   alignas(16) std::uint8_t last[112];
-  for(int r = 0; r < 32; ++r)
+  for(int r = r0; r < r1; ++r)
   {
     const std::uint8_t* row = patch + r * 96;
     if(r == 31) // the last group would read 4 bytes past the patch
@@ -144,52 +144,67 @@ EEB_INLINE void convertInput(const std::uint8_t* patch, float* x)
   }
 }
 
+/// uint8 RGB 32x32 HWC -> float, layout detail::Buffers::x (pixel-parity split, RGB0).
+template <class V>
+EEB_INLINE void convertInput(const std::uint8_t* patch, float* x)
+{
+  convertInputRows<V>(patch, x, 0, 32);
+}
+
 // ---------------------------------------------------------------- first depthwise (3 -> 3, pixel pairs)
 /// Depthwise 3x3 s2 on the converted input. w: [9][8] taps x (RGB0 duplicated). out: [16*16][4].
 template <class V>
-EEB_INLINE void depthwiseInput(const float* x, const float* w, float* out)
+EEB_INLINE void depthwiseInputRow(const float* x, const float* w, float* out, int y)
 {
   constexpr int PPV = V::W / 4;         // output pixels per vector
   constexpr int NV = 16 / PPV;          // vectors per output row
   constexpr int PB = NV > 8 ? 8 : NV;   // vectors in flight
-  for(int y = 0; y < 16; ++y)
-    for(int v0 = 0; v0 < NV; v0 += PB)
+  for(int v0 = 0; v0 < NV; v0 += PB)
+  {
+    typename V::T acc[PB];
+    EEB_UNROLL
+    for(int b = 0; b < PB; ++b)
+      acc[b] = V::zero();
+    EEB_UNROLL
+    for(int dy = 0; dy < 3; ++dy)
     {
-      typename V::T acc[PB];
+      const float* row = x + (2 * y + dy) * detail::kXRowStride;
+      const typename V::T w0 = V::load(w + (dy * 3 + 0) * 8), w1 = V::load(w + (dy * 3 + 1) * 8),
+                          w2 = V::load(w + (dy * 3 + 2) * 8);
       EEB_UNROLL
       for(int b = 0; b < PB; ++b)
-        acc[b] = V::zero();
-      EEB_UNROLL
-      for(int dy = 0; dy < 3; ++dy)
       {
-        const float* row = x + (2 * y + dy) * detail::kXRowStride;
-        const typename V::T w0 = V::load(w + (dy * 3 + 0) * 8), w1 = V::load(w + (dy * 3 + 1) * 8),
-                            w2 = V::load(w + (dy * 3 + 2) * 8);
-        EEB_UNROLL
-        for(int b = 0; b < PB; ++b)
-        {
-          const int j = (v0 + b) * PPV; // first output column of this vector
-          acc[b] = V::fma(V::load(row + detail::kXRowE + j * 4), w0, acc[b]);
-          acc[b] = V::fma(V::load(row + detail::kXRowO + j * 4), w1, acc[b]);
-          acc[b] = V::fma(V::load(row + detail::kXRowE + (j + 1) * 4), w2, acc[b]);
-        }
+        const int j = (v0 + b) * PPV; // first output column of this vector
+        acc[b] = V::fma(V::load(row + detail::kXRowE + j * 4), w0, acc[b]);
+        acc[b] = V::fma(V::load(row + detail::kXRowO + j * 4), w1, acc[b]);
+        acc[b] = V::fma(V::load(row + detail::kXRowE + (j + 1) * 4), w2, acc[b]);
       }
-      EEB_UNROLL
-      for(int b = 0; b < PB; ++b)
-        V::store(out + (y * 16 + (v0 + b) * PPV) * 4, acc[b]);
     }
+    EEB_UNROLL
+    for(int b = 0; b < PB; ++b)
+      V::store(out + (y * 16 + (v0 + b) * PPV) * 4, acc[b]);
+  }
+}
+
+/// Depthwise 3x3 s2 on the converted input. w: [9][8] taps x (RGB0 duplicated). out: [16*16][4].
+template <class V>
+EEB_INLINE void depthwiseInput(const float* x, const float* w, float* out)
+{
+  for(int y = 0; y < 16; ++y)
+    depthwiseInputRow<V>(x, w, out, y);
 }
 
 // ---------------------------------------------------------------- depthwise 3x3 stride 2
 /// in: [(HI+1)][(HI+1)][CS] channels-last with zero last row/col; w: [9][CIN*DM] engine order;
 /// out: [(HI/2)^2][CIN*DM] engine order d = (q*DM+m)*4+l.
 template <class V, int HI, int CIN, int CS, int DM>
-EEB_INLINE void depthwise(const float* in, const float* w, float* out)
+EEB_INLINE void depthwise(const float* in, const float* w, float* out, int pBegin = 0, int pEnd = (HI / 2) * (HI / 2))
 {
   static_assert(CIN % 4 == 0 && (DM * 4) % V::W == 0, "depthwise: chunks of 4 channels must fill vectors");
   constexpr int HO = HI / 2, NPIX = HO * HO, ND = CIN * DM, NQ = CIN / 4, KQ = DM * 4 / V::W;
   constexpr int PB = pixelBlock(KQ, NPIX);
-  for(int p0 = 0; p0 < NPIX; p0 += PB)
+  static_assert(HO % PB == 0 || NPIX == PB, "depthwise: pixel blocks within a row");
+  for(int p0 = pBegin; p0 < pEnd; p0 += PB)
     EEB_UNROLL
     for(int q = 0; q < NQ; ++q)
     {
@@ -225,8 +240,10 @@ EEB_INLINE void depthwise(const float* in, const float* w, float* out)
 /// NPIX pixels of a PW-wide image; in: [NPIX][IN_STRIDE] (CIN used); w: [CIN][WS] (COUT used, padded
 /// with zeros to the vector width); b: [>= COUT rounded up]; out pixel p at
 /// ((p/PW)*OUT_ROWPIX + p%PW)*OUT_STRIDE, COUT rounded up to the vector width lanes written.
+/// [pBegin, pEnd): the pixels computed (multiples of the pixel block; default all).
 template <class V, int NPIX, int PW, int CIN, int IN_STRIDE, int COUT, int WS, int OUT_STRIDE, int OUT_ROWPIX>
-EEB_INLINE void pointwise(const float* in, const float* w, const float* bias, float alpha, float* out)
+EEB_INLINE void pointwise(const float* in, const float* w, const float* bias, float alpha, float* out,
+                          int pBegin = 0, int pEnd = NPIX)
 {
   constexpr int NV = (COUT + V::W - 1) / V::W;
   static_assert(NV * V::W <= WS && NV * V::W <= OUT_STRIDE, "pointwise: padded widths");
@@ -234,7 +251,7 @@ EEB_INLINE void pointwise(const float* in, const float* w, const float* bias, fl
   constexpr int PB = pixelBlock(NV, NPIX);
   static_assert(NPIX % PB == 0, "pointwise: pixel block");
   const typename V::T a = V::set1(alpha);
-  for(int p0 = 0; p0 < NPIX; p0 += PB)
+  for(int p0 = pBegin; p0 < pEnd; p0 += PB)
   {
     typename V::T acc[PB][NV];
     EEB_UNROLL
@@ -278,11 +295,12 @@ EEB_INLINE void pointwise(const float* in, const float* w, const float* bias, fl
 /// planar feature blocks (Layout.h featureOffset). wb: [32][8] pre-broadcast: weight (c, o) at
 /// row c*8+o (c < 3), bias o at row 24+o.
 template <class V>
-EEB_INLINE void pointwiseInputPlanar(const float* t1, const float* wb, float alpha, float* f)
+EEB_INLINE void pointwiseInputPlanarRow(const float* t1, const float* wb, float alpha, float* f, int y)
 {
   constexpr int W = V::W, NB = 16 / W, PPV = W / 4;
   const typename V::T a = V::set1(alpha);
-  for(int blk = 0; blk < 16 * NB; ++blk)
+  EEB_UNROLL
+  for(int blk = y * NB; blk < (y + 1) * NB; ++blk)
   {
     const float* src = t1 + blk * W * 4;
     const typename V::T t0 = V::load(src), t1v = V::load(src + PPV * 4), t2 = V::load(src + 2 * PPV * 4),
@@ -301,6 +319,16 @@ EEB_INLINE void pointwiseInputPlanar(const float* t1, const float* wb, float alp
       V::store(dst + o * W, V::leaky(acc, a));
     }
   }
+}
+
+/// t1 [256][4] (RGB0 per pixel) -> 1x1 conv 3->8 + bias + LeakyReLU, pixel-vectorised, written as
+/// planar feature blocks (Layout.h featureOffset). wb: [32][8] pre-broadcast: weight (c, o) at
+/// row c*8+o (c < 3), bias o at row 24+o.
+template <class V>
+EEB_INLINE void pointwiseInputPlanar(const float* t1, const float* wb, float alpha, float* f)
+{
+  for(int y = 0; y < 16; ++y)
+    pointwiseInputPlanarRow<V>(t1, wb, alpha, f, y);
 }
 
 // ---------------------------------------------------------------- exit head (planar features)
@@ -353,11 +381,11 @@ EEB_INLINE float exitLogitPlanar(const float* f, const float* ewp, float bias)
 /// [17][17][4] (zero last row/col for the next stride-2 depthwise). wb: [36][8] pre-broadcast:
 /// weight (c, k) at row c*4+k, bias k at row 32+k.
 template <class V>
-EEB_INLINE void conv1Planar(const float* f, const float* wb, float alpha, float* g)
+EEB_INLINE void conv1Planar(const float* f, const float* wb, float alpha, float* g, int yBegin = 0, int yEnd = 16)
 {
   constexpr int W = V::W, NB = 16 / W, PPV = W / 4;
   const typename V::T a = V::set1(alpha);
-  for(int blk = 0; blk < 16 * NB; ++blk)
+  for(int blk = yBegin * NB; blk < yEnd * NB; ++blk)
   {
     const float* src = f + blk * 8 * W;
     typename V::T x[8];
@@ -416,18 +444,38 @@ EEB_INLINE float exitLogit(const detail::Packed& P, const detail::Buffers& B)
 template <class V, class V4>
 EEB_INLINE void features(const detail::Packed& P, const std::uint8_t* patch, detail::Buffers& B)
 {
-  convertInput<V>(patch, B.x);
-  depthwiseInput<V>(B.x, &P.l1dw[0][0], B.t1);
-  pointwiseInputPlanar<V>(B.t1, &P.l1pwB[0][0], P.alpha, B.f);
+  // row-interleaved so the shuffle-port-bound conversion overlaps the FMA-bound convolution;
+  // converted one output row ahead (no store-forwarding stalls on the split loads)
+  convertInputRows<V>(patch, B.x, 0, 3);
+  for(int y = 0; y < 16; ++y)
+  {
+    if(y < 15)
+      convertInputRows<V>(patch, B.x, 2 * y + 3, 2 * y + 5 > 32 ? 32 : 2 * y + 5);
+    depthwiseInputRow<V>(B.x, &P.l1dw[0][0], B.t1, y);
+    if(y > 0)
+      pointwiseInputPlanarRow<V>(B.t1, &P.l1pwB[0][0], P.alpha, B.f, y - 1);
+  }
+  pointwiseInputPlanarRow<V>(B.t1, &P.l1pwB[0][0], P.alpha, B.f, 15);
 }
 
 template <class V, class V4>
 EEB_INLINE void stage2(const detail::Packed& P, detail::Buffers& B, float* out4)
 {
-  conv1Planar<V>(B.f, &P.c1wB[0][0], P.alpha, B.g);
-  depthwise<V, 16, 4, 4, 2>(B.g, &P.s2dw[0][0], B.t2);
-  pointwise<V, 64, 8, 8, 8, 16, 16, 16, 8>(B.t2, &P.s2pw[0][0], P.s2b, P.alpha, B.h);
-  pointwise<V, 64, 8, 16, 16, 8, 8, 8, 9>(B.h, &P.c2w[0][0], P.c2b, P.alpha, B.c3);
+  // 16x16 -> 8x8 part row-interleaved (conv1 two rows ahead, the 1x1 layers one row behind):
+  // consecutive layers overlap and no load waits on a just-stored row
+  conv1Planar<V>(B.f, &P.c1wB[0][0], P.alpha, B.g, 0, 3);
+  for(int i = 0; i < 8; ++i)
+  {
+    if(i < 7)
+      conv1Planar<V>(B.f, &P.c1wB[0][0], P.alpha, B.g, 2 * i + 3, 2 * i + 5 > 16 ? 16 : 2 * i + 5);
+    depthwise<V, 16, 4, 4, 2>(B.g, &P.s2dw[0][0], B.t2, i * 8, i * 8 + 8);
+    if(i >= 1)
+      pointwise<V, 64, 8, 8, 8, 16, 16, 16, 8>(B.t2, &P.s2pw[0][0], P.s2b, P.alpha, B.h, i * 8 - 8, i * 8);
+    if(i >= 2)
+      pointwise<V, 64, 8, 16, 16, 8, 8, 8, 9>(B.h, &P.c2w[0][0], P.c2b, P.alpha, B.c3, i * 8 - 16, i * 8 - 8);
+  }
+  pointwise<V, 64, 8, 8, 8, 16, 16, 16, 8>(B.t2, &P.s2pw[0][0], P.s2b, P.alpha, B.h, 56, 64);
+  pointwise<V, 64, 8, 16, 16, 8, 8, 8, 9>(B.h, &P.c2w[0][0], P.c2b, P.alpha, B.c3, 48, 64);
   depthwise<V, 8, 8, 8, 4>(B.c3, &P.s3dw[0][0], B.t3);
   pointwise<V, 16, 4, 32, 32, 20, 24, 24, 4>(B.t3, &P.s3pw[0][0], P.s3b, P.alpha, B.m);
   pointwise<V, 16, 4, 20, 24, 12, 16, 16, 5>(B.m, &P.c3w[0][0], P.c3b, P.alpha, B.c4);
