@@ -193,6 +193,10 @@ def main():
     ap.add_argument("--out", required=True)
     ap.add_argument("--ball-share", type=float, default=0.44, help="ball share of each split after jittering")
     ap.add_argument("--train-fraction", type=float, default=0.7)
+    ap.add_argument("--val-frames", type=int, help="validation frames (default: the rest of --frames)")
+    ap.add_argument("--only-val", action="store_true",
+                    help="(re)build only the val split of an existing DIR (seed S+1, --val-frames frames); the "
+                         "jitter pool from DIR/jitter_pool.npy, else from the validation frames' own candidates")
     ap.add_argument("--coco", help="COCO annotation file of real frames (instead of the simulator)")
     ap.add_argument("--images", help="image folder of --coco (default: its folder)")
     ap.add_argument("--split", default="val", choices=["train", "calib", "val"], help="split of --coco data")
@@ -204,7 +208,7 @@ def main():
     a = ap.parse_args()
     out = Path(a.out).resolve()
     out.mkdir(parents=True, exist_ok=True)
-    for old in out.glob("*.npz"):
+    for old in out.glob("val-*.npz" if a.only_val else "*.npz"):
         old.unlink()
     exe = find_extractor(a.extractor)
     t0 = time.time()
@@ -226,20 +230,33 @@ def main():
         if not a.keep_frames:
             shutil.rmtree(out / "cand_coco", ignore_errors=True)
     else:
-        if not a.frames:
-            sys.exit("give --frames N (or --coco)")
-        n_train = int(round(a.frames * a.train_fraction))
+        if not a.frames and not (a.only_val and a.val_frames):
+            sys.exit("give --frames N (or --coco, or --only-val --val-frames M)")
+        n_train = int(round((a.frames or 0) * a.train_fraction))
         n_train += n_train % 2  # whole scenes (top + bottom)
-        n_val = a.frames - n_train
+        n_val = a.val_frames or a.frames - n_train
+        if a.only_val:
+            old = json.loads((out / "manifest.json").read_text())
+            manifest = {**old, "splits": {k: v for k, v in old["splits"].items() if k != "val"},
+                        "shards": {k: v for k, v in old["shards"].items() if k != "val"}}
         sets = {}
-        for seed, n, name in ((a.seed, n_train, "train"), (a.seed + 1, n_val, "val")):
+        todo = [(a.seed + 1, n_val, "val")] if a.only_val else [(a.seed, n_train, "train"), (a.seed + 1, n_val, "val")]
+        for seed, n, name in todo:
             fdir = out / "frames" / f"seed{seed}"
             render_frames(seed, n, fdir, pool_workers, a.quiet)
             summ = run_extractor(exe, ["--sim", str(fdir)], fdir / "cand")
             frames, patches = read_candidates(fdir / "cand")
             sets[name] = (seed, n, fdir, frames, patches, summ)
-        pool = jitter_pool(real_errors(sets["train"][3], sim_ball))
-        manifest["jitter_pool"] = {"from": "real positive candidates of the training frames",
+        if a.only_val and (out / "jitter_pool.npy").is_file():
+            pool, pool_from = np.load(out / "jitter_pool.npy"), "real positive candidates of the training frames"
+        elif a.only_val:
+            pool, pool_from = jitter_pool(real_errors(sets["val"][3], sim_ball)), \
+                "real positive candidates of the validation frames (--only-val without jitter_pool.npy)"
+        else:
+            pool, pool_from = jitter_pool(real_errors(sets["train"][3], sim_ball)), \
+                "real positive candidates of the training frames"
+            np.save(out / "jitter_pool.npy", pool)
+        manifest["jitter_pool" if not a.only_val else "jitter_pool_val"] = {"from": pool_from,
                                    "size": int(len(pool)),
                                    "dx_over_r_mean_std": [float(pool[:, 0].mean()), float(pool[:, 0].std())],
                                    "dy_over_r_mean_std": [float(pool[:, 1].mean()), float(pool[:, 1].std())],
@@ -265,16 +282,19 @@ def main():
                                              "frames": int(len(np.unique(dd["frame"])))}
                 manifest["shards"][split] = D.save_split(out, split, dd)
         if not a.keep_frames:
-            shutil.rmtree(out / "frames", ignore_errors=True)
+            for _, _, fdir, _, _, _ in sets.values():
+                shutil.rmtree(fdir, ignore_errors=True)
     pool_workers.close()
-    manifest["build_seconds"] = time.time() - t0
-    manifest["command"] = " ".join(["scripts/build_dataset.py", *sys.argv[1:]])
+    key = "val_build" if a.only_val else "build"
+    manifest[key + "_seconds"] = time.time() - t0
+    manifest[key + "_command"] = " ".join(["scripts/build_dataset.py", *sys.argv[1:]])
+    manifest.setdefault("build_seconds", manifest[key + "_seconds"])
     (out / "manifest.json").write_text(json.dumps(manifest, indent=2))
     if a.json:
         print(json.dumps({k: manifest[k] for k in ("splits", "build_seconds") if k in manifest}
                          | {k: manifest[k] for k in ("training_frames", "validation_frames") if k in manifest}))
     else:
-        print(f"dataset in {out} ({manifest['build_seconds']:.0f} s)")
+        print(f"dataset in {out} ({manifest[key + '_seconds']:.0f} s)")
         for s, t in manifest["splits"].items():
             print(f"  {s:6s} ball {t['ball']:7d} ({100 * t['ball_share']:.2f} %)  no ball {t['no_ball']:7d} "
                   f"({100 * t['no_ball_share']:.2f} %)  total {t['total']:7d}  (jittered {t['jittered']})")

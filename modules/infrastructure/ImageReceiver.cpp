@@ -233,13 +233,15 @@ void ImageReceiver::update(ImageStatus& status)
       status.detail = "frame_id " + std::to_string(msg_.frame_id) + " again";
       return;
     }
-    if(msg_.frame_id < last && last - msg_.frame_id <= reorderWindow)
+    // unsigned difference: frame ids are attacker-controlled and may sit at the ends of int64
+    if(msg_.frame_id < last && static_cast<uint64_t>(last) - static_cast<uint64_t>(msg_.frame_id) <=
+                                   static_cast<uint64_t>(reorderWindow))
     {
       status.reason = RejectReason::outOfOrder;
       status.detail = "frame_id " + std::to_string(msg_.frame_id) + " after " + std::to_string(last);
       return;
     }
-    status.frameIdJump = msg_.frame_id != last + 1;
+    status.frameIdJump = last == INT64_MAX || msg_.frame_id != last + 1;
   }
   if(!convertPixels(msg_, status.detail))
   {

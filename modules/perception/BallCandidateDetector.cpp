@@ -124,11 +124,15 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
     // merged on one side: the ball ends where the field starts on the other
     if((eh.tooLongHi && eh.cutLo) || (eh.tooLongLo && eh.cutHi))
     {
-      TRACE(" -> too wide\n");
-      return;
+      // cut by the border on one side, merged (a line, a robot) on the other: keep the column
+      xc = x;
+      sW = 0.3f;
     }
-    xc = eh.tooLongHi ? eh.lo + r : eh.hi + step - r;
-    sW = 0.5f;
+    else
+    {
+      xc = eh.tooLongHi ? eh.lo + r : eh.hi + step - r;
+      sW = 0.5f;
+    }
     mergedSide = true;
   }
   else if(eh.cutLo != eh.cutHi)
@@ -174,24 +178,37 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
   if(ev.cutHi && !ev.cutLo)
   {
     ycNew = ev.lo + r;  // cut by the image bottom
+    if(height > params.maxRunRatio * 2.f * r)  // and merged above: not above the hypothesis
+      ycNew = std::max(ycNew, yc);
     sH = height >= 0.3f * r ? 0.7f : 0.f;
   }
   else if(ev.cutLo && !ev.cutHi)
   {
     ycNew = ev.hi + vstep - r;  // cut by the image top
+    if(height > params.maxRunRatio * 2.f * r)
+      ycNew = std::min(ycNew, yc);
     sH = height >= 0.3f * r ? 0.7f : 0.f;
   }
   else if(ev.tooLongLo || ev.tooLongHi)
   {
     // merged vertically too: only a ball in front of something above it (resting on the field
     // below) is plausible, and only when the horizontal extent was bounded
-    if(onLine || !ev.tooLongLo || ev.tooLongHi || ev.cutHi)
+    const bool centreChord = widthRatio >= params.centreChordRatio && widthRatio <= 1.25f;
+    if(centreChord && yc >= 0 && yc < h)
+    {
+      ycNew = yc;  // the chord through the hypothesis row is a diameter: that row is the centre
+      sH = 0.5f;
+    }
+    else if(onLine || !ev.tooLongLo || ev.tooLongHi || ev.cutHi)
     {
       TRACE(" v [%d, %d] long %d%d -> no bounded extent\n", ev.lo, ev.hi, ev.tooLongLo, ev.tooLongHi);
       return;
     }
-    ycNew = ev.hi + vstep - r;
-    sH = mergedSide ? 0.3f : 0.5f;  // in front of a goal or robot: merged above (and on one side)
+    else
+    {
+      ycNew = ev.hi + vstep - r;  // in front of a goal or robot: merged above (and on one side)
+      sH = mergedSide ? 0.3f : 0.5f;
+    }
   }
   else
   {

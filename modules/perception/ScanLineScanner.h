@@ -15,7 +15,7 @@ struct ScanLineParams
 {
   int spacing = 4;               ///< px between level-0 columns (even)
   int maxLevel = 4;              ///< coarsest columns: spacing * 2^maxLevel apart, always scanned fully
-  float spacingPerRadius = 1.5f; ///< a column set of spacing S suffices where S <= this * expected radius
+  float spacingPerRadius = 1.0f; ///< a column set of spacing S suffices where S <= this * expected radius
   float yStepPerRadius = 0.15f;  ///< vertical step along a column: max(1, this * expected radius) ...
   int maxYStep = 4;              ///< ... at most this
   float ballRadius = 0.05f;      ///< m

@@ -205,6 +205,10 @@ void testFrameIds()
   CHECK(restart.accepted && restart.frameIdJump);
   const ImageStatus& back = r.feed(makeImage(0));  // publisher restarted: far below, accepted as a jump
   CHECK(back.accepted && back.frameIdJump);
+  // ids at the ends of int64 (found by fuzzing: the differences overflowed)
+  CHECK(r.feed(makeImage(INT64_MAX)).accepted);
+  CHECK(r.feed(makeImage(INT64_MIN + 2)).frameIdJump);
+  CHECK(r.feed(makeImage(INT64_MAX)).frameIdJump);
 }
 
 void testPose()

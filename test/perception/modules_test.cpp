@@ -8,6 +8,7 @@
 
 #include "../common/Check.h"
 #include "SyntheticScene.h"
+#include "framework/Config.h"
 #include "framework/ModuleManager.h"
 #include "perception/BallCandidateProvider.h"
 #include "perception/BallPatchProvider.h"
@@ -129,6 +130,50 @@ void sameResults()
     CHECK(order.back() == "BallPatchProvider" || order[3] == "BallPatchProvider");
   }
 }
+void configFile()
+{
+  // config/perception/candidates.toml: loads, and holds exactly the code defaults
+  const std::string path = std::string(EEBALL_SOURCE_DIR) + "/config/perception/candidates.toml";
+  framework::ModuleManager mm(path, {"Image", "CameraInfo", "CameraMatrix", "BallPrediction"});
+  CHECK(mm.order().size() == 5);
+  const toml::table file = framework::parseConfigFile(path);
+  const toml::table* params = file["parameters"].as_table();
+  CHECK(params != nullptr);
+  const std::map<std::string, std::map<std::string, std::string>> expected = {
+    {"FieldColorProvider", values(FieldColorParams{})},
+    {"ScanLinesProvider", values(ScanLineParams{})},
+    {"FieldBoundaryProvider", values(FieldBoundaryParams{})},
+    {"BallCandidateProvider", values(BallCandidateParams{})},
+    {"BallPatchProvider", values(PatchParams{})}};
+  for(const auto& [module, defaults] : expected)
+  {
+    const toml::table* own = params ? (*params)[module].as_table() : nullptr;
+    CHECK(own != nullptr);
+    if(!own)
+      continue;
+    CHECK(own->size() == defaults.size());
+    for(const auto& [name, text] : defaults)
+    {
+      const toml::node* node = own->get(name);
+      ++testing_support::checks();
+      if(!node)
+      {
+        testing_support::fail(__FILE__, __LINE__, module + "." + name + " missing in " + path);
+        continue;
+      }
+      std::ostringstream v;
+      if(auto b = node->value_exact<bool>())
+        v << (*b ? "true" : "false");
+      else if(auto i = node->value_exact<int64_t>())
+        v << *i;
+      else if(auto d = node->value_exact<double>())
+        v << static_cast<float>(*d);
+      if(v.str() != text)
+        testing_support::fail(__FILE__, __LINE__, module + "." + name + ": " + path + " has " + v.str() +
+                              ", the code default is " + text);
+    }
+  }
+}
 }  // namespace
 
 int main(int argc, char** argv)
@@ -139,5 +184,7 @@ int main(int argc, char** argv)
     defaults();
   if(want("same_results"))
     sameResults();
+  if(want("config"))
+    configFile();
   return testing_support::finish("perception modules_test");
 }

@@ -203,7 +203,6 @@ EEB_INLINE void depthwise(const float* in, const float* w, float* out, int pBegi
   static_assert(CIN % 4 == 0 && (DM * 4) % V::W == 0, "depthwise: chunks of 4 channels must fill vectors");
   constexpr int HO = HI / 2, NPIX = HO * HO, ND = CIN * DM, NQ = CIN / 4, KQ = DM * 4 / V::W;
   constexpr int PB = pixelBlock(KQ, NPIX);
-  static_assert(HO % PB == 0 || NPIX == PB, "depthwise: pixel blocks within a row");
   for(int p0 = pBegin; p0 < pEnd; p0 += PB)
     EEB_UNROLL
     for(int q = 0; q < NQ; ++q)
@@ -332,18 +331,15 @@ EEB_INLINE void pointwiseInputPlanar(const float* t1, const float* wb, float alp
 }
 
 // ---------------------------------------------------------------- exit head (planar features)
-/// 2x2 max pool of the planar features and dot with the exit weights: W = 8: ewp [8 y][2 xb][4 c-pair][2][4]
-/// (pooled columns xb*4..+3 of channels c, c+1); W = 4: [8 y][4 xb][8 c][4], zero at partner lanes.
+/// Exit contributions of the pooled rows [y0, y1) (feature rows 2*y0 .. 2*y1-1), accumulated into acc[4].
 template <class V>
-EEB_INLINE float exitLogitPlanar(const float* f, const float* ewp, float bias)
+EEB_INLINE void exitRows(const float* f, const float* ewp, typename V::T* acc, int y0, int y1)
 {
   constexpr int W = V::W, NB = 16 / W;
-  typename V::T acc[4] = {V::zero(), V::zero(), V::zero(), V::zero()};
   if constexpr(W == 8)
   {
     // lanes l and l+4 are horizontal neighbours: pair two channels so no lane is wasted
-    EEB_UNROLL
-    for(int y = 0; y < 8; ++y)
+    for(int y = y0; y < y1; ++y)
       EEB_UNROLL
       for(int xb = 0; xb < NB; ++xb)
         EEB_UNROLL
@@ -360,8 +356,7 @@ EEB_INLINE float exitLogitPlanar(const float* f, const float* ewp, float bias)
   }
   else
   {
-    EEB_UNROLL
-    for(int y = 0; y < 8; ++y)
+    for(int y = y0; y < y1; ++y)
       EEB_UNROLL
       for(int xb = 0; xb < NB; ++xb)
         EEB_UNROLL
@@ -373,6 +368,15 @@ EEB_INLINE float exitLogitPlanar(const float* f, const float* ewp, float bias)
           acc[c & 3] = V::fma(m, V::load(ewp + ((y * NB + xb) * 8 + c) * W), acc[c & 3]);
         }
   }
+}
+
+/// 2x2 max pool of the planar features and dot with the exit weights: W = 8: ewp [8 y][2 xb][4 c-pair][2][4]
+/// (pooled columns xb*4..+3 of channels c, c+1); W = 4: [8 y][4 xb][8 c][4], zero at partner lanes.
+template <class V>
+EEB_INLINE float exitLogitPlanar(const float* f, const float* ewp, float bias)
+{
+  typename V::T acc[4] = {V::zero(), V::zero(), V::zero(), V::zero()};
+  exitRows<V>(f, ewp, acc, 0, 8);
   return V::hsum(V::add(V::add(acc[0], acc[1]), V::add(acc[2], acc[3]))) + bias;
 }
 
@@ -461,21 +465,10 @@ EEB_INLINE void features(const detail::Packed& P, const std::uint8_t* patch, det
 template <class V, class V4>
 EEB_INLINE void stage2(const detail::Packed& P, detail::Buffers& B, float* out4)
 {
-  // 16x16 -> 8x8 part row-interleaved (conv1 two rows ahead, the 1x1 layers one row behind):
-  // consecutive layers overlap and no load waits on a just-stored row
-  conv1Planar<V>(B.f, &P.c1wB[0][0], P.alpha, B.g, 0, 3);
-  for(int i = 0; i < 8; ++i)
-  {
-    if(i < 7)
-      conv1Planar<V>(B.f, &P.c1wB[0][0], P.alpha, B.g, 2 * i + 3, 2 * i + 5 > 16 ? 16 : 2 * i + 5);
-    depthwise<V, 16, 4, 4, 2>(B.g, &P.s2dw[0][0], B.t2, i * 8, i * 8 + 8);
-    if(i >= 1)
-      pointwise<V, 64, 8, 8, 8, 16, 16, 16, 8>(B.t2, &P.s2pw[0][0], P.s2b, P.alpha, B.h, i * 8 - 8, i * 8);
-    if(i >= 2)
-      pointwise<V, 64, 8, 16, 16, 8, 8, 8, 9>(B.h, &P.c2w[0][0], P.c2b, P.alpha, B.c3, i * 8 - 16, i * 8 - 8);
-  }
-  pointwise<V, 64, 8, 8, 8, 16, 16, 16, 8>(B.t2, &P.s2pw[0][0], P.s2b, P.alpha, B.h, 56, 64);
-  pointwise<V, 64, 8, 16, 16, 8, 8, 8, 9>(B.h, &P.c2w[0][0], P.c2b, P.alpha, B.c3, 48, 64);
+  conv1Planar<V>(B.f, &P.c1wB[0][0], P.alpha, B.g);
+  depthwise<V, 16, 4, 4, 2>(B.g, &P.s2dw[0][0], B.t2);
+  pointwise<V, 64, 8, 8, 8, 16, 16, 16, 8>(B.t2, &P.s2pw[0][0], P.s2b, P.alpha, B.h);
+  pointwise<V, 64, 8, 16, 16, 8, 8, 8, 9>(B.h, &P.c2w[0][0], P.c2b, P.alpha, B.c3);
   depthwise<V, 8, 8, 8, 4>(B.c3, &P.s3dw[0][0], B.t3);
   pointwise<V, 16, 4, 32, 32, 20, 24, 24, 4>(B.t3, &P.s3pw[0][0], P.s3b, P.alpha, B.m);
   pointwise<V, 16, 4, 20, 24, 12, 16, 16, 5>(B.m, &P.c3w[0][0], P.c3b, P.alpha, B.c4);
