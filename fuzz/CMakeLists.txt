@@ -14,3 +14,7 @@ endfunction()
 eeball_fuzzer(image_receiver_fuzz "$<LINK_LIBRARY:WHOLE_ARCHIVE,eeball_infrastructure>" eeball_framework)
 eeball_fuzzer(config_fuzz "$<LINK_LIBRARY:WHOLE_ARCHIVE,eeball_infrastructure>"
               "$<LINK_LIBRARY:WHOLE_ARCHIVE,eeball_modeling>" "$<LINK_LIBRARY:WHOLE_ARCHIVE,eeball_behaviour>" eeball_framework)
+if(TARGET eeball_cnn)
+  eeball_fuzzer(model_loader_fuzz eeball_cnn)
+  target_compile_definitions(model_loader_fuzz PRIVATE EEBALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()

@@ -10,7 +10,7 @@ project's C++ candidate generator (extract_candidates: the robot's modules) on t
 every patch from the ground truth. Positives are added by jittered ball-centred candidates whose
 offsets and scale errors are drawn from those of the real positive candidates of the training
 frames (bootstrap + small Gaussian noise), cut by a bit-exact replica of the C++ patch extractor,
-until the ball share reaches --ball-share. 15 % of the training scenes (by scene index) form the
+until the ball share reaches --ball-share. 15 % of the training scenes (scene index % 20 < 3) form the
 calibration split (early stopping, thresholds); validation is only read by evaluate.py.
 
 COCO mode: a folder of labelled real frames (COCO boxes, category "ball", camera pose per image
@@ -36,7 +36,7 @@ ROOT = Path(__file__).resolve().parent.parent
 
 from train import dataset as D  # noqa: E402
 
-CALIB_PERCENT = 15
+CALIB_MOD, CALIB_LT = 20, 3  # calibration split: scene index % 20 < 3 (15 % of the training scenes)
 DEFAULT_POOL = None  # filled from real candidates; fallback in jitter_pool()
 
 
@@ -270,10 +270,10 @@ def main():
                       "candidates_per_frame_std": summ.get("candidates_per_frame_std"),
                       "candidates_per_frame_max": summ.get("candidates_per_frame_max")}
             if name == "train":
-                calib = (d["frame"] // 2) % 100 < CALIB_PERCENT
+                calib = (d["frame"] // 2) % CALIB_MOD < CALIB_LT
                 parts = {"train": D.take(d, ~calib), "calib": D.take(d, calib)}
                 manifest["training_frames"] = {**D.class_table(d), **info, **common,
-                                               "calib_rule": f"scene index % 100 < {CALIB_PERCENT}"}
+                                               "calib_rule": f"scene index % {CALIB_MOD} < {CALIB_LT}"}
             else:
                 parts = {"val": d}
                 manifest["validation_frames"] = {**D.class_table(d), **info, **common}
@@ -284,6 +284,8 @@ def main():
         if not a.keep_frames:
             for _, _, fdir, _, _, _ in sets.values():
                 shutil.rmtree(fdir, ignore_errors=True)
+            if (out / "frames").is_dir() and not any((out / "frames").iterdir()):
+                (out / "frames").rmdir()
     pool_workers.close()
     key = "val_build" if a.only_val else "build"
     manifest[key + "_seconds"] = time.time() - t0

@@ -104,7 +104,6 @@ def effects_strip(seed: int, out: Path):
         ("all effects, random draw", "random", {}),
     ]
     full, crops = [], []
-    cv = sim.render_frame  # noqa: F841  (API kept visible for readers)
     for name, eff, opt in panels:
         sc = s
         if opt.get("rolling"):

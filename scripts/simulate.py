@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import argparse
 import json
-import os
 import signal
 import sys
 import time
@@ -21,7 +20,6 @@ from pathlib import Path
 sys.path.insert(0, str(Path(__file__).resolve().parent))
 
 import cv2  # noqa: E402
-import numpy as np  # noqa: E402
 
 import sim  # noqa: E402
 from sim import render as R  # noqa: E402
@@ -70,6 +68,7 @@ _WORKER = {}
 
 def _worker_init(scenario: str, seed: int, rate: float):
     cv2.setNumThreads(1)
+    R.warm_up()
     _WORKER["scenario"] = Scenario(scenario, seed, rate=rate)
     _WORKER["renderer"] = R.Renderer()
     _WORKER["seed"] = seed
@@ -95,8 +94,8 @@ def rendered_ticks(scenario: Scenario, seed: int, ticks, cams, workers: int, rat
             yield [(c, render_tick(scenario, renderer, seed, t, c)) for c in cams]
         return
     import multiprocessing as mp
-    R.warm_up()                    # textures built once, shared copy-on-write by the workers
-    ctx = mp.get_context("fork")
+    # spawn, not fork: a forked child can deadlock in OpenCV's thread pool of the parent
+    ctx = mp.get_context("spawn")
     chunk = max(1, min(32, len(ticks) // (4 * workers) or 1))
     with ctx.Pool(workers, _worker_init, (scenario.name, seed, rate)) as pool:
         yield from pool.imap(_worker_tick, [(t, cams) for t in ticks], chunksize=chunk)
@@ -207,6 +206,9 @@ def publish(args) -> int:
         bar = progress(args.pool, args.quiet, "pre-render")
         for frames in rendered_ticks(scenario, args.seed, range(args.pool), cams, args.workers,
                                      args.rate):
+            for _, f in frames:          # keep only what is published (~0.77 MB per tick)
+                f.rgb = None
+                f.ball_alpha = None
             pool.append(frames)
             bar.update(1)
             if stop.flag:

@@ -199,7 +199,7 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
       ycNew = yc;  // the chord through the hypothesis row is a diameter: that row is the centre
       sH = 0.5f;
     }
-    else if(onLine || !ev.tooLongLo || ev.tooLongHi || ev.cutHi)
+    else if((onLine && !params.allowOnLineMergedAbove) || !ev.tooLongLo || ev.tooLongHi || ev.cutHi)
     {
       TRACE(" v [%d, %d] long %d%d -> no bounded extent\n", ev.lo, ev.hi, ev.tooLongLo, ev.tooLongHi);
       return;
@@ -207,7 +207,7 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
     else
     {
       ycNew = ev.hi + vstep - r;  // in front of a goal or robot: merged above (and on one side)
-      sH = mergedSide ? 0.3f : 0.5f;
+      sH = onLine ? 0.15f : mergedSide ? 0.3f : 0.5f;
     }
   }
   else
@@ -356,7 +356,10 @@ void BallCandidateDetector::detect(const Image& img, const geometry::CameraModel
   out.rawCount = static_cast<int>(raw.size());
 
   // order by plausibility, merge duplicates, cap
-  std::stable_sort(raw.begin(), raw.end(), [](const BallCandidate& a, const BallCandidate& b) { return a.score > b.score; });
+  // (std::sort: no temporary buffer; ties broken by position, so the order is deterministic)
+  std::sort(raw.begin(), raw.end(), [](const BallCandidate& a, const BallCandidate& b) {
+    return a.score != b.score ? a.score > b.score : a.y != b.y ? a.y > b.y : a.x < b.x;
+  });
   const int cap = std::max(1, params.maxCandidates);
   if(params.usePrediction && prediction && prediction->valid && std::isfinite(prediction->x) &&
      std::isfinite(prediction->y) && prediction->x >= 0 && prediction->y >= 0 && prediction->x < img.width() &&

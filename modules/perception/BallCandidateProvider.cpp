@@ -15,6 +15,7 @@ void BallCandidateProvider::init()
   p.fieldStop = fieldStop;
   p.centreChordRatio = centreChordRatio;
   p.minOnLineRatio = minOnLineRatio;
+  p.allowOnLineMergedAbove = allowOnLineMergedAbove;
   p.mergeRatio = mergeRatio;
   p.boundaryMarginRatio = boundaryMarginRatio;
   p.minScore = minScore;

@@ -22,7 +22,10 @@ void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallP
   const int m = std::clamp(s / BallPatch::side, 1, 4);
   const int n = s < BallPatch::side ? s : BallPatch::side * m;
   const double cell = static_cast<double>(s) / n;
-  box.create(n, n, CV_8UC3);
+  // reused buffer (n <= 128): no allocation per patch
+  if(boxBuffer.size() < static_cast<size_t>(n) * n * 3)
+    boxBuffer.resize(static_cast<size_t>(BallPatch::side * 4) * BallPatch::side * 4 * 3);
+  cv::Mat box(n, n, CV_8UC3, boxBuffer.data());
   const bool haveImage = !image.yuyv.empty() && image.yuyv.type() == CV_8UC2;
   xs.resize(n);
   for(int i = 0; i < n; ++i)
@@ -60,13 +63,15 @@ void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallP
       }
     }
   }
+  cv::Mat dst(BallPatch::side, BallPatch::side, CV_8UC3, patch.rgb.data());
   if(n == BallPatch::side)
-    yuv32 = box;
+    cv::cvtColor(box, dst, cv::COLOR_YUV2RGB);
   else
+  {
     cv::resize(box, yuv32, cv::Size(BallPatch::side, BallPatch::side), 0, 0,
                n > BallPatch::side ? cv::INTER_AREA : cv::INTER_LINEAR);
-  cv::Mat dst(BallPatch::side, BallPatch::side, CV_8UC3, patch.rgb.data());
-  cv::cvtColor(yuv32, dst, cv::COLOR_YUV2RGB);
+    cv::cvtColor(yuv32, dst, cv::COLOR_YUV2RGB);
+  }
 }
 
 void PatchExtractor::extract(const Image& image, const BallCandidates& candidates, BallPatches& out)

@@ -38,7 +38,8 @@ public:
   void extractBox(const Image& image, int x0, int y0, int s, BallPatch& patch);
 
 private:
-  cv::Mat box, yuv32;  ///< reused buffers
+  std::vector<uint8_t> boxBuffer;  ///< reused buffers
+  cv::Mat yuv32;
   std::vector<int> xs;
 };
 }  // namespace eeball

@@ -112,6 +112,20 @@ def _noise_window(rng, h, w):
     return bank[y0:y0 + h, x0:x0 + w]
 
 
+_DITHER_BANK = None
+
+
+def dither_window(rng, h, w):
+    """Random dither in [0, 1) (0.5 + clipped Gaussian, sd 0.35) from a fixed bank."""
+    global _DITHER_BANK
+    if _DITHER_BANK is None:
+        _DITHER_BANK = np.clip(np.random.default_rng(98).standard_normal((1536, 1536), dtype=np.float32)
+                               * np.float32(0.35), -0.5, 0.4999) + np.float32(0.5)
+    y0 = int(rng.integers(0, _DITHER_BANK.shape[0] - h))
+    x0 = int(rng.integers(0, _DITHER_BANK.shape[1] - w))
+    return _DITHER_BANK[y0:y0 + h, x0:x0 + w]
+
+
 def colour_matrix(p: EffectParams) -> np.ndarray:
     """Exposure, white balance and saturation as one 3x3 matrix (output scaled to 0..255)."""
     lum = np.array([0.299, 0.587, 0.114])
@@ -138,7 +152,7 @@ def apply(img: np.ndarray, p: EffectParams, rng: np.random.Generator) -> tuple[n
         lut = np.clip(255.0 * (np.arange(256) / 255.0) ** (1.0 / p.gamma) + 0.5, 0, 255).astype(np.uint8)
         rgb = cv2.LUT(rgb, lut)
     if p.jpeg_quality > 0:
-        ok, buf = cv2.imencode(".jpg", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR),
+        _, buf = cv2.imencode(".jpg", cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR),
                                [cv2.IMWRITE_JPEG_QUALITY, int(p.jpeg_quality)])
         rgb = cv2.cvtColor(cv2.imdecode(buf, cv2.IMREAD_COLOR), cv2.COLOR_BGR2RGB)
     y, u, v = yuv.rgb_to_yuv422(rgb)
@@ -156,19 +170,16 @@ def apply(img: np.ndarray, p: EffectParams, rng: np.random.Generator) -> tuple[n
         np.clip(yf, 0, 255, out=yf)
         y = yf.astype(np.uint8)
     if p.noise_c > 0 or shading:
-        for k, c in enumerate((u, v)):
-            cf = c.astype(np.float32)
-            if shading:        # the chroma scales with the signal, too (stays in gamut)
-                cf -= 128
-                cf *= sh[:, 0::2]
-                cf += 128
-            if p.noise_c > 0:
-                cf += _noise_window(rng, h, w // 2) * p.noise_c
-            cf += 0.5
-            np.clip(cf, 0, 255, out=cf)
-            if k == 0:
-                u = cf.astype(np.uint8)
-            else:
-                v = cf.astype(np.uint8)
+        cf = np.stack([u, v], -1).astype(np.float32)       # (h, w/2, 2): U, V of each pair
+        if shading:            # the chroma scales with the signal, too (stays in gamut)
+            cf -= 128
+            cf *= sh[:, 0::2, None]
+            cf += 128
+        if p.noise_c > 0:
+            cf += _noise_window(rng, h, w).reshape(h, w // 2, 2) * np.float32(p.noise_c)
+        cf += 0.5
+        np.clip(cf, 0, 255, out=cf)
+        uv = cf.astype(np.uint8)
+        u, v = uv[:, :, 0], uv[:, :, 1]
     packed = yuv.pack_yuyv(y, u, v)
-    return yuv.yuyv_to_rgb(packed), packed
+    return yuv.planes_to_rgb(y, u, v), packed

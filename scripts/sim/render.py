@@ -161,8 +161,8 @@ class Renderer:
             lev = np.clip(up(lev_l, r0, r1), 0, F.MIP_LEVELS - 1)
             # one mip level per pixel, chosen with a random dither (no seams, no blending),
             # all levels in one atlas: a single remap
-            dith = np.clip(E._noise_window(rng, r1 - r0, w) * np.float32(0.35), -0.5, 0.5)
-            L = np.clip(lev + dith + 0.5, 0, F.MIP_LEVELS - 1).astype(np.int8)
+            L = (lev + E.dither_window(rng, r1 - r0, w)).astype(np.int8)
+            np.minimum(L, F.MIP_LEVELS - 1, out=L)
             atlas, offs = F.field_atlas(scene.field_variant)
             scale = _MIP_SCALE[L]
             col0 = (np.clip(X, -F.CARPET_X - F.CLAMP, F.CARPET_X + F.CLAMP) + F.CARPET_X) * (1 / F.TEXEL)
@@ -227,7 +227,7 @@ class Renderer:
         pano = H.hall_panorama(scene.hall_variant)
         # the hall is sampled at half resolution (it is far and blurred anyway) and
         # upsampled; the ground/wall boundary stays exact (full-resolution mask)
-        h, w = ground.shape
+        w = ground.shape[1]
         q = LOW // 2
         n = (dXl.shape[1] * q, dXl.shape[0] * q)
         h0, h1 = a0 // 2, (a1 + 1) // 2
@@ -240,14 +240,16 @@ class Renderer:
         my = np.clip((H.PANO_HEIGHT - zh) / H.PANO_TEXEL - 0.5, 0, pano.shape[0] - 1)
         colh = cv2.remap(pano, mx, my, cv2.INTER_LINEAR, borderMode=cv2.BORDER_WRAP)
         col = cv2.resize(colh, (w, 2 * (h1 - h0)), interpolation=cv2.INTER_LINEAR)[a0 - 2 * h0:a1 - 2 * h0]
-        zf = cv2.resize(zh, (w, 2 * (h1 - h0)), interpolation=cv2.INTER_LINEAR)[a0 - 2 * h0:a1 - 2 * h0]
         tint = np.asarray(scene.lighting.tint, np.float32)
         sl = slice(a0, a1)
         wall = ~ground[sl]
         np.multiply(col, tint * np.float32(scene.hall_brightness / 255.0), out=img[sl],
                     where=wall[..., None])
-        ceil = (zf > scene.wall_height) & wall
-        if ceil.any():
+        ceil = None
+        if (zw > scene.wall_height).any():
+            zf = cv2.resize(zh, (w, 2 * (h1 - h0)), interpolation=cv2.INTER_LINEAR)[a0 - 2 * h0:a1 - 2 * h0]
+            ceil = (zf > scene.wall_height) & wall
+        if ceil is not None and ceil.any():
             cz = np.clip((zf - scene.wall_height) / 3.0, 0, 1)
             ceil_col = np.asarray(scene.ceiling_rgb, np.float32) * tint * (1 - 0.5 * cz)[..., None]
             np.copyto(img[sl], ceil_col, where=ceil[..., None])
@@ -294,7 +296,7 @@ class Renderer:
         if shade is not None:
             light *= shade[..., None]
 
-    def _robot(self, robot, view, img, depth, obj, dX, dY, dZ, lig, max_px=40000):
+    def _robot(self, robot, view, img, depth, obj, dX, dY, dZ, lig, max_px=30000):
         """One robot: its ellipsoids (sharing the robot's rotation) are intersected in the
         robot's image box (a coarser grid when the box is large), nearest hit kept, then
         shaded once (deferred)."""
@@ -407,28 +409,44 @@ class Renderer:
         cg[idx] = col
         dep = np.where(hit, tbest, np.float32(np.inf))
         self._composite_coarse(img, depth, obj, r0, r1, c0, c1, cg.reshape(gh, gw, 3), dep,
-                               np.where(hit, np.int16(robot.obj), np.int16(0)))
+                               np.where(hit, np.int16(robot.obj), np.int16(0)), s)
 
     @staticmethod
-    def _composite_coarse(img, depth, obj, r0, r1, c0, c1, col, dep, ob):
-        """Upsample a coarse object rendering (colour, depth, id) into the image box with
-        soft edges and a per-pixel depth test."""
-        size = (c1 - c0, r1 - r0)
-        hit = np.isfinite(dep).astype(np.float32)
-        hit_up = cv2.resize(hit, size, interpolation=cv2.INTER_LINEAR)
-        col_up = cv2.resize(col, size, interpolation=cv2.INTER_LINEAR)
+    def _composite_coarse(img, depth, obj, r0, r1, c0, c1, col, dep, ob, s):
+        """Upsample a coarse object rendering (colour, depth, id; cell k covers pixels
+        [r0 + k s, r0 + (k + 1) s)) into the image with soft edges and a per-pixel depth
+        test, only over the cells near a hit."""
+        fin = np.isfinite(dep)
+        rows = np.nonzero(fin.any(axis=1))[0]
+        if len(rows) == 0:
+            return
+        cols = np.nonzero(fin.any(axis=0))[0]
+        ka, kb = max(int(rows[0]) - 1, 0), min(int(rows[-1]) + 2, dep.shape[0])
+        la, lb = max(int(cols[0]) - 1, 0), min(int(cols[-1]) + 2, dep.shape[1])
+        win = (slice(ka, kb), slice(la, lb))
+        dep, col, ob, fin = dep[win], col[win], ob[win], fin[win]
+        R0, C0 = r0 + ka * s, c0 + la * s
+        R1, C1 = min(r1, r0 + kb * s), min(c1, c0 + lb * s)
+        size = ((lb - la) * s, (kb - ka) * s)
+        crop = (slice(0, R1 - R0), slice(0, C1 - C0))
+        # a slight blur on the coarse grid (premultiplied colour and coverage alike) turns
+        # the upsampled cells into smooth, slightly out-of-focus edges instead of stairs
+        hit_c = cv2.GaussianBlur(fin.astype(np.float32), (0, 0), 0.6)
+        col_c = cv2.GaussianBlur(np.ascontiguousarray(col), (0, 0), 0.6)
+        hit_up = cv2.resize(hit_c, size, interpolation=cv2.INTER_LINEAR)[crop]
+        col_up = cv2.resize(col_c, size, interpolation=cv2.INTER_LINEAR)[crop]
         # misses take their nearest hit's depth so that the soft edge passes the z-test
-        dfill = cv2.erode(np.where(np.isfinite(dep), dep, 1e9).astype(np.float32),
-                          np.ones((3, 3), np.uint8))
-        dep_up = cv2.resize(dfill, size, interpolation=cv2.INTER_NEAREST)
-        ob_up = cv2.resize(ob, size, interpolation=cv2.INTER_NEAREST)
-        alpha = hit_up * (dep_up < depth[r0:r1, c0:c1])
-        col_up /= np.maximum(hit_up, 1e-3)[..., None]
-        sub = img[r0:r1, c0:c1]
+        dfill = cv2.erode(np.where(fin, dep, 1e9).astype(np.float32), np.ones((3, 3), np.uint8))
+        dep_up = cv2.resize(dfill, size, interpolation=cv2.INTER_NEAREST)[crop]
+        ob_up = cv2.resize(np.ascontiguousarray(ob), size, interpolation=cv2.INTER_NEAREST)[crop]
+        dview = depth[R0:R1, C0:C1]
+        alpha = hit_up * (dep_up < dview)
+        col_up = col_up / np.maximum(hit_up, 1e-3)[..., None]
+        sub = img[R0:R1, C0:C1]
         sub += alpha[..., None] * (col_up - sub)
         m = alpha > 0.5
-        np.copyto(depth[r0:r1, c0:c1], dep_up, where=m)
-        np.copyto(obj[r0:r1, c0:c1], ob_up, where=m)
+        np.copyto(dview, dep_up, where=m)
+        np.copyto(obj[R0:R1, C0:C1], ob_up, where=m)
 
     @staticmethod
     def _shade(n, dd, alb, ks, z, lig):
@@ -480,7 +498,7 @@ class Renderer:
             sl = (slice(a0, a1), slice(b0, b1))
             self._cast(p, o, DX[sl], DY[sl], DZ[sl], col[sl], dep[sl], ob[sl], lig)
         if s > 1:
-            self._composite_coarse(img, depth, obj, r0, r1, c0, c1, col, dep, ob)
+            self._composite_coarse(img, depth, obj, r0, r1, c0, c1, col, dep, ob, s)
 
     @staticmethod
     def _cast(p, o, DX, DY, DZ, col, dep, ob, lig):
@@ -632,7 +650,6 @@ class Renderer:
         dv = Rf[:, 2] * (-1.0 / intr.fy)
         D0 = [(Rf[k, 0] + Rf[k, 1] * ry[None, :] + Rf[k, 2] * rz[:, None]).astype(np.float32)
               for k in range(3)]
-        aq0 = None
         g = int(math.ceil(math.sqrt(ns)))
         rng_off = np.random.default_rng(ns)   # fixed stratified jitter
         jit = rng_off.random((ns, 2)) if ns > 4 else np.full((ns, 2), 0.5)
@@ -723,3 +740,4 @@ def warm_up() -> None:
     for v in range(H.N_HALL_VARIANTS):
         H.hall_panorama(v)
     E.noise_bank()
+    E.dither_window(np.random.default_rng(0), 1, 1)

@@ -26,8 +26,10 @@ def rgb_to_yuv422(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """uint8 RGB (H, W, 3), W even -> (Y (H, W), U (H, W/2), V (H, W/2)), uint8; the chroma
     of each horizontal pixel pair is (a + b + 1) >> 1."""
     yuv = cv2.cvtColor(rgb, ENCODE)
-    uv = yuv[:, :, 1:].astype(np.uint16)
-    uv = ((uv[:, 0::2] + uv[:, 1::2] + 1) >> 1).astype(np.uint8)    # (a + b + 1) >> 1, as the C++
+    h, w = yuv.shape[:2]
+    q = yuv.reshape(h, w // 2, 6)
+    a, b = q[:, :, [1, 2]], q[:, :, [4, 5]]
+    uv = (a | b) - ((a ^ b) >> 1)          # = (a + b + 1) >> 1 without overflow, as the C++
     return yuv[:, :, 0], uv[:, :, 0], uv[:, :, 1]
 
 
@@ -56,3 +58,14 @@ def yuyv_to_rgb(yuyv: np.ndarray, width: int | None = None, height: int | None =
     y = q[:, :, 0::2].reshape(h, w2 // 2)
     uv = cv2.resize(np.ascontiguousarray(q[:, :, 1::2]), (w2 // 2, h), interpolation=cv2.INTER_NEAREST)
     return cv2.cvtColor(cv2.merge([np.ascontiguousarray(y), uv[:, :, 0], uv[:, :, 1]]), DECODE)
+
+
+def planes_to_rgb(y: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Y (H, W), U and V (H, W/2) -> uint8 RGB, each pair's chroma repeated; the same as
+    yuyv_to_rgb(pack_yuyv(y, u, v))."""
+    h, w = y.shape
+    full = np.empty((h, w // 2, 2, 3), np.uint8)
+    full[:, :, :, 0] = y.reshape(h, w // 2, 2)
+    full[:, :, :, 1] = u[:, :, None]
+    full[:, :, :, 2] = v[:, :, None]
+    return cv2.cvtColor(full.reshape(h, w, 3), DECODE)

@@ -150,6 +150,8 @@ RawModel parseModel(const std::string& path, const std::vector<std::uint8_t>& by
     for(std::uint32_t d = 0; d < nd; ++d)
     {
       t.shape.push_back(r.get<std::uint32_t>("tensor shape"));
+      if(t.shape.back() == 0)  // found by fuzz/model_loader_fuzz: an empty tensor has no place in the network
+        throw ModelError(path + ": tensor '" + name + "' has a zero dimension");
       count *= t.shape.back();
       if(count > (1u << 24))
         throw ModelError(path + ": tensor '" + name + "' is implausibly large");
