@@ -19,6 +19,7 @@ import numpy as np  # noqa: E402
 
 import sim  # noqa: E402
 from sim import effects as E  # noqa: E402
+from sim import yuv  # noqa: E402
 from sim.camera import CAMERA_BOTTOM, CAMERA_TOP, BodyPose  # noqa: E402
 from sim.objects import Robot, random_rotation  # noqa: E402
 from sim.render import Renderer  # noqa: E402
@@ -131,14 +132,14 @@ def effects_strip(seed: int, out: Path):
     # YUYV chroma: show the chroma of a zoomed crop before / after 4:2:2
     f = r.render(s, CAMERA_TOP, np.random.default_rng(3), clean=True)
     jersey = s.robots[0]
-    cx, cy = f.view.project_field(np.array([jersey.x, jersey.y + 0.06, 0.42]))
-    x0, y0 = int(np.clip(cx - 20, 0, 600)), int(np.clip(cy - 15, 0, 450))
-    yuv_full = cv2.cvtColor(f.rgb, cv2.COLOR_RGB2YCrCb)
-    t = cv2.resize(f.rgb[y0:y0 + 30, x0:x0 + 40], TILE, interpolation=cv2.INTER_NEAREST)
-    label(t, "YUYV 4:2:2 as delivered (x8)")
-    chroma = yuv_full[y0:y0 + 30, x0:x0 + 40, 1]
+    cx, cy = f.view.project_field(np.array([jersey.x, jersey.y, 0.37]))
+    x0, y0 = int(np.clip(cx - 40, 0, 560)), int(np.clip(cy - 30, 0, 420))
+    yuv_full = cv2.cvtColor(f.rgb, yuv.ENCODE)
+    t = cv2.resize(f.rgb[y0:y0 + 60, x0:x0 + 80], TILE, interpolation=cv2.INTER_NEAREST)
+    label(t, "YUYV 4:2:2 as delivered (x4)")
+    chroma = yuv_full[y0:y0 + 60, x0:x0 + 80, 2]
     c2 = cv2.cvtColor(cv2.resize(chroma, TILE, interpolation=cv2.INTER_NEAREST), cv2.COLOR_GRAY2RGB)
-    label(c2, "its V (Cr): one value per pixel pair")
+    label(c2, "its V: one value per pixel pair")
     full.append(t)
     crops.append(c2)
     rows = []

@@ -166,6 +166,9 @@ def main():
     ap.add_argument("--quiet", action="store_true")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
+    real_stdout = sys.stdout
+    if args.json:  # Keras progress bars print to stdout: keep stdout for the one JSON line
+        sys.stdout = sys.stderr
 
     import keras
     import tensorflow as tf
@@ -245,7 +248,7 @@ def main():
     (out / "summary.json").write_text(json.dumps(summary, indent=2, default=float))
     log(f"done in {summary['seconds'] / 60:.1f} min: {out}")
     if args.json:
-        print(json.dumps(summary, default=float))
+        print(json.dumps(summary, default=float), file=real_stdout)
 
 
 if __name__ == "__main__":
