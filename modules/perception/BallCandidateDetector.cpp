@@ -199,7 +199,8 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
       ycNew = yc;  // the chord through the hypothesis row is a diameter: that row is the centre
       sH = 0.5f;
     }
-    else if((onLine && !params.allowOnLineMergedAbove) || !ev.tooLongLo || ev.tooLongHi || ev.cutHi)
+    else if((onLine && !(params.allowOnLineMergedAbove && r <= params.onLineMergedMaxRadius)) || !ev.tooLongLo ||
+            ev.tooLongHi || ev.cutHi)
     {
       TRACE(" v [%d, %d] long %d%d -> no bounded extent\n", ev.lo, ev.hi, ev.tooLongLo, ev.tooLongHi);
       return;
@@ -207,7 +208,7 @@ void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
     else
     {
       ycNew = ev.hi + vstep - r;  // in front of a goal or robot: merged above (and on one side)
-      sH = onLine ? 0.15f : mergedSide ? 0.3f : 0.5f;
+      sH = onLine ? 0.4f : mergedSide ? 0.3f : 0.5f;
     }
   }
   else

@@ -35,7 +35,8 @@ struct BallCandidateParams
   int fieldStop = 2;               ///< consecutive field px (at least; 0.2 * radius for larger balls) that end a refinement scan
   float centreChordRatio = 0.85f;  ///< a bounded horizontal chord this wide (of the diameter) fixes the centre row
   float minOnLineRatio = 0.75f;
-  bool allowOnLineMergedAbove = false;  ///< also try unbounded-width runs merged above (far balls at the boundary)    ///< height / expected diameter when the horizontal extent is unbounded
+  bool allowOnLineMergedAbove = false;  ///< also try unbounded-width runs merged above (far balls at the boundary) ...
+  float onLineMergedMaxRadius = 8.f;    ///< ... up to this expected radius, px    ///< height / expected diameter when the horizontal extent is unbounded
   float mergeRatio = 1.0f;         ///< candidates closer than this * radius are merged
   float boundaryMarginRatio = 1.0f;  ///< runs may start this * radius above the field boundary
   float minScore = 0.05f;          ///< weaker hypotheses are dropped
@@ -57,6 +58,7 @@ struct BallCandidateParams
     v("centreChordRatio", centreChordRatio, 0.f, 2.f);
     v("minOnLineRatio", minOnLineRatio, 0.f, 2.f);
     v("allowOnLineMergedAbove", allowOnLineMergedAbove);
+    v("onLineMergedMaxRadius", onLineMergedMaxRadius, 0.f, 1000.f);
     v("mergeRatio", mergeRatio, 0.f, 5.f);
     v("boundaryMarginRatio", boundaryMarginRatio, 0.f, 10.f);
     v("minScore", minScore, 0.f, 1.f);

@@ -16,6 +16,7 @@ void BallCandidateProvider::init()
   p.centreChordRatio = centreChordRatio;
   p.minOnLineRatio = minOnLineRatio;
   p.allowOnLineMergedAbove = allowOnLineMergedAbove;
+  p.onLineMergedMaxRadius = onLineMergedMaxRadius;
   p.mergeRatio = mergeRatio;
   p.boundaryMarginRatio = boundaryMarginRatio;
   p.minScore = minScore;

@@ -34,7 +34,7 @@ CARPET_X = FIELD_LENGTH / 2 + BORDER   # half extents of the carpet
 CARPET_Y = FIELD_WIDTH / 2 + BORDER
 TEXEL = 0.005                           # metres per texel at mip level 0
 MIP_LEVELS = 6
-N_FIELD_VARIANTS = 4
+N_FIELD_VARIANTS = 6
 
 
 def field_to_texel(x, y):
@@ -77,9 +77,9 @@ def _noise(rng, shape, sigma):
     return n
 
 
-@functools.lru_cache(maxsize=N_FIELD_VARIANTS)
 def field_texture(variant: int) -> tuple[np.ndarray, ...]:
-    """Mip pyramid (tuple of HxWx4 uint8) of one field variant; deterministic per variant."""
+    """Mip pyramid (tuple of HxWx3 uint8) of one field variant; deterministic per variant
+    (not cached: the renderer keeps only the atlas built from it)."""
     rng = np.random.default_rng([7331, variant])
     w = int(round(2 * CARPET_X / TEXEL))
     h = int(round(2 * CARPET_Y / TEXEL))

@@ -14,7 +14,7 @@ import numpy as np
 PANO_LENGTH = 60.0
 PANO_HEIGHT = 4.5
 PANO_TEXEL = 0.015
-N_HALL_VARIANTS = 4
+N_HALL_VARIANTS = 8
 
 WORDS = ["RoboCup", "SPL", "NAO", "ROBOCUP 2026", "Nao Devils", "B-Human", "HTWK", "rUNSWift",
          "Standard Platform League", "GO!", "Aldebaran", "SOCCER", "EINDHOVEN", "BORDEAUX",

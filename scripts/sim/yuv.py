@@ -1,25 +1,22 @@
-"""YUYV (YUV 4:2:2) packing and unpacking, full-range BT.601 luma with OpenCV's YUV
-chroma scaling, i.e. exactly OpenCV's ``COLOR_RGB2YUV`` / ``COLOR_YUV2RGB`` (the project
-contract; the perception's YuyvConversion and scripts/train/dataset.py use the same):
+"""YUYV (YUV 4:2:2) packing and unpacking as the NAO camera delivers it: full-range
+BT.601 YCbCr as in JPEG/JFIF, U = Cb and V = Cr (OpenCV's ``COLOR_RGB2YCrCb``, whose
+channel order is Y, Cr, Cb), the project-wide convention (README, messages/image_t.lcm,
+modules/infrastructure/ImageConversion):
 
-  Y = 0.299 R + 0.587 G + 0.114 B,  U = 128 + 0.492 (B - Y),  V = 128 + 0.877 (R - Y)
-  R = Y + 1.140 (V - 128),  G = Y - 0.395 (U - 128) - 0.581 (V - 128),  B = Y + 2.032 (U - 128)
+  Y = 0.299 R + 0.587 G + 0.114 B,  U = 128 + 0.564 (B - Y),  V = 128 + 0.713 (R - Y)
+  R = Y + 1.402 (V - 128),  G = Y - 0.344 (U - 128) - 0.714 (V - 128),  B = Y + 1.772 (U - 128)
 
-all in 0..255 (no 16..235 head/foot room). The chroma of each horizontal pixel pair is
-the rounded mean of the pair; decoding repeats it for both pixels.
-
-NOTE: this is not JPEG YCbCr (0.564 / 0.713, OpenCV ``COLOR_RGB2YCrCb``), which is
-what modules/infrastructure/ImageConversion assumes; and OpenCV's
-``COLOR_YUV2RGB_YUYV`` is *limited range* (Y 16..235): neither matches these images.
-Switching the whole simulator to YCbCr is the two constants below.
+all in 0..255. The chroma of each horizontal pixel pair is the rounded mean of the
+pair; decoding repeats it for both pixels. Not used: OpenCV's ``COLOR_RGB2YUV``
+(analogue-YUV scaling 0.492 / 0.877) and ``COLOR_YUV2RGB_YUYV`` (limited range 16..235).
 """
 from __future__ import annotations
 
 import cv2
 import numpy as np
 
-ENCODE = cv2.COLOR_RGB2YUV     # channels Y, U, V
-DECODE = cv2.COLOR_YUV2RGB
+ENCODE = cv2.COLOR_RGB2YCrCb   # channels Y, Cr (= V), Cb (= U)
+DECODE = cv2.COLOR_YCrCb2RGB
 
 
 def rgb_to_yuv422(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
@@ -28,7 +25,7 @@ def rgb_to_yuv422(rgb: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     yuv = cv2.cvtColor(rgb, ENCODE)
     h, w = yuv.shape[:2]
     q = yuv.reshape(h, w // 2, 6)
-    a, b = q[:, :, [1, 2]], q[:, :, [4, 5]]
+    a, b = q[:, :, [2, 1]], q[:, :, [5, 4]]   # (U, V) = (Cb, Cr) of each pixel of the pair
     uv = (a | b) - ((a ^ b) >> 1)          # = (a + b + 1) >> 1 without overflow, as the C++
     return yuv[:, :, 0], uv[:, :, 0], uv[:, :, 1]
 
@@ -57,7 +54,7 @@ def yuyv_to_rgb(yuyv: np.ndarray, width: int | None = None, height: int | None =
     q = a.reshape(h, w2 // 4, 4)
     y = q[:, :, 0::2].reshape(h, w2 // 2)
     uv = cv2.resize(np.ascontiguousarray(q[:, :, 1::2]), (w2 // 2, h), interpolation=cv2.INTER_NEAREST)
-    return cv2.cvtColor(cv2.merge([np.ascontiguousarray(y), uv[:, :, 0], uv[:, :, 1]]), DECODE)
+    return cv2.cvtColor(cv2.merge([np.ascontiguousarray(y), uv[:, :, 1], uv[:, :, 0]]), DECODE)  # Y, Cr, Cb
 
 
 def planes_to_rgb(y: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
@@ -66,6 +63,6 @@ def planes_to_rgb(y: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     h, w = y.shape
     full = np.empty((h, w // 2, 2, 3), np.uint8)
     full[:, :, :, 0] = y.reshape(h, w // 2, 2)
-    full[:, :, :, 1] = u[:, :, None]
-    full[:, :, :, 2] = v[:, :, None]
+    full[:, :, :, 1] = v[:, :, None]   # Cr
+    full[:, :, :, 2] = u[:, :, None]   # Cb
     return cv2.cvtColor(full.reshape(h, w, 3), DECODE)
