@@ -91,7 +91,7 @@ endif()
 # ---------------------------------------------------------------------------
 # EEBALL_SKIP: folders left out of this build (work in progress elsewhere)
 set(EEBALL_SKIP "" CACHE STRING "modules/ and test/ folders to leave out, e.g. \"cnn;perception\"")
-foreach(dir framework representations infrastructure cnn perception modeling behaviour processes)
+foreach(dir framework image representations infrastructure cnn perception modeling behaviour processes)
   if(EXISTS ${CMAKE_SOURCE_DIR}/modules/${dir}/CMakeLists.txt AND NOT dir IN_LIST EEBALL_SKIP)
     add_subdirectory(modules/${dir})
   endif()

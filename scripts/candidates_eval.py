@@ -14,8 +14,8 @@ code; nothing is re-implemented here) and reports
   boundary, candidates; median and p99) for the upper and the lower camera,
   and the same with the patch extraction.
 
-Seeds 101 and 102 are the tuning seeds (docs/candidates.md); the default seed 7
-was never used for tuning.
+Seeds 101, 102 and 103 are the tuning seeds (docs/candidates.md); the default
+seed 7 was never used for tuning.
 
     scripts/candidates_eval.py --seed 7 --frames 300 [--json] [--keep DIR]
 """
@@ -36,7 +36,7 @@ from pathlib import Path
 
 REPO = Path(__file__).resolve().parents[1]
 DEFAULT_SEED = 7
-TUNING_SEEDS = (101, 102)
+TUNING_SEEDS = (101, 102, 103)
 MIN_VISIBILITY = 0.25
 MIN_RADIUS = 3.0
 DISTANCE_BINS = [(0.0, 1.0), (1.0, 2.0), (2.0, 3.0), (3.0, 4.5), (4.5, 6.0), (6.0, 1e9)]

@@ -11,7 +11,7 @@ ROOT=$PWD
 BUILD_DIR=${BUILD_DIR:-build}
 CMAKE_ARGS=${CMAKE_ARGS:-}
 # folders not yet part of the tested build (work in progress); see CMakeLists.txt
-EEBALL_SKIP=${EEBALL_SKIP-perception}
+EEBALL_SKIP=${EEBALL_SKIP-}
 
 log() { printf '[setup] %s\n' "$*"; }
 

@@ -5,7 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
-#include "infrastructure/ImageConversion.h"
+#include "image/YuyvConversion.h"
 
 namespace
 {
@@ -168,13 +168,16 @@ bool ImageReceiver::convertPixels(const spl::image_t& m, std::string& detail)
     case spl::image_t::FORMAT_BGR8:
     {
       const cv::Mat rgb(m.height, m.width, CV_8UC3, const_cast<uint8_t*>(px), m.row_stride);
-      infrastructure::rgbToYuyv(rgb, yuyv_, m.pixel_format == spl::image_t::FORMAT_BGR8);
+      if(m.pixel_format == spl::image_t::FORMAT_BGR8)
+        eeball::bgrToYuyv(rgb, yuyv_);
+      else
+        eeball::rgbToYuyv(rgb, yuyv_);
       return true;
     }
     case spl::image_t::FORMAT_GRAY8:
     {
       const cv::Mat gray(m.height, m.width, CV_8UC1, const_cast<uint8_t*>(px), m.row_stride);
-      infrastructure::grayToYuyv(gray, yuyv_);
+      eeball::grayToYuyv(gray, yuyv_);
       return true;
     }
     case spl::image_t::FORMAT_MJPEG:
@@ -196,7 +199,7 @@ bool ImageReceiver::convertPixels(const spl::image_t& m, std::string& detail)
                                         "x" + std::to_string(m.height);
         return false;
       }
-      infrastructure::rgbToYuyv(scratch_, yuyv_, true);
+      eeball::bgrToYuyv(scratch_, yuyv_);  // imdecode gives BGR
       return true;
     }
   }

@@ -35,7 +35,7 @@ struct BallCandidateParams
   int fieldStop = 2;               ///< consecutive field px (at least; 0.2 * radius for larger balls) that end a refinement scan
   float centreChordRatio = 0.85f;  ///< a bounded horizontal chord this wide (of the diameter) fixes the centre row
   float minOnLineRatio = 0.75f;
-  bool allowOnLineMergedAbove = false;  ///< also try unbounded-width runs merged above (far balls at the boundary) ...
+  bool allowOnLineMergedAbove = true;   ///< also try unbounded-width runs merged above (far balls at the boundary) ...
   float onLineMergedMaxRadius = 8.f;    ///< ... up to this expected radius, px    ///< height / expected diameter when the horizontal extent is unbounded
   float mergeRatio = 1.0f;         ///< candidates closer than this * radius are merged
   float boundaryMarginRatio = 1.0f;  ///< runs may start this * radius above the field boundary

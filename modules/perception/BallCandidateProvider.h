@@ -35,7 +35,7 @@ MODULE(BallCandidateProvider,
   PARAMETER(int, fieldStop, 2, 1, 10),                    // consecutive field px (>= 0.2 radius) ending a refinement scan
   PARAMETER(float, centreChordRatio, 0.85f, 0.f, 2.f),   // a bounded chord this wide (of the diameter) fixes the centre row
   PARAMETER(float, minOnLineRatio, 0.75f, 0.f, 2.f),      // height / diameter when the width is unbounded (ball on a line)
-  PARAMETER(bool, allowOnLineMergedAbove, false),         // also unbounded width + merged above (far balls at the boundary) ...
+  PARAMETER(bool, allowOnLineMergedAbove, true),          // also unbounded width + merged above (far balls at the boundary) ...
   PARAMETER(float, onLineMergedMaxRadius, 8.f, 0.f, 1000.f),  // ... up to this expected radius, px
   PARAMETER(float, mergeRatio, 1.0f, 0.f, 5.f),           // closer than this * radius: duplicates
   PARAMETER(float, boundaryMarginRatio, 1.0f, 0.f, 10.f), // runs may start this * radius above the boundary

@@ -1,14 +1,8 @@
 # Perception: scan-line ball candidates and patch extraction (issue 4).
 #
-#  eeball_image_conversion  rgbToYuyv / bgrToYuyv / yuyvToRgb (also for ImageReceiver)
 #  eeball_perception_core   the algorithms as plain classes (no framework)
 #  eeball_perception        the framework modules (link with WHOLE_ARCHIVE: MAKE_MODULE registers statically)
 #  extract_candidates       the dataset builder's and the evaluation's front end
-
-add_library(eeball_image_conversion STATIC image/YuyvConversion.cpp)
-target_include_directories(eeball_image_conversion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-target_link_libraries(eeball_image_conversion PUBLIC ${OpenCV_LIBS})
-set_target_properties(eeball_image_conversion PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_library(eeball_perception_core STATIC
   geometry/CameraGeometry.cpp
@@ -29,9 +23,10 @@ if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/../framework/Module.h)
     ScanLinesProvider.cpp
     FieldBoundaryProvider.cpp
     BallCandidateProvider.cpp
-    BallPatchProvider.cpp)
+    BallPatchProvider.cpp
+    EarlyExitBallDetector.cpp)
   target_include_directories(eeball_perception PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
-  target_link_libraries(eeball_perception PUBLIC eeball_perception_core eeball_framework ${OpenCV_LIBS} Eigen3::Eigen)
+  target_link_libraries(eeball_perception PUBLIC eeball_perception_core eeball_framework eeball_cnn ${OpenCV_LIBS} Eigen3::Eigen)
 
   # runs the modules themselves through the framework's ModuleManager
   add_executable(extract_candidates tools/ExtractCandidates.cpp)

@@ -58,19 +58,19 @@ void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallP
       {
         const uint8_t* pair = row + 4 * (ix >> 1);
         out[0] = pair[(ix & 1) << 1];
-        out[1] = pair[1];
-        out[2] = pair[3];
+        out[1] = pair[3];  // Y, Cr (= V), Cb (= U): OpenCV's YCrCb order
+        out[2] = pair[1];
       }
     }
   }
   cv::Mat dst(BallPatch::side, BallPatch::side, CV_8UC3, patch.rgb.data());
   if(n == BallPatch::side)
-    cv::cvtColor(box, dst, cv::COLOR_YUV2RGB);
+    cv::cvtColor(box, dst, cv::COLOR_YCrCb2RGB);
   else
   {
     cv::resize(box, yuv32, cv::Size(BallPatch::side, BallPatch::side), 0, 0,
                n > BallPatch::side ? cv::INTER_AREA : cv::INTER_LINEAR);
-    cv::cvtColor(yuv32, dst, cv::COLOR_YUV2RGB);
+    cv::cvtColor(yuv32, dst, cv::COLOR_YCrCb2RGB);
   }
 }
 

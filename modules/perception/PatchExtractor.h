@@ -2,7 +2,7 @@
 // A square box around each candidate (side = 2 * patchScale * radius, integer
 // aligned), resampled to 32x32 in YUV (sampled at 32 m x 32 m cell centres and
 // averaged m x m, m = 1..4, when shrinking; bilinear when enlarging) and
-// converted to RGB (full-range BT.601, as YuyvConversion). Parts outside the
+// converted to RGB (full-range BT.601 YCbCr, as image/YuyvConversion). Parts outside the
 // image are filled with a neutral value. The patch keeps the exact box it was cut from, so
 // patch coordinates map back: image = origin + patch * size / 32.
 #include <vector>

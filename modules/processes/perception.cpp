@@ -17,6 +17,7 @@
 
 #include <lcm/lcm-cpp.hpp>
 #include <malloc.h>
+#include <opencv2/core.hpp>
 
 #include "framework/ModuleManager.h"
 #include "framework/Stopwatch.h"
@@ -111,6 +112,7 @@ int main(int argc, char** argv)
   // mmap and go back on free: a fixed threshold stops glibc from moving them onto the heap, where
   // fragmentation makes resident memory drift.
   mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+  cv::setNumThreads(1);  // one frame at a time on one core: OpenCV's thread pool only adds latency
 
   lcm::LCM lcm(url);
   if(!lcm.good())

@@ -9,7 +9,6 @@
 
 #include "../common/Check.h"
 #include "framework/ModuleManager.h"
-#include "infrastructure/ImageConversion.h"
 #include "representations/CameraMatrix.h"
 #include "representations/Image.h"
 #include "representations/ImageStatus.h"
@@ -227,31 +226,13 @@ void testPose()
   CHECK_NEAR(cm.cameraToRobot.translation().x(), 0.05, 1e-12);
 }
 
-void testConversionRoundTrip()
-{
-  cv::Mat rgb(6, 8, CV_8UC3);
-  cv::randu(rgb, 0, 255);
-  for(int y = 0; y < rgb.rows; ++y)  // equal pairs: chroma subsampling loses nothing
-    for(int x = 0; x < rgb.cols; x += 2)
-      rgb.at<cv::Vec3b>(y, x + 1) = rgb.at<cv::Vec3b>(y, x);
-  cv::Mat yuyv, back;
-  infrastructure::rgbToYuyv(rgb, yuyv);
-  infrastructure::yuyvToRgb(yuyv, back);
-  cv::Mat diff;
-  cv::absdiff(rgb, back, diff);
-  double maxDiff;
-  cv::minMaxLoc(diff.reshape(1), nullptr, &maxDiff);
-  CHECK(maxDiff <= 3);  // rounding in YCbCr, plus clipping of saturated colours
-  CHECK_THROWS_WITH(infrastructure::rgbToYuyv(cv::Mat(2, 3, CV_8UC3), yuyv), "even width");
-}
 } // namespace
 
 int main(int argc, char** argv)
 {
   const std::map<std::string, void (*)()> cases = {
       {"length_fields", testLengthFields}, {"yuyv_stride", testYuyvWithStride}, {"formats", testRgbFormats},
-      {"checks", testChecks},              {"frame_ids", testFrameIds},         {"pose", testPose},
-      {"conversion", testConversionRoundTrip}};
+      {"checks", testChecks},              {"frame_ids", testFrameIds},         {"pose", testPose}};
   if(argc != 2 || !cases.count(argv[1]))
   {
     std::fprintf(stderr, "usage: image_receiver_test <case>\n");

@@ -8,7 +8,7 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
-#include "perception/image/YuyvConversion.h"
+#include "image/YuyvConversion.h"
 #include "representations/CameraInfo.h"
 #include "representations/CameraMatrix.h"
 #include "representations/Image.h"

@@ -9,7 +9,7 @@
 #include "../common/Check.h"
 #include "SyntheticScene.h"
 #include "perception/PatchExtractor.h"
-#include "perception/image/YuyvConversion.h"
+#include "image/YuyvConversion.h"
 
 using namespace eeball;
 
@@ -41,13 +41,13 @@ void conversion()
   yuyvToRgb(yuyv, back);
   std::printf("rgb -> yuyv -> rgb: max error %.0f\n", cv::norm(rgb, back, cv::NORM_INF));
   CHECK(cv::norm(rgb, back, cv::NORM_INF) <= 4);
-  // the same as OpenCV's per-pixel RGB -> YUV with the pair's chroma averaged
-  cv::Mat yuv;
-  cv::cvtColor(rgb, yuv, cv::COLOR_RGB2YUV);
-  const cv::Vec3b a = yuv.at<cv::Vec3b>(10, 20), b = yuv.at<cv::Vec3b>(10, 21);
+  // the same as OpenCV's per-pixel RGB -> YCrCb (JPEG YCbCr) with the pair's chroma averaged
+  cv::Mat ycrcb;
+  cv::cvtColor(rgb, ycrcb, cv::COLOR_RGB2YCrCb);
+  const cv::Vec3b a = ycrcb.at<cv::Vec3b>(10, 20), b = ycrcb.at<cv::Vec3b>(10, 21);
   const uint8_t* q = yuyv.ptr<uint8_t>(10) + 40;
   CHECK(q[0] == a[0] && q[2] == b[0]);
-  CHECK(q[1] == (a[1] + b[1] + 1) / 2 && q[3] == (a[2] + b[2] + 1) / 2);
+  CHECK(q[1] == (a[2] + b[2] + 1) / 2 && q[3] == (a[1] + b[1] + 1) / 2);  // U = Cb, V = Cr
   cv::Mat bgr, yuyv2;
   cv::cvtColor(rgb, bgr, cv::COLOR_RGB2BGR);
   bgrToYuyv(bgr, yuyv2);

@@ -25,7 +25,7 @@
 
 #include "framework/Config.h"
 #include "framework/ModuleManager.h"
-#include "perception/image/YuyvConversion.h"
+#include "image/YuyvConversion.h"
 #include "representations/BallCandidates.h"
 #include "representations/BallPatches.h"
 #include "representations/BallPrediction.h"
