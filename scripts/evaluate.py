@@ -239,7 +239,7 @@ def main():
     ap.add_argument("--splits", default="training,validation")
     ap.add_argument("--plots", help="folder for the PNG plots (default: none)")
     ap.add_argument("--report", help="write the markdown tables to this file")
-    ap.add_argument("--repeat", type=int, default=2, help="engine timing passes (best kept)")
+    ap.add_argument("--repeat", type=int, default=25, help="engine timing passes over 4,000 patches (best kept)")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args()
     model = Path(a.model)
@@ -252,13 +252,14 @@ def main():
         d = D.concat([D.load_split(a.dataset, s) for s in splits[name]
                       if list(Path(a.dataset).glob(f"{s}-*.npz"))])
         if a.backend == "engine":
-            e, out, tm = infer_engine(model, d["patches"], repeat=a.repeat)
-            timing = timing or tm
+            e, out, _ = infer_engine(model, d["patches"])
+            # stage times: best of --repeat passes over 4,000 patches (robust to a shared machine)
+            timing = timing or infer_engine(model, d["patches"][:4000], repeat=a.repeat)[2]
         else:
             e, out = infer_keras(model, d["patches"])
             if timing is None:
                 exe = engine_binary(build=False)
-                timing = infer_engine(model, d["patches"][:5000], repeat=3)[2] if exe else keras_timing(model)
+                timing = infer_engine(model, d["patches"][:4000], repeat=a.repeat)[2] if exe else keras_timing(model)
         res[name] = evaluate_split(d, e, out, exit_t, accept, timing)
         res[name]["class_table"] = D.class_table(d)
         if name == "validation" and a.plots:
