@@ -43,7 +43,7 @@ DEFAULT_POOL = None  # filled from real candidates; fallback in jitter_pool()
 def find_extractor(explicit: str | None) -> Path:
     cands = [explicit] if explicit else []
     cands += [os.environ.get("EEBALL_EXTRACT_CANDIDATES")]
-    cands += [str(ROOT / b / "bin" / "extract_candidates") for b in ("build-train", "build", "build-cand")]
+    cands += [str(ROOT / b / "bin" / "extract_candidates") for b in ("build", "build-train", "build-cand")]
     for c in cands:
         if c and Path(c).is_file() and os.access(c, os.X_OK):
             return Path(c)
@@ -125,7 +125,7 @@ def _label_frame(args):
                           fr["frame_id"], seed, fr["camera"], len(rows)))
     if n_jitter > 0:
         import cv2
-        rgb = D.robot_rgb(cv2.imread(image_file, cv2.IMREAD_COLOR))
+        rgb = D.robot_ycrcb(cv2.imread(image_file, cv2.IMREAD_COLOR))  # what the robot's YUYV holds
         rng = np.random.default_rng(rng_seed)
         r = ball["radius"]
         made, tries = 0, 0
@@ -201,7 +201,7 @@ def main():
     ap.add_argument("--images", help="image folder of --coco (default: its folder)")
     ap.add_argument("--split", default="val", choices=["train", "calib", "val"], help="split of --coco data")
     ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--extractor", help="extract_candidates binary (default: build-train/bin, build/bin, ...)")
+    ap.add_argument("--extractor", help="extract_candidates binary (default: build/bin, build-train/bin, ...)")
     ap.add_argument("--keep-frames", action="store_true", help="keep the rendered frames under OUT/frames")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--quiet", action="store_true")

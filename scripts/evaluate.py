@@ -7,7 +7,7 @@
 --model: a folder with ball_stage1.eenn + ball_stage2.eenn (engine backend; their metadata hold
 the exit and acceptance thresholds) and ball_ee_cnn.keras (keras backend, thresholds read from
 the .eenn files, else thresholds.json). Default backend: the C++ engine (the robot's code) through
-scripts/train/engine/engine_infer (built into build-train/engine on first use).
+build/bin/cnn_infer (modules/cnn/tools/cnn_infer.cpp, built by ./scripts/setup.sh).
 Tables for "training" (train + calib splits: all training frames) and "validation" (val split):
 TP, FP, TN, FN, precision, recall for the CNN alone and for the EE-CNN, number and share of early
 exits, centre error (Euclidean, px, on true positives), expected mean time per patch from the
@@ -32,23 +32,15 @@ import numpy as np  # noqa: E402
 
 from train import calibrate as C, dataset as D, metrics as MET  # noqa: E402
 
-ENGINE_BUILD = ROOT / "build-train" / "engine"
-
-
 def engine_binary(build: bool = True) -> Path | None:
-    exe = Path(os.environ.get("EEBALL_ENGINE_INFER", ENGINE_BUILD / "engine_infer"))
+    """build/bin/cnn_infer (batch inference of the C++ engine), or $EEBALL_ENGINE_INFER."""
+    from common.lcmtypes import build_dir
+    exe = Path(os.environ.get("EEBALL_ENGINE_INFER", build_dir() / "bin" / "cnn_infer"))
     if exe.is_file():
         return exe
-    if not build:
-        return None
-    src = ROOT / "scripts" / "train" / "engine"
-    r = subprocess.run(["cmake", "-S", str(src), "-B", str(ENGINE_BUILD), "-G", "Ninja"], capture_output=True,
-                       text=True)
-    if r.returncode == 0:
-        r = subprocess.run(["ninja", "-C", str(ENGINE_BUILD)], capture_output=True, text=True)
-    if r.returncode != 0 or not exe.is_file():
-        sys.exit(f"cannot build engine_infer ({r.stderr.strip()[-500:]}); use --backend keras")
-    return exe
+    if build:
+        sys.exit(f"{exe} not built: run ./scripts/setup.sh, or use --backend keras")
+    return None
 
 
 def thresholds_of(model_dir: Path) -> tuple[float, float]:
@@ -71,7 +63,7 @@ def infer_engine(model_dir: Path, patches: np.ndarray, repeat: int = 1, level: s
                "--repeat", str(repeat)] + (["--level", level] if level else [])
         r = subprocess.run(cmd, capture_output=True, text=True)
         if r.returncode != 0:
-            sys.exit(f"engine_infer failed: {r.stderr.strip()}")
+            sys.exit(f"cnn_infer failed: {r.stderr.strip()}")
         o = np.fromfile(pout, np.float32).reshape(-1, 4)
         return o[:, 0], o[:, 1:4], json.loads(r.stdout.strip().splitlines()[-1])
 

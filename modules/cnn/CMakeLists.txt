@@ -24,6 +24,10 @@ endif()
 set(EEBALL_CNN_LEVELS ${EEBALL_CNN_LEVELS} PARENT_SCOPE)
 message(STATUS "CNN engine levels: ${EEBALL_CNN_LEVELS}")
 
+# batch inference for scripts/evaluate.py (the C++ engine on a file of patches)
+add_executable(cnn_infer tools/cnn_infer.cpp)
+target_link_libraries(cnn_infer PRIVATE eeball_cnn)
+
 add_executable(cnn_bench tools/cnn_bench.cpp)
 target_link_libraries(cnn_bench PRIVATE eeball_cnn)
 target_compile_options(cnn_bench PRIVATE -O2)

@@ -98,16 +98,20 @@ def lround(x: float) -> int:
     return int(math.copysign(math.floor(abs(x) + 0.5), x))
 
 
+def robot_ycrcb(bgr: np.ndarray) -> np.ndarray:
+    """What the C++ pipeline holds for an image file read as BGR: bgrToYuyv (full-range BT.601
+    YCbCr as in JPEG, the chroma of each pixel pair averaged, (a + b + 1) >> 1), as a
+    per-pixel image in OpenCV's Y, Cr, Cb order (modules/image/YuyvConversion)."""
+    ycc = cv2.cvtColor(bgr, cv2.COLOR_BGR2YCrCb).astype(np.uint16)
+    c = (ycc[:, 0::2, 1:] + ycc[:, 1::2, 1:] + 1) >> 1
+    ycc[:, 0::2, 1:] = c
+    ycc[:, 1::2, 1:] = c
+    return ycc.astype(np.uint8)
+
+
 def robot_rgb(bgr: np.ndarray) -> np.ndarray:
-    """The RGB the C++ pipeline sees for an image file read as BGR: bgrToYuyv (chroma of each
-    pixel pair averaged, (a + b + 1) >> 1) then yuyvToRgb (full-range BT.601)."""
-    yuv = cv2.cvtColor(bgr, cv2.COLOR_BGR2YUV).astype(np.uint16)
-    h, w = yuv.shape[:2]
-    uv = (yuv[:, 0::2, 1:] + yuv[:, 1::2, 1:] + 1) >> 1
-    out = yuv.copy()
-    out[:, 0::2, 1:] = uv
-    out[:, 1::2, 1:] = uv
-    return cv2.cvtColor(out.astype(np.uint8), cv2.COLOR_YUV2RGB)
+    """The RGB the C++ pipeline sees for an image file read as BGR (bgrToYuyv then yuyvToRgb)."""
+    return cv2.cvtColor(robot_ycrcb(bgr), cv2.COLOR_YCrCb2RGB)
 
 
 def box_for(cx: float, cy: float, radius: float, patch_scale: float = 1.5, min_box: int = 6):
@@ -121,16 +125,24 @@ def box_for(cx: float, cy: float, radius: float, patch_scale: float = 1.5, min_b
     return x0, y0, s
 
 
-def extract_box(rgb: np.ndarray, x0: int, y0: int, s: int, fill: int = 128) -> np.ndarray:
-    """PatchExtractor::extractBox on an image already converted by robot_rgb."""
-    h, w = rgb.shape[:2]
-    box = np.full((s, s, 3), fill, np.uint8)
-    ix0, iy0, ix1, iy1 = max(0, x0), max(0, y0), min(w, x0 + s), min(h, y0 + s)
-    if ix1 > ix0 and iy1 > iy0:
-        box[iy0 - y0:iy1 - y0, ix0 - x0:ix1 - x0] = rgb[iy0:iy1, ix0:ix1]
-    if s == PATCH:
-        return box
-    return cv2.resize(box, (PATCH, PATCH), interpolation=cv2.INTER_AREA if s > PATCH else cv2.INTER_LINEAR)
+def extract_box(ycrcb: np.ndarray, x0: int, y0: int, s: int, fill: int = 128) -> np.ndarray:
+    """PatchExtractor::extractBox on an image from robot_ycrcb, step for step: the box is
+    sampled at n x n points (the pixel nearest each cell centre; n = s below 32 px, else
+    32 * min(4, s // 32)), resampled to 32 x 32 in YCbCr (bilinear up, area down), then
+    converted to RGB. Outside the image: (fill, 128, 128)."""
+    h, w = ycrcb.shape[:2]
+    m = int(np.clip(s // PATCH, 1, 4))
+    n = s if s < PATCH else PATCH * m
+    cell = s / n
+    idx = np.floor((np.arange(n) + 0.5) * cell).astype(np.int64)
+    xs, ys = x0 + idx, y0 + idx
+    box = np.empty((n, n, 3), np.uint8)
+    box[:] = (fill, 128, 128)
+    vx, vy = (xs >= 0) & (xs < w), (ys >= 0) & (ys < h)
+    box[np.ix_(vy, vx)] = ycrcb[np.ix_(ys[vy], xs[vx])]
+    if n != PATCH:
+        box = cv2.resize(box, (PATCH, PATCH), interpolation=cv2.INTER_AREA if n > PATCH else cv2.INTER_LINEAR)
+    return cv2.cvtColor(box, cv2.COLOR_YCrCb2RGB)
 
 
 # ----------------------------------------------------------------------------- labelling

@@ -52,7 +52,7 @@ def main():
          f"acceptance threshold **{ev['accept_threshold']:.9g}** (a ball when confidence >= it); both chosen "
          "on the calibration split (training frames), never on validation.",
          f"- backend of the tables: **{ev['backend']}**" + (" (C++ engine, modules/cnn, via "
-                                                           "scripts/train/engine/engine_infer)" if ev['backend'] == 'engine' else ""),
+                                                           "build/bin/cnn_infer)" if ev['backend'] == 'engine' else ""),
          ""]
     L += ["## Dataset", "", "| | Ball | No ball | Total | frames | seed |", "|---|---:|---:|---:|---:|---:|"]
     tf_, vf = man["training_frames"], man["validation_frames"]

@@ -1,6 +1,6 @@
-// engine_infer: batch inference of the C++ ball engine (modules/cnn) for scripts/evaluate.py.
+// cnn_infer: batch inference of the C++ ball engine (modules/cnn) for scripts/evaluate.py.
 //
-//   engine_infer STAGE1.eenn STAGE2.eenn PATCHES.u8 OUT.f32 [--level scalar|sse42|avx2] [--repeat K]
+//   cnn_infer STAGE1.eenn STAGE2.eenn PATCHES.u8 OUT.f32 [--level scalar|sse42|avx2] [--repeat K]
 //
 // PATCHES.u8: N x 32 x 32 x 3 uint8 RGB. OUT.f32: N x 4 float32 rows
 // [exit confidence, stage-2 confidence, x, y] (stage 2 is run on every patch, so both of the

@@ -1,0 +1,153 @@
+"""scripts/train/dataset.py, calibrate.py, metrics.py: labels, shard IO, the Python replica of the
+C++ patch extractor (bit-exact against extract_candidates when it is built) and the thresholds."""
+import json
+import subprocess
+import sys
+from pathlib import Path
+
+import cv2
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+sys.path.insert(0, str(ROOT / "scripts"))
+from train import calibrate as C, dataset as D, metrics as MET  # noqa: E402
+
+
+def extractor():
+    for b in ("build", "build-train", "build-cand"):
+        p = ROOT / b / "bin" / "extract_candidates"
+        if p.is_file():
+            return p
+    return None
+
+
+def test_lround_and_box_follow_the_cpp_rounding():
+    assert [D.lround(v) for v in (2.5, -2.5, 1.49, -0.5, 0.0)] == [3, -3, 1, -1, 0]
+    # side = round(2 * 1.5 * r) clamped to >= 6, origin = round(centre - side / 2)
+    assert D.box_for(100.0, 50.0, 10.0) == (85, 35, 30)
+    assert D.box_for(10.2, 10.2, 1.0) == (7, 7, 6)
+    assert D.box_for(-3.0, 4.0, 5.0) == (-11, -4, 15)
+
+
+def test_extract_box_fills_outside_and_resamples_to_32():
+    img = np.zeros((40, 60, 3), np.uint8)
+    img[:, :, 1] = 200
+    ycc = D.robot_ycrcb(img[..., ::-1].copy())
+    p = D.extract_box(ycc, -32, -32, 64)
+    assert p.shape == (32, 32, 3)
+    assert (np.abs(p[:15, :15].astype(int) - 128) <= 1).all()        # outside: neutral grey
+    assert (np.abs(p[17:, 17:, 1].astype(int) - 200) <= 2).all()
+    q = D.extract_box(ycc, 5, 5, 32)
+    assert (np.abs(q[..., 1].astype(int) - 200) <= 2).all()
+
+
+def test_robot_rgb_shares_chroma_within_pixel_pairs():
+    rng = np.random.default_rng(0)
+    bgr = rng.integers(90, 170, (8, 16, 3), dtype=np.uint8)  # no clipping in YUV -> RGB
+    rgb = D.robot_rgb(bgr)
+    yuv = cv2.cvtColor(rgb, cv2.COLOR_RGB2YUV).astype(int)
+    assert np.abs(yuv[:, 0::2, 1:] - yuv[:, 1::2, 1:]).max() <= 3   # up to RGB rounding/clipping
+    flat = np.full((4, 4, 3), (40, 160, 90), np.uint8)
+    assert np.abs(D.robot_rgb(flat).astype(int) - flat[..., ::-1]).max() <= 1
+
+
+def test_label_patch_in_patch_coordinates():
+    ball = {"center": (110.0, 60.0), "bbox": (100.0, 50.0, 120.0, 70.0), "radius": 10.0, "visibility": 0.75,
+            "concealed": True, "visible": True}
+    lab = D.label_patch(ball, 90, 40, 64)           # 64 px box -> factor 0.5
+    assert lab["label"] == 1 and lab["center"] == pytest.approx((10.0, 10.0))
+    assert lab["bbox"] == pytest.approx((5.0, 5.0, 15.0, 15.0))
+    assert lab["visibility"] == 0.75 and lab["concealed"] == 1
+    far = D.label_patch(ball, 0, 0, 32)             # centre outside: no ball, box past the patch kept
+    assert far["label"] == 0 and far["center"][0] > 32
+    hidden = D.label_patch(dict(ball, visible=False, visibility=0.0), 90, 40, 64)
+    assert hidden["label"] == 0
+    assert D.label_patch(None, 0, 0, 32)["label"] == 0
+
+
+def test_coco_annotation_to_ball():
+    b = D.ball_from_coco([{"bbox": [10, 20, 8, 8], "visibility": 0.6, "occluded": True}])
+    assert b["center"] == (14, 24) and b["bbox"] == (10, 20, 18, 28) and b["visibility"] == 0.5
+    assert b["concealed"] and b["visible"]
+    assert D.ball_from_coco([]) is None
+
+
+def test_shards_round_trip_with_the_schema(tmp_path):
+    d = D.empty(7)
+    d["label"][:3] = 1
+    d["patches"][:] = np.arange(7, dtype=np.uint8)[:, None, None, None]
+    d["center"][:] = 16
+    D.save_split(tmp_path, "train", d, shard_size=3)
+    assert len(list(tmp_path.glob("train-*.npz"))) == 3
+    e = D.load_split(tmp_path, "train")
+    for k, (dtype, shape, _) in D.SCHEMA.items():
+        assert e[k].dtype == dtype and e[k].shape == (7, *shape)
+        assert np.array_equal(e[k], d[k])
+    t = D.model_targets(e)
+    assert t.shape == (7, 5) and t[:3, 0].tolist() == [1, 1, 1]
+    assert D.class_table(e)["ball_share"] == pytest.approx(3 / 7)
+
+
+@pytest.mark.skipif(extractor() is None, reason="extract_candidates is not built")
+def test_python_patches_are_bit_exact_with_the_cpp_extractor(tmp_path):
+    import sim
+    lines = []
+    (tmp_path / "images").mkdir()
+    for f in range(6):
+        rgb, fields, gt = sim.render_frame(5, f // 2, f % 2)
+        name = f"images/{f}.png"
+        cv2.imwrite(str(tmp_path / name), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
+        lines.append(json.dumps({"file": name, "frame_id": f, "utime": 0, **fields, "ground_truth": gt}))
+    (tmp_path / "frames.jsonl").write_text("\n".join(lines) + "\n")
+    subprocess.run([str(extractor()), "--sim", str(tmp_path), "--out", str(tmp_path / "c"), "--quiet"], check=True)
+    patches = np.fromfile(tmp_path / "c" / "patches.u8", np.uint8).reshape(-1, 32, 32, 3)
+    n = 0
+    for line in (tmp_path / "c" / "candidates.jsonl").read_text().splitlines():
+        fr = json.loads(line)
+        img = D.robot_ycrcb(cv2.imread(fr["file"]))
+        for c in fr["candidates"]:
+            assert D.box_for(c["x"], c["y"], c["radius"]) == tuple(int(v) for v in c["box"])
+            assert np.array_equal(D.extract_box(img, *(int(v) for v in c["box"])), patches[c["patch"]])
+            n += 1
+    assert n > 0
+
+
+def test_acceptance_threshold_is_the_lowest_without_false_positives():
+    conf = np.array([0.2, 0.7, 0.65, 0.9, 0.95, 0.3], np.float32)
+    label = np.array([0, 0, 1, 1, 1, 0])
+    t = C.acceptance_threshold(conf, label)
+    assert 0.7 < t < 0.7 + 1e-6
+    assert not ((conf >= t) & (label == 0)).any()
+    assert ((conf >= t) & (label == 1)).sum() == 2
+
+
+def test_exit_threshold_respects_the_recall_cost():
+    rng = np.random.default_rng(0)
+    n = 10000
+    label = (rng.random(n) < 0.4).astype(int)
+    conf = np.where(label == 1, rng.uniform(0.5, 1, n), rng.uniform(0, 0.5, n)).astype(np.float32)
+    exit_conf = np.where(label == 1, rng.uniform(0.3, 1, n), rng.uniform(0, 0.6, n)).astype(np.float32)
+    t, info = C.exit_threshold(exit_conf, conf, label, 0.5, max_recall_cost=0.003)
+    tp = (label == 1) & (conf >= 0.5)
+    lost = (tp & (exit_conf < t)).sum() / label.sum()
+    assert lost <= 0.003 and info["recall_cost_points"] == pytest.approx(100 * lost)
+    # the next higher threshold would cost more than allowed
+    nxt = np.sort(exit_conf[tp])[(exit_conf[tp] < t).sum() + 1]
+    assert (tp & (exit_conf < nxt)).sum() / label.sum() > 0.003
+    assert info["exit_share"] > 0.3
+
+
+def test_tables_count_the_confusion_cells_and_exits():
+    label = np.array([1, 1, 1, 0, 0, 0])
+    conf = np.array([0.9, 0.8, 0.1, 0.95, 0.2, 0.1])
+    xy = np.array([[16, 16], [10, 10], [0, 0], [0, 0], [0, 0], [0, 0]], float)
+    ctr = np.array([[16, 19], [13, 14], [5, 5], [0, 0], [0, 0], [0, 0]], float)
+    exit_conf = np.array([0.9, 0.1, 0.9, 0.9, 0.1, 0.1])
+    r = MET.tables(label, conf, xy, ctr, exit_conf, accept=0.5, exit_t=0.5)
+    assert (r["cnn"]["tp"], r["cnn"]["fp"], r["cnn"]["tn"], r["cnn"]["fn"]) == (2, 1, 2, 1)
+    assert r["cnn"]["center_error_px_mean"] == pytest.approx((3 + 5) / 2)
+    e = r["ee_cnn"]
+    assert (e["tp"], e["fp"], e["tn"], e["fn"], e["early_exits"]) == (1, 1, 2, 2, 3)
+    assert e["recall_cost_points"] == pytest.approx(100 / 3)
+    assert MET.expected_time(0.4, 5.0, 10.0) == pytest.approx(11.0)

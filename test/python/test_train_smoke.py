@@ -1,0 +1,90 @@
+"""Smoke run of the whole training pipeline (CI): a tiny simulated dataset through the C++
+candidate generator, one CNN epoch, one exit epoch, threshold calibration, export to the engine
+files, evaluation, and (build/bin/cnn_infer) C++-vs-Keras parity.
+The full training is not run here (docs/training.md)."""
+import json
+import os
+import subprocess
+import sys
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+PY = sys.executable
+sys.path.insert(0, str(ROOT / "scripts"))
+
+
+def extractor():
+    for b in ("build-train", "build", "build-cand"):
+        p = ROOT / b / "bin" / "extract_candidates"
+        if p.is_file():
+            return p
+    return None
+
+
+def run(args, **kw):
+    env = dict(os.environ, TF_CPP_MIN_LOG_LEVEL="3", CUDA_VISIBLE_DEVICES="", OMP_NUM_THREADS="1",
+               TF_NUM_INTRAOP_THREADS="1", TF_NUM_INTEROP_THREADS="1")
+    r = subprocess.run([PY, *args], cwd=ROOT, capture_output=True, text=True, env=env, **kw)
+    assert r.returncode == 0, r.stderr[-3000:]
+    return r.stdout
+
+
+@pytest.fixture(scope="module")
+def pipeline(tmp_path_factory):
+    """dataset -> train (1 + 1 epochs) -> export; shared by the tests below."""
+    if extractor() is None:
+        pytest.skip("extract_candidates is not built (needed for the dataset)")
+    tmp_path = tmp_path_factory.mktemp("smoke")
+    ds, run_dir, models = tmp_path / "ds", tmp_path / "run", tmp_path / "models"
+    out = json.loads(run(["scripts/build_dataset.py", "--frames", "40", "--seed", "901", "--out", str(ds),
+                          "--json", "--quiet", "--workers", "1", "--extractor", str(extractor())]))
+    for split in ("train", "calib", "val"):
+        assert out["splits"][split]["total"] > 0
+    assert 0.3 < out["training_frames"]["ball_share"] < 0.5
+    man = json.loads((ds / "manifest.json").read_text())
+    assert set(man["schema"]) >= {"patches", "label", "center", "bbox", "visibility", "concealed"}
+
+    s = json.loads(run(["scripts/train.py", "--dataset", str(ds), "--out", str(run_dir), "--epochs", "1",
+                        "--exit-epochs", "1", "--batch", "128", "--export", str(models), "--no-peers", "--quiet",
+                        "--json"]))
+    return dict(tmp=tmp_path, ds=ds, run=run_dir, models=models, build=out, train=s)
+
+
+def test_pipeline_smoke(pipeline):
+    tmp_path, ds, run_dir, models = pipeline["tmp"], pipeline["ds"], pipeline["run"], pipeline["models"]
+    out, s = pipeline["build"], pipeline["train"]
+    assert s["params"] == {"cnn": 6686, "exit": 513}
+    assert (run_dir / "log.csv").read_text().count("\n") == 3     # header + one epoch per phase
+    for f in ("ball_stage1.eenn", "ball_stage2.eenn", "test_vectors.bin", "ball_ee_cnn.keras", "thresholds.json"):
+        assert (models / f).is_file(), f
+    thr = s["thresholds"]
+    assert 0 <= thr["exit_threshold"] <= 1 and 0 <= thr["accept_threshold"] <= 1
+    assert thr["calibration"]["recall_cost_points"] <= 0.3 + 1e-9
+
+    from nn import export as E
+    assert E.read_eenn(models / "ball_stage1.eenn")[1]["exit_threshold"] == pytest.approx(thr["exit_threshold"])
+    r = json.loads(run(["scripts/evaluate.py", "--model", str(models), "--dataset", str(ds), "--backend", "keras",
+                        "--json", "--plots", str(tmp_path / "plots")]))
+    v = r["validation"]
+    for k in ("tp", "fp", "tn", "fn", "precision", "recall", "recall_without_exit", "early_exit_rate",
+              "center_error_px_mean"):
+        assert k in v, k
+    assert v["tp"] + v["fp"] + v["tn"] + v["fn"] == out["splits"]["val"]["total"]
+    assert all(Path(p).is_file() for p in r["plots"])
+
+
+def test_engine_parity_on_the_exported_model(pipeline):
+    import evaluate as EV
+    if EV.engine_binary(build=False) is None:
+        pytest.fail("build/bin/cnn_infer is not built: run ./scripts/setup.sh")
+    from train import dataset as D
+    models = pipeline["models"]
+    x = D.load_split(pipeline["ds"], "val")["patches"]
+    e_cpp, o_cpp, _ = EV.infer_engine(models, x)
+    e_k, o_k = EV.infer_keras(models, x)
+    assert np.abs(e_cpp - e_k).max() < 1e-4
+    assert np.abs(o_cpp[:, 0] - o_k[:, 0]).max() < 1e-4
+    assert np.abs(o_cpp[:, 1:] - o_k[:, 1:]).max() < 1e-3
