@@ -247,7 +247,6 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
 
     import lcm
-    import lcm as lcm_module
     args.report.mkdir(parents=True, exist_ok=True)
     lc = lcm.LCM(URL)
     collector = Collector(lc)
@@ -262,7 +261,7 @@ def main(argv=None) -> int:
     t0 = time.monotonic()
     try:
         if args.record:
-            bin_dir = Path(lcm_module.__file__).resolve().parents[1] / "bin"
+            bin_dir = Path(lcm.__file__).resolve().parents[1] / "bin"
             procs.append(Process([bin_dir / "lcm-logger", "-q", "-f", "-l", URL, args.report / "demo.lcmlog"],
                                  log_path=args.report / "logger.log"))
         for name in ("perception", "localization", "behaviour"):

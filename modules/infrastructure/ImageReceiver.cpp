@@ -285,10 +285,7 @@ void ImageReceiver::update(CameraMatrix& matrix)
   matrix.valid = accepted_;
   if(!accepted_)
     return;
-  Eigen::Matrix3d r = Eigen::Map<const Eigen::Matrix<double, 3, 3, Eigen::RowMajor>>(msg_.rotation);
-  matrix.cameraToRobot = Eigen::Isometry3d::Identity();
-  matrix.cameraToRobot.linear() = r;
-  matrix.cameraToRobot.translation() = Eigen::Vector3d(msg_.translation[0], msg_.translation[1], msg_.translation[2]);
+  matrix.setPose(msg_.rotation, msg_.translation);
 }
 
 MAKE_MODULE(ImageReceiver)

@@ -28,17 +28,11 @@ def pitched_pose(pitch_deg: float = 20.0, height_m: float = 0.5, yaw_deg: float 
 
 
 def rgb_to_yuyv(rgb: np.ndarray) -> np.ndarray:
-    """HxWx3 uint8 RGB to packed YUYV (HxWx2): full-range BT.601 YCbCr as in
-    JPEG (U = Cb, V = Cr), like the NAO camera and modules/infrastructure/ImageConversion."""
-    import cv2
-    ycrcb = cv2.cvtColor(rgb, cv2.COLOR_RGB2YCrCb).astype(np.uint16)
-    out = np.empty(rgb.shape[:2] + (2,), np.uint8)
-    out[:, :, 0] = ycrcb[:, :, 0]
-    u = (ycrcb[:, 0::2, 2] + ycrcb[:, 1::2, 2] + 1) >> 1
-    v = (ycrcb[:, 0::2, 1] + ycrcb[:, 1::2, 1] + 1) >> 1
-    out[:, 0::2, 1] = u
-    out[:, 1::2, 1] = v
-    return out
+    """HxWx3 uint8 RGB to packed YUYV (HxWx2): full-range BT.601 YCbCr as in JPEG (U = Cb,
+    V = Cr), like the NAO camera; the simulator's packer (scripts/sim/yuv.py) does the work."""
+    from sim import yuv  # noqa: PLC0415  (scripts/ is on sys.path for every user of common)
+    h, w = rgb.shape[:2]
+    return yuv.rgb_to_yuyv(np.ascontiguousarray(rgb)).reshape(h, w, 2)
 
 
 def image_msg(yuyv: np.ndarray, *, frame_id: int, camera: int = 0, utime: int = 0,

@@ -330,12 +330,8 @@ int main(int argc, char** argv)
       info.cx = f.cx;
       info.cy = f.cy;
       info.valid = f.poseOk && f.fx > 0 && f.fy > 0;
-      Eigen::Matrix3d R;
-      R << f.R[0], f.R[1], f.R[2], f.R[3], f.R[4], f.R[5], f.R[6], f.R[7], f.R[8];
-      matrix.cameraToRobot = Eigen::Isometry3d::Identity();
-      matrix.cameraToRobot.linear() = R;
-      matrix.cameraToRobot.translation() = Eigen::Vector3d(f.t[0], f.t[1], f.t[2]);
-      matrix.valid = f.poseOk && R.allFinite() && matrix.cameraToRobot.translation().allFinite();
+      matrix.setPose(f.R, f.t);
+      matrix.valid = f.poseOk && matrix.cameraToRobot.matrix().allFinite();
 
       std::vector<double> best(timing.moduleMicros.size(), 1e300);
       double bestTotal = 1e300;
