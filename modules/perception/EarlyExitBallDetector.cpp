@@ -50,7 +50,7 @@ void EarlyExitBallDetector::update(BallPercept& percept)
   decisions_.decisions.assign(candidates.size(), BallCandidateDecision{});
 
   eeball::geometry::CameraModel camera;
-  if(!theImage.valid || !camera.set(theCameraInfo, theCameraMatrix))
+  if(!theImage.valid || !theCameraInfo.valid || !theCameraMatrix.valid || !camera.set(theCameraInfo, theCameraMatrix))
   {
     percept.status = BallPercept::Status::invalidFrame;
     return;
@@ -67,7 +67,7 @@ void EarlyExitBallDetector::update(BallPercept& percept)
     if(useEarlyExit)
     {
       d.exitConfidence = network_->stage1(patch.data(), scratch_);
-      if(d.exitConfidence < exit_)
+      if(!(d.exitConfidence >= exit_))  // a NaN exit confidence exits too
       {
         d.decision = Decision::earlyExit;
         ++percept.earlyExits;
@@ -82,7 +82,7 @@ void EarlyExitBallDetector::update(BallPercept& percept)
     d.ballY = patch.toImageY(r.y);
     percept.confidence = std::max(percept.confidence, r.confidence);
     d.decision = Decision::rejected;
-    if(r.confidence < accept_)
+    if(!(r.confidence >= accept_))  // also rejects a NaN confidence
       continue;
     // A ball must lie on the ground in front of the camera: above the horizon it cannot be one.
     const auto onGround = camera.imageToPlane(d.ballX, d.ballY, ballRadius);

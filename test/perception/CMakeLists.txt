@@ -28,4 +28,12 @@ if(TARGET eeball_perception)
   foreach(c defaults same_results config)
     add_test(NAME perception.modules.${c} COMMAND perception_modules_test ${c})
   endforeach()
+
+  # EarlyExitBallDetector on hand-built candidates and patches from config/models/test_vectors.bin
+  add_executable(perception_detector_test detector_test.cpp)
+  target_link_libraries(perception_detector_test PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,eeball_perception>" eeball_framework)
+  target_compile_definitions(perception_detector_test PRIVATE EEBALL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../..")
+  foreach(c first_accept_ends_frame no_early_exit all_rejected no_candidates invalid_frame above_horizon thresholds)
+    add_test(NAME perception.detector.${c} COMMAND perception_detector_test ${c})
+  endforeach()
 endif()
