@@ -15,9 +15,13 @@ Early-exit mean (ee_mean_us): ours is the measured mean per patch of the full pi
 (stage 1, stage 2 only when the exit does not reject) over the test-vector patches (each patch
 timed in 7 rounds, its median taken, then the mean over patches; full_pass_mean_us is the same
 for the full CNN);
-for the peers it is stage1 + (1 - exit_rate) * stage2 with the same exit rate. Until a trained
-model and a real validation set exist, the exit rate is the one measured on the exported
-test-vector patches (see "exit_rate_source").
+for the peers it is stage1 + (1 - exit_rate) * stage2 with the same exit rate. With --eval
+(default: MODEL/evaluation.json, the scripts/evaluate.py --json output shipped with the model)
+exit_rate is the early-exit share of the validation split and every ee_mean_us, ours included,
+is stage1 + (1 - exit_rate) * stage2 from the medians (a patch's cost does not depend on its
+content, only on whether it exits); ours' pass over the test vectors is then listed as
+ee_mean_testvectors_us. Without that file the test-vector exit rate is used (see
+"exit_rate_source").
 """
 import argparse
 import json
@@ -200,6 +204,8 @@ def main():
     ap.add_argument("--measurements", type=int, default=3600)
     ap.add_argument("--bench-exe")
     ap.add_argument("--skip-peers", action="store_true")
+    ap.add_argument("--eval", help="scripts/evaluate.py --json output whose validation early-exit share "
+                                   "weights the EE means (default: MODEL/evaluation.json if present)")
     args = ap.parse_args()
     md = Path(args.model)
     tv = read_test_vectors(md / "test_vectors.bin")
@@ -222,7 +228,12 @@ def main():
         for lvl, v in raw["levels"].items():
             res[lvl] = {
                 "full_us_median": v["full"]["median"], "stage1_us_median": v["stage1"]["median"],
-                "stage2_us_median": v["stage2"]["median"], "ee_mean_us": v["ee_pass_mean"]["median"],
+                "stage2_us_median": v["stage2"]["median"],
+                # validation-weighted estimate when an evaluation is given, else the measured pass
+                "ee_mean_us": (v["stage1"]["median"] + (1 - exit_rate) * v["stage2"]["median"]
+                               if from_validation else v["ee_pass_mean"]["median"]),
+                "ee_mean_testvectors_us": v["ee_pass_mean"]["median"],
+                "testvectors_exit_rate": v["exit_rate"],
                 "full_pass_mean_us": v["full_pass_mean"]["median"],
                 "ee_pipeline_us_mean_per_call": v["ee_pipeline"]["mean"],
                 "ee_pipeline_us_median": v["ee_pipeline"]["median"],
@@ -234,10 +245,17 @@ def main():
         return res
     raw = raw_runs[0]
     exit_rate = float(next(iter(raw["levels"].values()))["exit_rate"])
+    exit_rate_source = "test-vector patches of the export (no validation evaluation given)"
+    from_validation = False
+    eval_path = Path(args.eval) if args.eval else md / "evaluation.json"
+    if args.eval or eval_path.exists():
+        ev = json.loads(eval_path.read_text())
+        exit_rate = float(ev["validation"]["early_exit_rate"])
+        exit_rate_source = f"validation split, {eval_path}"
+        from_validation = True
     best = raw["best"]
     out.update({"measurements": n, "model": str(md), "bench_exe": str(exe), "best_level": best,
-                "exit_rate": exit_rate,
-                "exit_rate_source": "test-vector patches of the export (no trained model / validation set yet)",
+                "exit_rate": exit_rate, "exit_rate_source": exit_rate_source,
                 "cpu": _cpu_name(), "ours_timer_overhead_us": raw["timer_overhead_us_median"]})
     po = python_overhead(n)
     out["python_overhead_us"] = po
@@ -284,7 +302,8 @@ def main():
         "speedup_vs_litert_ge_4": out.get("speedup_full_vs_litert", 0) >= 4,
         "sse42_le_2x_best": ("sse42" in ours and ours["sse42"]["full_us_median"] <= 2 * b["full_us_median"]),
         "stage1_plus_stage2_le_1.05_full": b["stage1_us_median"] + b["stage2_us_median"] <= 1.05 * b["full_us_median"],
-        "ee_mean_le_0.65_full": b["ee_mean_us"] <= 0.65 * b["full_pass_mean_us"],
+        "ee_mean_le_0.65_full": b["ee_mean_us"] <= 0.65 * (b["full_us_median"] if from_validation
+                                                           else b["full_pass_mean_us"]),
     }
     if args.json:
         print(json.dumps(out, indent=1))
