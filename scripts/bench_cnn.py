@@ -138,7 +138,7 @@ def opencv_runner(path: Path):
     return prepare, run, result
 
 
-def bench_peer(make, files, tv, n, ours_exit_rate):
+def bench_peer(make, files, tv, n):
     """Times full, stage1, stage2 (inputs prepared outside the timed call)."""
     x = tv["patches"].astype(np.float32)
     res = {}
@@ -222,29 +222,7 @@ def main():
     # best-level full pass is reported, the other's figure is listed
     raw_runs = [run_ours()]
     out = {}
-
-    def summarize(raw):
-        res = {}
-        for lvl, v in raw["levels"].items():
-            res[lvl] = {
-                "full_us_median": v["full"]["median"], "stage1_us_median": v["stage1"]["median"],
-                "stage2_us_median": v["stage2"]["median"],
-                # validation-weighted estimate when an evaluation is given, else the measured pass
-                "ee_mean_us": (v["stage1"]["median"] + (1 - exit_rate) * v["stage2"]["median"]
-                               if from_validation else v["ee_pass_mean"]["median"]),
-                "ee_mean_testvectors_us": v["ee_pass_mean"]["median"],
-                "testvectors_exit_rate": v["exit_rate"],
-                "full_pass_mean_us": v["full_pass_mean"]["median"],
-                "ee_pipeline_us_mean_per_call": v["ee_pipeline"]["mean"],
-                "ee_pipeline_us_median": v["ee_pipeline"]["median"],
-                "stage1_plus_stage2_us_median": v["ee_full"]["median"],
-                "ee_mean_estimate_us": v["stage1"]["median"] + (1 - exit_rate) * v["stage2"]["median"],
-                "table": {"full": v["full"], "ee_full": v["ee_full"], "stage1": v["stage1"],
-                          "stage2": v["stage2"], "ee_pipeline": v["ee_pipeline"]},
-            }
-        return res
-    raw = raw_runs[0]
-    exit_rate = float(next(iter(raw["levels"].values()))["exit_rate"])
+    exit_rate = float(next(iter(raw_runs[0]["levels"].values()))["exit_rate"])
     exit_rate_source = "test-vector patches of the export (no validation evaluation given)"
     from_validation = False
     eval_path = Path(args.eval) if args.eval else md / "evaluation.json"
@@ -253,6 +231,32 @@ def main():
         exit_rate = float(ev["validation"]["early_exit_rate"])
         exit_rate_source = f"validation split, {eval_path}"
         from_validation = True
+
+    def ee_estimate(stage1_us, stage2_us):
+        """Mean per patch of the early-exit pipeline at exit_rate."""
+        return stage1_us + (1 - exit_rate) * stage2_us
+
+    def summarize(raw):
+        res = {}
+        for lvl, v in raw["levels"].items():
+            res[lvl] = {
+                "full_us_median": v["full"]["median"], "stage1_us_median": v["stage1"]["median"],
+                "stage2_us_median": v["stage2"]["median"],
+                # validation-weighted estimate when an evaluation is given, else the measured pass
+                "ee_mean_us": (ee_estimate(v["stage1"]["median"], v["stage2"]["median"])
+                               if from_validation else v["ee_pass_mean"]["median"]),
+                "ee_mean_testvectors_us": v["ee_pass_mean"]["median"],
+                "testvectors_exit_rate": v["exit_rate"],
+                "full_pass_mean_us": v["full_pass_mean"]["median"],
+                "ee_pipeline_us_mean_per_call": v["ee_pipeline"]["mean"],
+                "ee_pipeline_us_median": v["ee_pipeline"]["median"],
+                "stage1_plus_stage2_us_median": v["ee_full"]["median"],
+                "ee_mean_estimate_us": ee_estimate(v["stage1"]["median"], v["stage2"]["median"]),
+                "table": {"full": v["full"], "ee_full": v["ee_full"], "stage1": v["stage1"],
+                          "stage2": v["stage2"], "ee_pipeline": v["ee_pipeline"]},
+            }
+        return res
+    raw = raw_runs[0]
     best = raw["best"]
     out.update({"measurements": n, "model": str(md), "bench_exe": str(exe), "best_level": best,
                 "exit_rate": exit_rate, "exit_rate_source": exit_rate_source,
@@ -266,14 +270,14 @@ def main():
             files = {"full": md / f"ball_full.{ext}", "stage1": md / f"ball_stage1.{ext}",
                      "stage2": md / f"ball_stage2.{ext}"}
             try:
-                r = bench_peer(make, files, tv, n, exit_rate)
+                r = bench_peer(make, files, tv, n)
             except Exception as e:  # noqa: BLE001 - report, keep going
                 out[name] = {"error": f"{type(e).__name__}: {e}"}
                 continue
             out[name] = {
                 "full_us_median": r["full"]["median"], "stage1_us_median": r["stage1"]["median"],
                 "stage2_us_median": r["stage2"]["median"],
-                "ee_mean_us": r["stage1"]["median"] + (1 - exit_rate) * r["stage2"]["median"],
+                "ee_mean_us": ee_estimate(r["stage1"]["median"], r["stage2"]["median"]),
                 "full_us_median_minus_python_overhead": r["full"]["median"] - po,
                 "max_abs_diff_vs_keras": max(r[s]["max_abs_diff_vs_keras"] for s in r),
                 "table": r,

@@ -26,7 +26,7 @@ void BallCandidateProvider::init()
 
 void BallCandidateProvider::update(BallCandidates& ballCandidates)
 {
-  if(!(theCameraInfo.valid && theCameraMatrix.valid) || !camera.set(theCameraInfo, theCameraMatrix))
+  if(!camera.set(theCameraInfo, theCameraMatrix))
     camera.valid = false;
   detector.detect(theImage, camera, theFieldColor, theScanLines, theFieldBoundary, &theBallPrediction,
                   ballCandidates);

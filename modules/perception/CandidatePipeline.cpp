@@ -14,7 +14,7 @@ void CandidatePipeline::run(const Image& image, const CameraInfo& info, const Ca
                             const BallPrediction* prediction, bool extractPatches)
 {
   const auto t0 = Clock::now();
-  if(!(info.valid && matrix.valid) || !camera.set(info, matrix))
+  if(!camera.set(info, matrix))
     camera.valid = false;
   fieldColor.estimate(image, camera, color);
   const auto t1 = Clock::now();

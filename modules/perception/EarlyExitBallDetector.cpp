@@ -50,7 +50,7 @@ void EarlyExitBallDetector::update(BallPercept& percept)
   decisions_.decisions.assign(candidates.size(), BallCandidateDecision{});
 
   eeball::geometry::CameraModel camera;
-  if(!theImage.valid || !theCameraInfo.valid || !theCameraMatrix.valid || !camera.set(theCameraInfo, theCameraMatrix))
+  if(!theImage.valid || !camera.set(theCameraInfo, theCameraMatrix))
   {
     percept.status = BallPercept::Status::invalidFrame;
     return;

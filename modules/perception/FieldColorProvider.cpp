@@ -21,7 +21,7 @@ void FieldColorProvider::init()
 
 void FieldColorProvider::update(FieldColor& fieldColor)
 {
-  if(!(theCameraInfo.valid && theCameraMatrix.valid) || !camera.set(theCameraInfo, theCameraMatrix))
+  if(!camera.set(theCameraInfo, theCameraMatrix))
     camera.valid = false;
   estimator.estimate(theImage, camera, fieldColor);
 }

@@ -13,7 +13,7 @@ void ScanLinesProvider::init()
 
 void ScanLinesProvider::update(ScanLines& scanLines)
 {
-  if(!(theCameraInfo.valid && theCameraMatrix.valid) || !camera.set(theCameraInfo, theCameraMatrix))
+  if(!camera.set(theCameraInfo, theCameraMatrix))
     camera.valid = false;
   scanner.scan(theImage, camera, theFieldColor, scanLines);
 }

@@ -16,6 +16,8 @@ bool CameraModel::set(const CameraInfo& info, const CameraMatrix& matrix)
   height = info.height;
   R = matrix.cameraToRobot.linear();
   t = matrix.cameraToRobot.translation();
+  if(!info.valid || !matrix.valid)
+    return false;
   if(!(std::isfinite(fx) && std::isfinite(fy) && std::isfinite(cx) && std::isfinite(cy)))
     return false;
   if(!(fx > 0 && fy > 0 && width > 0 && height > 0))

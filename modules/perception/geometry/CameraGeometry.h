@@ -22,9 +22,10 @@ struct CameraModel
   Eigen::Vector3d t = Eigen::Vector3d::Zero();
   bool valid = false;
 
-  /// Fills the model; returns false (and valid = false) for non-finite values,
-  /// non-positive focal lengths or image size, a rotation that is not
-  /// orthonormal, or a camera that is not above the ground.
+  /// Fills the model; returns false (and valid = false) when the receiver marked
+  /// the intrinsics or the pose invalid, for non-finite values, non-positive
+  /// focal lengths or image size, a rotation that is not orthonormal, or a
+  /// camera that is not above the ground.
   bool set(const CameraInfo& info, const CameraMatrix& matrix);
 
   /// Ray direction (not normalised) through image point (u, v), in robot coordinates.
