@@ -5,6 +5,7 @@
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <string>
+#include <unistd.h>
 #include <vector>
 
 #include "../common/Check.h"
@@ -23,7 +24,8 @@ struct Receiver
   Receiver() : mm(config(), {"IncomingImage"}) {}
   static std::string config()
   {
-    const std::string path = std::string(TEST_TMP_DIR) + "/receiver.toml";
+    // One file per process: ctest runs the cases of this binary in parallel.
+    const std::string path = std::string(TEST_TMP_DIR) + "/receiver_" + std::to_string(getpid()) + ".toml";
     std::ofstream(path) << "[providers]\nImageStatus = \"ImageReceiver\"\nImage = \"ImageReceiver\"\n"
                            "CameraInfo = \"ImageReceiver\"\nCameraMatrix = \"ImageReceiver\"\n";
     return path;
