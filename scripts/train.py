@@ -6,10 +6,12 @@
 1. CNN (nn.model.build_cnn) with the composite loss (train/loss.py: focal w_c = 1, Manhattan
    w_p = 0.5, per-sample and confusion-cell weights, w_fp = 1000) and the growing augmentation
    (train/augment.py), one Keras fit per epoch, until the loss on the calibration split (carved
-   from the training frames) has not improved for --patience epochs; best weights kept.
+   from the training frames) has not improved for --patience epochs or the --minutes budget is
+   spent; the learning rate decays by a cosine over that budget (--schedule). The weights kept
+   are those of the epoch with the best calibration recall at zero false positives (--select).
 2. All base layers frozen (trainable = False), the exit attached after the first SeparableConv2D
-   block (nn.model.build_ee_cnn) and trained with the confidence loss and w_fn = 100, early
-   stopped the same way.
+   block (nn.model.build_ee_cnn) and trained with the confidence loss and w_fn = 100, stopped the
+   same way; kept: the epoch with the largest calibration exit share within the recall cost.
 3. Thresholds on the calibration split (train/calibrate.py): acceptance = lowest with no false
    positive, exit = largest costing <= 0.3 recall points. The validation split is never read.
 4. --export DIR: the EE-CNN through scripts/nn/export.py (the engine's .eenn files, peers, test
@@ -72,8 +74,9 @@ def calib_stats(conf, label):
     from train import calibrate as C
     pos = label == 1
     acc = C.acceptance_threshold(conf, label)
+    r0 = float((conf[pos] >= acc).mean())
     return {"fp@0.5": int(((conf >= 0.5) & ~pos).sum()), "recall@0.5": float((conf[pos] >= 0.5).mean()),
-            "zero_fp_threshold": acc, "recall@zero_fp": float((conf[pos] >= acc).mean())}
+            "zero_fp_threshold": acc, "recall@zero_fp": r0, "score": r0}
 
 
 class Logger:
@@ -93,51 +96,63 @@ class Logger:
 
 
 def fit_phase(name, model, loss_fn, x, t, xc, tc, args, logger, ckpt_dir, epochs_max, patience, lr, budget_s,
-              schedule_fn, predict_fn):
-    """One phase (cnn or exit): per-epoch fit with early stopping on the calibration loss."""
+              schedule_fn, stats_fn, select):
+    """One phase (cnn or exit): per-epoch fit, early stopping when the calibration loss has not improved for
+    `patience` epochs; the checkpoint kept is the best by `select`: "loss" (calibration loss) or "score"
+    (stats_fn's score on calibration, higher is better)."""
     import keras
+    from train.lr_schedule import cosine_lr
     opt = keras.optimizers.Adam(lr)
     model.compile(optimizer=opt, loss=loss_fn, jit_compile=False)
     calib_ds = make_eval_ds(xc, tc, 2048)
-    best, best_epoch, best_w, wait, since_lr = np.inf, -1, None, 0, 0
+    best, best_epoch, best_w = np.inf, -1, None
+    best_loss, wait, since_lr = np.inf, 0, 0
     t0 = time.time()
     verbose = 0 if args.quiet else (1 if sys.stderr.isatty() or args.progress else 2)
     for epoch in range(epochs_max):
         te = time.time()
+        if args.schedule == "cosine":
+            opt.learning_rate.assign(cosine_lr(lr, lr * args.lr_floor, (te - t0) / budget_s))
+        cur_lr = float(keras.ops.convert_to_numpy(opt.learning_rate))
         params = schedule_fn(epoch)
         ds = make_train_ds(x, t, args.batch, params, args.seed + (0 if name == "cnn" else 7), epoch)
         h = model.fit(ds, epochs=epoch + 1, initial_epoch=epoch, verbose=verbose)
         train_loss = float(h.history["loss"][-1])
         calib_loss = float(model.evaluate(calib_ds, verbose=0))
-        stats = calib_stats(predict_fn(xc), tc[:, 0].astype(int))
-        improved = calib_loss < best - 1e-6
+        stats = stats_fn(model.predict(xc, batch_size=2048, verbose=0)[:, 0])
+        objective = calib_loss if select == "loss" else -stats["score"]
+        improved = objective < best - 1e-6
         if improved:
-            best, best_epoch, best_w, wait, since_lr = calib_loss, epoch, model.get_weights(), 0, 0
+            best, best_epoch, best_w = objective, epoch, model.get_weights()
             model.save(ckpt_dir / f"{name}_best.keras")
+        if calib_loss < best_loss - 1e-6:
+            best_loss, wait, since_lr = calib_loss, 0, 0
         else:
             wait += 1
             since_lr += 1
         model.save(ckpt_dir / f"{name}_last.keras")
-        cur_lr = float(keras.ops.convert_to_numpy(opt.learning_rate))
         row = {"phase": name, "epoch": epoch, "train_loss": train_loss, "calib_loss": calib_loss, **stats,
                "lr": cur_lr, "aug_affine": params.p_affine, "aug_photo": params.p_photo,
                "seconds": time.time() - te, "best": int(improved)}
         logger.add(row)
-        log(f"{name} epoch {epoch}: loss {train_loss:.4f} calib {calib_loss:.4f} fp@.5 {stats['fp@0.5']} "
-            f"R@.5 {stats['recall@0.5']:.4f} R@0FP {stats['recall@zero_fp']:.4f} lr {cur_lr:.2e} "
+        shown = " ".join(f"{k} {v:.4f}" if isinstance(v, float) else f"{k} {v}" for k, v in stats.items())
+        log(f"{name} epoch {epoch}: loss {train_loss:.4f} calib {calib_loss:.4f} {shown} lr {cur_lr:.2e} "
             f"({row['seconds']:.0f} s){' *' if improved else ''}")
-        if since_lr >= args.lr_patience:
+        if args.schedule == "plateau" and since_lr >= args.lr_patience:
             opt.learning_rate.assign(cur_lr * 0.5)
             since_lr = 0
         if wait >= patience:
             log(f"{name}: calibration loss did not improve for {patience} epochs, stopping")
             break
-        if time.time() - t0 > budget_s:
+        elapsed = time.time() - t0
+        if elapsed + elapsed / (epoch + 1) > budget_s:  # another epoch of the mean length would overrun
             log(f"{name}: time budget of {budget_s / 60:.0f} min reached, stopping")
             break
     if best_w is not None:
         model.set_weights(best_w)
-    return {"epochs": epoch + 1, "best_epoch": best_epoch, "best_calib_loss": best, "seconds": time.time() - t0}
+    return {"epochs": epoch + 1, "best_epoch": best_epoch, "select": select,
+            "best_calib_objective": best if select == "loss" else -best, "best_calib_loss": best_loss,
+            "seconds": time.time() - t0}
 
 
 def main():
@@ -153,8 +168,14 @@ def main():
     ap.add_argument("--exit-epochs", type=int, default=20, help="max exit epochs")
     ap.add_argument("--patience", type=int, default=6)
     ap.add_argument("--exit-patience", type=int, default=3)
-    ap.add_argument("--lr-patience", type=int, default=2, help="halve the learning rate after this many "
-                                                             "epochs without improvement")
+    ap.add_argument("--schedule", choices=["cosine", "plateau"], default="cosine",
+                    help="learning rate: cosine decay over each phase's time budget, or halve on plateau")
+    ap.add_argument("--lr-floor", type=float, default=0.02, help="cosine: final rate as a share of the first")
+    ap.add_argument("--lr-patience", type=int, default=2, help="plateau: halve the learning rate after this "
+                                                             "many epochs without improvement")
+    ap.add_argument("--select", choices=["score", "loss"], default="score",
+                    help="checkpoint kept, chosen on calibration: score = recall at zero false positives (CNN), "
+                         "exit share within the recall cost (exit); loss = the phase's loss")
     ap.add_argument("--minutes", type=float, default=40, help="time budget of the CNN phase")
     ap.add_argument("--exit-minutes", type=float, default=10, help="time budget of the exit phase")
     ap.add_argument("--aug-ramp", type=int, default=4)
@@ -193,11 +214,10 @@ def main():
     w, b = cnn.get_layer("dense").get_weights()
     cnn.get_layer("dense").set_weights([w, np.array([0.0, 16.0, 16.0], np.float32)])  # start at the centre
 
-    def cnn_predict(xx):
-        return cnn.predict(xx, batch_size=2048, verbose=0)[:, 0]
     sched = lambda e: A.schedule(e, args.aug_ramp, args.photometric_from)  # noqa: E731
     s1 = fit_phase("cnn", cnn, L.make_cnn_loss(), x, t, xc, tc, args, logger, ckpt, args.epochs, args.patience,
-                   args.lr, args.minutes * 60, sched, cnn_predict)
+                   args.lr, args.minutes * 60, sched, lambda conf: calib_stats(conf, tc[:, 0].astype(int)),
+                   args.select)
     cnn.save(out / "cnn.keras")
     last_aug_epoch = max(0, s1["epochs"] - 1)
 
@@ -207,16 +227,23 @@ def main():
         layer.trainable = False
     exit_model = keras.Model(ee.input, ee.outputs[0], name="ball_exit_train")
 
-    def exit_predict(xx):
-        return exit_model.predict(xx, batch_size=2048, verbose=0)[:, 0]
+    # the base is frozen: its calibration confidences and acceptance threshold are fixed for this phase
+    lab = ca["label"].astype(int)
+    cnn_conf = cnn.predict(xc, batch_size=2048, verbose=0)[:, 0]
+    accept = C.acceptance_threshold(cnn_conf, lab)
+
+    def exit_stats(exit_conf):
+        _, info = C.exit_threshold(exit_conf, cnn_conf, lab, accept, args.max_recall_cost / 100)
+        return {"exit_share": info["exit_share"], "recall_cost_points": info["recall_cost_points"],
+                "score": info["exit_share"]}
     s2 = fit_phase("exit", exit_model, L.make_exit_loss(), x, t, xc, tc, args, logger, ckpt, args.exit_epochs,
                    args.exit_patience, args.exit_lr, args.exit_minutes * 60,
-                   lambda e: A.schedule(last_aug_epoch + e, args.aug_ramp, args.photometric_from), exit_predict)
+                   lambda e: A.schedule(last_aug_epoch + e, args.aug_ramp, args.photometric_from), exit_stats,
+                   args.select)
     ee.save(out / "ee_cnn.keras")
 
     # ---- 3. thresholds on calibration
     exit_conf, cnn_out = ee.predict(xc.astype(np.float32), batch_size=2048, verbose=0)
-    lab = ca["label"].astype(int)
     accept = C.acceptance_threshold(cnn_out[:, 0], lab)
     et, info = C.exit_threshold(exit_conf[:, 0], cnn_out[:, 0], lab, accept, args.max_recall_cost / 100)
     thr = {"exit_threshold": et, "accept_threshold": accept, "calibration": info,
