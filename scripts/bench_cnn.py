@@ -5,11 +5,13 @@ one patch per call (as on the robot).
 
     scripts/bench_cnn.py [--json] [--model config/models] [--measurements 3600] [--bench-exe PATH]
 
-Our engine is timed in C++ (build/bin/cnn_bench, steady clock per call; run once before and
-once after the peers, the run with the faster full pass is reported, both are listed); the peers are timed
+Our engine is timed in C++ (build/bin/cnn_bench, steady clock per call); the peers are timed
 in Python around the runtime call only (inputs set outside the timed region); the per-call
 Python timing overhead is measured and reported separately (python_overhead_us) and
 subtracted for the speed-up figures (speedup_* use the peer's median minus that overhead).
+Shared machines are noisy, so everything is measured in --rounds interleaved rounds (ours, then
+each peer, per round); every runtime, ours included, is reported from its round with the fastest
+full-pass median (all the same rule), and the per-round medians are listed (*_per_round).
 
 Early-exit mean (ee_mean_us): ours is the measured mean per patch of the full pipeline
 (stage 1, stage 2 only when the exit does not reject) over the test-vector patches (each patch
@@ -204,6 +206,7 @@ def main():
     ap.add_argument("--measurements", type=int, default=3600)
     ap.add_argument("--bench-exe")
     ap.add_argument("--skip-peers", action="store_true")
+    ap.add_argument("--rounds", type=int, default=3, help="interleaved measurement rounds (>= 1)")
     ap.add_argument("--eval", help="scripts/evaluate.py --json output whose validation early-exit share "
                                    "weights the EE means (default: MODEL/evaluation.json if present)")
     args = ap.parse_args()
@@ -218,8 +221,8 @@ def main():
             [str(exe), "--stage1", str(md / "ball_stage1.eenn"), "--stage2", str(md / "ball_stage2.eenn"),
              "--vectors", str(md / "test_vectors.bin"), "--measurements", str(n)],
             check=True, capture_output=True, text=True).stdout)
-    # run before and after the peers (shared machines are noisy); the run with the faster
-    # best-level full pass is reported, the other's figure is listed
+    if args.rounds < 1:
+        sys.exit("--rounds must be at least 1")
     raw_runs = [run_ours()]
     out = {}
     exit_rate = float(next(iter(raw_runs[0]["levels"].values()))["exit_rate"])
@@ -263,33 +266,46 @@ def main():
                 "cpu": _cpu_name(), "ours_timer_overhead_us": raw["timer_overhead_us_median"]})
     po = python_overhead(n)
     out["python_overhead_us"] = po
-    if not args.skip_peers:
-        peers = {"litert": (litert_runner, "tflite"), "onnxruntime": (onnx_runner, "onnx"),
-                 "opencv": (opencv_runner, "onnx")}
+    peers = {} if args.skip_peers else {"litert": (litert_runner, "tflite"), "onnxruntime": (onnx_runner, "onnx"),
+                                        "opencv": (opencv_runner, "onnx")}
+    rounds = {name: [] for name in peers}
+    for rnd in range(args.rounds):
+        if rnd > 0:
+            raw_runs.append(run_ours())
         for name, (make, ext) in peers.items():
             files = {"full": md / f"ball_full.{ext}", "stage1": md / f"ball_stage1.{ext}",
                      "stage2": md / f"ball_stage2.{ext}"}
             try:
-                r = bench_peer(make, files, tv, n)
+                rounds[name].append(bench_peer(make, files, tv, n))
             except Exception as e:  # noqa: BLE001 - report, keep going
-                out[name] = {"error": f"{type(e).__name__}: {e}"}
+                rounds[name].append({"error": f"{type(e).__name__}: {e}"})
+    if not args.skip_peers:
+        for name, rs in rounds.items():
+            ok = [r for r in rs if "error" not in r]
+            if not ok:
+                out[name] = {"error": rs[0]["error"]}
                 continue
+            r = min(ok, key=lambda r: r["full"]["median"])
             out[name] = {
                 "full_us_median": r["full"]["median"], "stage1_us_median": r["stage1"]["median"],
                 "stage2_us_median": r["stage2"]["median"],
                 "ee_mean_us": ee_estimate(r["stage1"]["median"], r["stage2"]["median"]),
                 "full_us_median_minus_python_overhead": r["full"]["median"] - po,
-                "max_abs_diff_vs_keras": max(r[s]["max_abs_diff_vs_keras"] for s in r),
+                "full_us_median_per_round": [x["full"]["median"] for x in ok],
+                "stage1_us_median_per_round": [x["stage1"]["median"] for x in ok],
+                "max_abs_diff_vs_keras": max(x[st]["max_abs_diff_vs_keras"] for x in ok
+                                             for st in ("full", "stage1", "stage2")),
                 "table": r,
             }
-        raw_runs.append(run_ours())
         import cv2
         import onnxruntime
         import ai_edge_litert
         out["versions"] = {"opencv": cv2.__version__, "onnxruntime": onnxruntime.__version__,
                            "ai_edge_litert": getattr(ai_edge_litert, "__version__", "2.x")}
     runs = [summarize(r) for r in raw_runs]
-    out["ours_full_us_median_per_run"] = [r[best]["full_us_median"] for r in runs]
+    out["rounds"] = args.rounds
+    out["ours_full_us_median_per_round"] = [r[best]["full_us_median"] for r in runs]
+    out["ours_stage1_us_median_per_round"] = [r[best]["stage1_us_median"] for r in runs]
     ours = min(runs, key=lambda r: r[best]["full_us_median"])
     out["ours"] = ours
     if not args.skip_peers:
@@ -326,7 +342,8 @@ def _cpu_name():
 
 
 def print_human(o):
-    print(f"CPU: {o['cpu']}; {o['measurements']} measurements per row; one thread, one patch per call")
+    print(f"CPU: {o['cpu']}; {o['measurements']} measurements per row; one thread, one patch per call; "
+          f"{o['rounds']} interleaved rounds, each runtime from its fastest round (full pass)")
     print(f"exit rate {o['exit_rate']:.3f} ({o['exit_rate_source']})")
     print(f"python timing overhead per call: {o['python_overhead_us']:.3f} us "
           f"(included in the peers' raw figures); C++ timer overhead {o['ours_timer_overhead_us']:.3f} us\n")
@@ -343,6 +360,10 @@ def print_human(o):
             continue
         print(f"{p:<22}{v['full_us_median']:>9.3f}{v['stage1_us_median']:>9.3f}{v['stage2_us_median']:>9.3f}"
               f"{v['ee_mean_us']:>9.3f}   max|diff| vs Keras {v['max_abs_diff_vs_keras']:.1e}")
+    rounds = [f"ours {' '.join(f'{x:.3f}' for x in o['ours_full_us_median_per_round'])}"]
+    rounds += [f"{p} {' '.join(f'{x:.2f}' for x in o[p]['full_us_median_per_round'])}"
+               for p in ("litert", "onnxruntime", "opencv") if "full_us_median_per_round" in o.get(p, {})]
+    print("full-pass median per round: " + "; ".join(rounds))
     if "speedup_full_vs_litert" in o:
         print(f"\nspeed-up full CNN vs LiteRT (minus Python overhead): {o['speedup_full_vs_litert']:.2f}x "
               f"(raw {o['speedup_full_vs_litert_raw']:.2f}x); stage 1: {o['speedup_stage1_vs_litert']:.2f}x")

@@ -121,8 +121,14 @@ def test_bench_script_smoke():
     if exe is None or not (ROOT / "config/models/test_vectors.bin").exists():
         pytest.skip("cnn_bench not built or no exported model")
     out = subprocess.run([sys.executable, str(ROOT / "scripts/bench_cnn.py"), "--json", "--measurements", "200",
-                          "--bench-exe", str(exe)], check=True, capture_output=True, text=True, timeout=600).stdout
+                          "--rounds", "2", "--bench-exe", str(exe)], check=True, capture_output=True, text=True,
+                         timeout=600).stdout
     d = json.loads(out)
+    # every runtime is reported from its fastest of the interleaved rounds
+    assert d["rounds"] == 2 and len(d["ours_full_us_median_per_round"]) == 2
+    assert d["ours"][d["best_level"]]["full_us_median"] == min(d["ours_full_us_median_per_round"])
+    assert d["litert"]["full_us_median"] == min(d["litert"]["full_us_median_per_round"])
+    assert len(d["litert"]["full_us_median_per_round"]) == 2
     for level, v in d["ours"].items():
         assert level in ("scalar", "sse42", "avx2")
         for k in ("full_us_median", "stage1_us_median", "stage2_us_median", "ee_mean_us"):
