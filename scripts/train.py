@@ -8,10 +8,12 @@
    (train/augment.py), one Keras fit per epoch, until the loss on the calibration split (carved
    from the training frames) has not improved for --patience epochs or the --minutes budget is
    spent; the learning rate decays by a cosine over that budget (--schedule). The weights kept
-   are those of the epoch with the best calibration recall at zero false positives (--select).
+   are those of the epoch with the lowest calibration loss (--select; `score` keeps the best
+   calibration recall at zero false positives instead). --cnn FILE skips this phase.
 2. All base layers frozen (trainable = False), the exit attached after the first SeparableConv2D
    block (nn.model.build_ee_cnn) and trained with the confidence loss and w_fn = 100, stopped the
-   same way; kept: the epoch with the largest calibration exit share within the recall cost.
+   same way; kept: the epoch with the largest calibration exit share within the recall cost
+   (--exit-select; `loss` keeps the lowest calibration loss).
 3. Thresholds on the calibration split (train/calibrate.py): acceptance = lowest with no false
    positive, exit = largest costing <= 0.3 recall points. The validation split is never read.
 4. --export DIR: the EE-CNN through scripts/nn/export.py (the engine's .eenn files, peers, test
@@ -173,9 +175,14 @@ def main():
     ap.add_argument("--lr-floor", type=float, default=0.02, help="cosine: final rate as a share of the first")
     ap.add_argument("--lr-patience", type=int, default=2, help="plateau: halve the learning rate after this "
                                                              "many epochs without improvement")
-    ap.add_argument("--select", choices=["score", "loss"], default="score",
-                    help="checkpoint kept, chosen on calibration: score = recall at zero false positives (CNN), "
-                         "exit share within the recall cost (exit); loss = the phase's loss")
+    ap.add_argument("--cnn", help="skip phase 1: train the exit on this saved CNN (e.g. RUN/checkpoints/"
+                                  "cnn_last.keras)")
+    ap.add_argument("--select", choices=["loss", "score"], default="loss",
+                    help="CNN checkpoint kept, chosen on calibration: loss, or score = recall at zero false "
+                         "positives (hinges on the single highest negative: noisy)")
+    ap.add_argument("--exit-select", choices=["loss", "score"], default="score",
+                    help="exit checkpoint kept, chosen on calibration: score = exit share within the recall "
+                         "cost (a mean over all patches), or loss")
     ap.add_argument("--minutes", type=float, default=40, help="time budget of the CNN phase")
     ap.add_argument("--exit-minutes", type=float, default=10, help="time budget of the exit phase")
     ap.add_argument("--aug-ramp", type=int, default=4)
@@ -210,16 +217,23 @@ def main():
     logger = Logger(out / "log.csv")
 
     # ---- 1. the CNN
-    cnn = M.build_cnn()
-    w, b = cnn.get_layer("dense").get_weights()
-    cnn.get_layer("dense").set_weights([w, np.array([0.0, 16.0, 16.0], np.float32)])  # start at the centre
-
-    sched = lambda e: A.schedule(e, args.aug_ramp, args.photometric_from)  # noqa: E731
-    s1 = fit_phase("cnn", cnn, L.make_cnn_loss(), x, t, xc, tc, args, logger, ckpt, args.epochs, args.patience,
-                   args.lr, args.minutes * 60, sched, lambda conf: calib_stats(conf, tc[:, 0].astype(int)),
-                   args.select)
+    if args.cnn:
+        cnn = keras.models.load_model(args.cnn, compile=False)
+        if cnn.count_params() != 6686:
+            sys.exit(f"{args.cnn}: not the paper's CNN ({cnn.count_params()} parameters, expected 6686)")
+        s1 = {"loaded": str(args.cnn)}
+        last_aug_epoch = args.aug_ramp + args.photometric_from  # full augmentation, as after phase 1
+        log(f"cnn: loaded {args.cnn}, phase 1 skipped")
+    else:
+        cnn = M.build_cnn()
+        w, b = cnn.get_layer("dense").get_weights()
+        cnn.get_layer("dense").set_weights([w, np.array([0.0, 16.0, 16.0], np.float32)])  # start at the centre
+        sched = lambda e: A.schedule(e, args.aug_ramp, args.photometric_from)  # noqa: E731
+        s1 = fit_phase("cnn", cnn, L.make_cnn_loss(), x, t, xc, tc, args, logger, ckpt, args.epochs, args.patience,
+                       args.lr, args.minutes * 60, sched, lambda conf: calib_stats(conf, tc[:, 0].astype(int)),
+                       args.select)
+        last_aug_epoch = max(0, s1["epochs"] - 1)
     cnn.save(out / "cnn.keras")
-    last_aug_epoch = max(0, s1["epochs"] - 1)
 
     # ---- 2. the early exit on the frozen base
     ee = M.build_ee_cnn(cnn)
@@ -239,7 +253,7 @@ def main():
     s2 = fit_phase("exit", exit_model, L.make_exit_loss(), x, t, xc, tc, args, logger, ckpt, args.exit_epochs,
                    args.exit_patience, args.exit_lr, args.exit_minutes * 60,
                    lambda e: A.schedule(last_aug_epoch + e, args.aug_ramp, args.photometric_from), exit_stats,
-                   args.select)
+                   args.exit_select)
     ee.save(out / "ee_cnn.keras")
 
     # ---- 3. thresholds on calibration

@@ -99,10 +99,12 @@ def main():
                ("centre error <= 0.45 px", v["center_error_px_mean"] <= 0.45)]
     L += ["", "Targets on validation: " + "; ".join(f"{n}: {'met' if ok else 'NOT met'}" for n, ok in targets), ""]
     c1, c2 = run["cnn"], run["exit"]
+    cnn_line = (f"CNN loaded from `{c1['loaded']}` (train.py --cnn: phase 1 not run here)" if "loaded" in c1 else
+                f"CNN: {c1['epochs']} epochs (kept {c1['best_epoch']}, calibration loss {c1['best_calib_loss']:.4f}), "
+                f"{c1['seconds'] / 60:.1f} min")
     L += ["## Training", "",
-          f"- CNN: {c1['epochs']} epochs (best {c1['best_epoch']}, calibration loss {c1['best_calib_loss']:.4f}), "
-          f"{c1['seconds'] / 60:.1f} min; exit: {c2['epochs']} epochs (best {c2['best_epoch']}), {c2['seconds'] / 60:.1f} min; "
-          f"whole run {run['seconds'] / 60:.1f} min on this machine (2 cores, no GPU)",
+          f"- {cnn_line}; exit: {c2['epochs']} epochs (kept {c2['best_epoch']}), {c2['seconds'] / 60:.1f} min; "
+          f"this run {run['seconds'] / 60:.1f} min on this machine (2 cores, no GPU)",
           f"- loss: focal gamma {run['loss']['gamma']}, alpha {run['loss']['alpha']}, w_c {run['loss']['w_c']}, "
           f"w_p {run['loss']['w_p']}, CNN cells {run['loss']['cnn_cells']}, exit cells {run['loss']['exit_cells']}, "
           f"sample weight 1 + {run['loss']['beta']} v (1 - {run['loss']['kappa']} c)",
