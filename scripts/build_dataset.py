@@ -40,13 +40,21 @@ CALIB_MOD, CALIB_LT = 20, 3  # calibration split: scene index % 20 < 3 (15 % of 
 DEFAULT_POOL = None  # filled from real candidates; fallback in jitter_pool()
 
 
-def find_extractor(explicit: str | None) -> Path:
+def locate_extractor(explicit: str | None = None) -> Path | None:
+    """The extract_candidates binary: explicit, $EEBALL_EXTRACT_CANDIDATES, then the build folders."""
     cands = [explicit] if explicit else []
     cands += [os.environ.get("EEBALL_EXTRACT_CANDIDATES")]
     cands += [str(ROOT / b / "bin" / "extract_candidates") for b in ("build", "build-train", "build-cand")]
     for c in cands:
         if c and Path(c).is_file() and os.access(c, os.X_OK):
             return Path(c)
+    return None
+
+
+def find_extractor(explicit: str | None) -> Path:
+    exe = locate_extractor(explicit)
+    if exe is not None:
+        return exe
     sys.exit("extract_candidates not found: build it (ninja -C build-train extract_candidates) or pass "
              "--extractor")
 

@@ -12,14 +12,9 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 sys.path.insert(0, str(ROOT / "scripts"))
 from train import calibrate as C, dataset as D, metrics as MET  # noqa: E402
+from build_dataset import locate_extractor  # noqa: E402
 
 
-def extractor():
-    for b in ("build", "build-train", "build-cand"):
-        p = ROOT / b / "bin" / "extract_candidates"
-        if p.is_file():
-            return p
-    return None
 
 
 def test_lround_and_box_follow_the_cpp_rounding():
@@ -89,7 +84,7 @@ def test_shards_round_trip_with_the_schema(tmp_path):
     assert D.class_table(e)["ball_share"] == pytest.approx(3 / 7)
 
 
-@pytest.mark.skipif(extractor() is None, reason="extract_candidates is not built")
+@pytest.mark.skipif(locate_extractor() is None, reason="extract_candidates is not built")
 def test_python_patches_are_bit_exact_with_the_cpp_extractor(tmp_path):
     import sim
     lines = []
@@ -100,7 +95,7 @@ def test_python_patches_are_bit_exact_with_the_cpp_extractor(tmp_path):
         cv2.imwrite(str(tmp_path / name), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
         lines.append(json.dumps({"file": name, "frame_id": f, "utime": 0, **fields, "ground_truth": gt}))
     (tmp_path / "frames.jsonl").write_text("\n".join(lines) + "\n")
-    subprocess.run([str(extractor()), "--sim", str(tmp_path), "--out", str(tmp_path / "c"), "--quiet"], check=True)
+    subprocess.run([str(locate_extractor()), "--sim", str(tmp_path), "--out", str(tmp_path / "c"), "--quiet"], check=True)
     patches = np.fromfile(tmp_path / "c" / "patches.u8", np.uint8).reshape(-1, 32, 32, 3)
     n = 0
     for line in (tmp_path / "c" / "candidates.jsonl").read_text().splitlines():

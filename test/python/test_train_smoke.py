@@ -14,14 +14,9 @@ import pytest
 ROOT = Path(__file__).resolve().parents[2]
 PY = sys.executable
 sys.path.insert(0, str(ROOT / "scripts"))
+from build_dataset import locate_extractor  # noqa: E402
 
 
-def extractor():
-    for b in ("build-train", "build", "build-cand"):
-        p = ROOT / b / "bin" / "extract_candidates"
-        if p.is_file():
-            return p
-    return None
 
 
 def run(args, **kw):
@@ -35,12 +30,12 @@ def run(args, **kw):
 @pytest.fixture(scope="module")
 def pipeline(tmp_path_factory):
     """dataset -> train (1 + 1 epochs) -> export; shared by the tests below."""
-    if extractor() is None:
+    if locate_extractor() is None:
         pytest.skip("extract_candidates is not built (needed for the dataset)")
     tmp_path = tmp_path_factory.mktemp("smoke")
     ds, run_dir, models = tmp_path / "ds", tmp_path / "run", tmp_path / "models"
     out = json.loads(run(["scripts/build_dataset.py", "--frames", "40", "--seed", "901", "--out", str(ds),
-                          "--json", "--quiet", "--workers", "1", "--extractor", str(extractor())]))
+                          "--json", "--quiet", "--workers", "1", "--extractor", str(locate_extractor())]))
     for split in ("train", "calib", "val"):
         assert out["splits"][split]["total"] > 0
     assert 0.3 < out["training_frames"]["ball_share"] < 0.5
