@@ -5,6 +5,18 @@
 
 namespace eeball
 {
+namespace
+{
+/// v rounded toward zero into [lo, hi]; NaN gives lo. Horizon rows and expected radii come from
+/// the camera pose and can be inf or NaN for extreme (fuzzed) matrices: casting those is UB.
+int clampedInt(double v, int lo, int hi)
+{
+  if(!(v > lo))
+    return lo;
+  return v >= hi ? hi : static_cast<int>(v);
+}
+}  // namespace
+
 void ScanLineScanner::scan(const Image& image, const geometry::CameraModel& camera, const FieldColor& color,
                            ScanLines& out) const
 {
@@ -31,7 +43,7 @@ void ScanLineScanner::scan(const Image& image, const geometry::CameraModel& came
       level = std::min(maxLevel, __builtin_ctz(static_cast<unsigned>(i)));
     const int x = i * spacing + spacing / 2;
     const double u = x + 0.5;
-    const int yTop = std::min(h, static_cast<int>(std::ceil(camera.firstRowBelowHorizon(u))));
+    const int yTop = clampedInt(std::ceil(camera.firstRowBelowHorizon(u)), 0, h);
     if(yTop >= h)
       continue;
     // radius threshold beyond which the next coarser column set is dense enough
@@ -59,8 +71,8 @@ void ScanLineScanner::scan(const Image& image, const geometry::CameraModel& came
         const auto r = camera.expectedBallRadius(u, y + 0.5, params.ballRadius);
         const float rr = r ? static_cast<float>(*r) : 0.f;
         if(rr >= rStop && yEnd == h)
-          yEnd = std::min(h, y + static_cast<int>(std::ceil(rStop)) + 1);  // finish the ball just crossing
-        yStep = std::clamp(static_cast<int>(params.yStepPerRadius * rr), 1, std::max(1, params.maxYStep));
+          yEnd = clampedInt(y + std::ceil(rStop) + 1.0, y + 1, h);  // finish the ball just crossing
+        yStep = clampedInt(params.yStepPerRadius * rr, 1, std::max(1, params.maxYStep));
         nextCheck = y + 16;
       }
       const size_t off = static_cast<size_t>(y) * rowStep;

@@ -165,6 +165,16 @@ static void invalidPoses()
   ci = synthetic::info();
   ci.cy = std::numeric_limits<double>::infinity();
   CHECK(!cam.set(ci, synthetic::pose(0.5, 0.3)));
+  for(const double f : {1e-300, 0.5, 2e5, 1e300})  // finite but no real camera: radii would overflow
+  {
+    ci = synthetic::info();
+    ci.fx = f;
+    CHECK(!cam.set(ci, synthetic::pose(0.5, 0.3)));
+    ci = synthetic::info();
+    ci.fy = f;
+    CHECK(!cam.set(ci, synthetic::pose(0.5, 0.3)));
+  }
+  CHECK(cam.set(synthetic::info(), synthetic::pose(0.5, 0.3)));
 }
 
 int main(int argc, char** argv)

@@ -20,7 +20,8 @@ bool CameraModel::set(const CameraInfo& info, const CameraMatrix& matrix)
     return false;
   if(!(std::isfinite(fx) && std::isfinite(fy) && std::isfinite(cx) && std::isfinite(cy)))
     return false;
-  if(!(fx > 0 && fy > 0 && width > 0 && height > 0))
+  // focal lengths far outside any real camera (NAO: ~600 px) make radii and horizon rows overflow
+  if(!(fx >= 1 && fx <= 1e5 && fy >= 1 && fy <= 1e5 && width > 0 && height > 0))
     return false;
   if(!R.allFinite() || !t.allFinite())
     return false;
@@ -65,7 +66,10 @@ std::optional<double> CameraModel::sphereRadiusInImage(const Eigen::Vector3d& p,
   const double d2 = (p - t).squaredNorm();
   if(!(d2 > r * r * 1.0001))
     return std::nullopt;
-  return fx * r / std::sqrt(d2 - r * r);
+  const double radius = fx * r / std::sqrt(d2 - r * r);
+  if(!std::isfinite(radius))  // overflow for extreme poses or radii: no usable estimate
+    return std::nullopt;
+  return radius;
 }
 
 std::optional<double> CameraModel::expectedBallRadius(double u, double v, double ballRadius) const
