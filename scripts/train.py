@@ -65,10 +65,14 @@ def make_train_ds(x, t, batch, params, seed, epoch):
     return tf.data.Dataset.zip((ds, seeds)).map(aug, num_parallel_calls=2).prefetch(4)
 
 
-def make_eval_ds(x, t, batch):
+def batched_loss(loss_fn, t, pred, batch=2048):
+    """The loss over a split from its predictions, as Keras' evaluate() reports it: the mean of the
+    per-batch losses weighted by batch size (the position term is normalised per batch)."""
     import tensorflow as tf
-    return tf.data.Dataset.from_tensor_slices((x, t)).batch(batch).map(
-        lambda a, b: (tf.cast(a, tf.float32), b)).prefetch(2)
+    total = 0.0
+    for i in range(0, len(t), batch):
+        total += float(loss_fn(tf.constant(t[i:i + batch]), tf.constant(pred[i:i + batch]))) * len(t[i:i + batch])
+    return total / max(1, len(t))
 
 
 def calib_stats(conf, label):
@@ -106,7 +110,6 @@ def fit_phase(name, model, loss_fn, x, t, xc, tc, args, logger, ckpt_dir, epochs
     from train.lr_schedule import cosine_lr
     opt = keras.optimizers.Adam(lr)
     model.compile(optimizer=opt, loss=loss_fn, jit_compile=False)
-    calib_ds = make_eval_ds(xc, tc, 2048)
     best, best_epoch, best_w = np.inf, -1, None
     best_loss, wait, since_lr = np.inf, 0, 0
     t0 = time.time()
@@ -120,8 +123,9 @@ def fit_phase(name, model, loss_fn, x, t, xc, tc, args, logger, ckpt_dir, epochs
         ds = make_train_ds(x, t, args.batch, params, args.seed + (0 if name == "cnn" else 7), epoch)
         h = model.fit(ds, epochs=epoch + 1, initial_epoch=epoch, verbose=verbose)
         train_loss = float(h.history["loss"][-1])
-        calib_loss = float(model.evaluate(calib_ds, verbose=0))
-        stats = stats_fn(model.predict(xc, batch_size=2048, verbose=0)[:, 0])
+        pred = model.predict(xc, batch_size=2048, verbose=0)  # one pass over calib for the loss and the stats
+        calib_loss = batched_loss(loss_fn, tc, pred)
+        stats = stats_fn(pred[:, 0])
         objective = calib_loss if select == "loss" else -stats["score"]
         improved = objective < best - 1e-6
         if improved:
