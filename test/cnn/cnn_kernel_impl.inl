@@ -126,21 +126,23 @@ void testInputLayers(Rng& r)
   for(int i = 0; i < 3072; ++i)
     patch[i] = std::uint8_t(r.next(0.f, 256.f));
   fill(Wk, 27, r, -0.01f, 0.01f);  // dw [3][3][3][1]
-  alignas(64) float l1dw[9][8] = {};
+  alignas(64) float l1dw[3][9] = {};
   for(int tap = 0; tap < 9; ++tap)
     for(int c = 0; c < 3; ++c)
-      l1dw[tap][c] = l1dw[tap][4 + c] = Wk[tap * 3 + c];
+      l1dw[c][tap] = Wk[tap * 3 + c];
   cnn::kernels::convertInput<V>(patch, b.x);
+  for(int rr = 0; rr < 32; ++rr) // the planar, column-parity split layout itself
+    for(int col = 0; col < 32; ++col)
+      for(int c = 0; c < 3; ++c)
+        expectNear(b.x[rr * kXRowStride + c * kXPlane + (col % 2 ? kXPlaneO : kXPlaneE) + col / 2],
+                   float(patch[(rr * 32 + col) * 3 + c]), "convertInput", rr * 32 + col, 0.0);
   cnn::kernels::depthwiseInput<V>(b.x, &l1dw[0][0], b.t1);
   cnn::ref::toFloat(patch, 3072, A);
   cnn::ref::depthwise3x3s2(A, 32, 32, 3, 1, Wk, D);
   for(int p = 0; p < 256; ++p)
-  {
     for(int c = 0; c < 3; ++c)
-      expectNear(b.t1[p * 4 + c], D[p * 3 + c], "convertInput+depthwiseInput", p);
-    expectNear(b.t1[p * 4 + 3], 0.f, "depthwiseInput lane 3", p);
-  }
-  // pointwise 3 -> 8 into planar features
+      expectNear(b.t1[((p / 16) * 3 + c) * 16 + p % 16], D[p * 3 + c], "convertInput+depthwiseInput", p);
+  // pointwise 3 -> 8 into planar features (pre-activation)
   const float alpha = r.next(0.f, 0.5f);
   alignas(64) float w[4][8] = {}, bias[8];
   fill(&w[0][0], 24, r);
@@ -153,37 +155,37 @@ void testInputLayers(Rng& r)
     for(int o = 0; o < 8; ++o)
       wb[24 + o][l] = bias[o];
   }
-  cnn::kernels::pointwiseInputPlanar<V>(b.t1, &wb[0][0], alpha, b.f);
+  cnn::kernels::pointwiseInputPlanar<V>(b.t1, &wb[0][0], b.f);
   for(int p = 0; p < 256; ++p)
     for(int c = 0; c < 3; ++c)
-      Bf[p * 3 + c] = b.t1[p * 4 + c];
+      Bf[p * 3 + c] = b.t1[((p / 16) * 3 + c) * 16 + p % 16];
   cnn::ref::pointwise(Bf, 256, 3, &w[0][0], bias, 8, D);
-  cnn::ref::leakyRelu(D, 2048, alpha);
   for(int y = 0; y < 16; ++y)
     for(int x = 0; x < 16; ++x)
       for(int c = 0; c < 8; ++c)
         expectNear(b.f[featureOffset(V::W, y, x, c)], D[(y * 16 + x) * 8 + c], "pointwiseInputPlanar", y * 16 + x);
+  cnn::ref::leakyRelu(D, 2048, alpha); // D: the features after the activation the kernels defer
   // exit head on the planar features
   fill(Wk, 512, r);
   const float eb = r.next(-1.f, 1.f);
   alignas(64) static float ewp[1024];
-  if constexpr(V::W == 8)
-  {
-    for(int y = 0; y < 8; ++y)
-      for(int xb = 0; xb < 2; ++xb)
-        for(int c = 0; c < 8; ++c)
+  for(int y = 0; y < 8; ++y)
+    for(int c = 0; c < 8; ++c)
+    {
+      if constexpr(V::W == 8)
+      {
+        for(int xb = 0; xb < 2; ++xb)
           for(int l = 0; l < 4; ++l)
             ewp[((y * 2 + xb) * 4 + c / 2) * 8 + (c % 2) * 4 + l] = Wk[(y * 8 + xb * 4 + l) * 8 + c];
-  }
-  else
-  {
-    for(int y = 0; y < 8; ++y)
-      for(int xb = 0; xb < 4; ++xb)
-        for(int c = 0; c < 8; ++c)
-          for(int l = 0; l < 4; ++l)
-            ewp[((y * 4 + xb) * 8 + c) * 4 + l] = l % 2 == 0 ? Wk[(y * 8 + xb * 2 + l / 2) * 8 + c] : 0.f;
-  }
-  const float logit = cnn::kernels::exitLogitPlanar<V>(b.f, ewp, eb);
+      }
+      else
+      {
+        for(int xb = 0; xb < 4; ++xb)
+          for(int l = 0; l < 2; ++l)
+            ewp[((y * 4 + xb) * 4 + c / 2) * 4 + (c % 2) * 2 + l] = Wk[(y * 8 + xb * 2 + l) * 8 + c];
+      }
+    }
+  const float logit = cnn::kernels::exitLogitPlanar<V>(b.f, ewp, alpha, eb);
   cnn::ref::maxPool2x2(D, 16, 16, 8, C);
   float refLogit;
   cnn::ref::dense(C, 512, Wk, &eb, 1, &refLogit);

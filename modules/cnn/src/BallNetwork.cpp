@@ -1,5 +1,6 @@
 #include "cnn/BallNetwork.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
 
@@ -263,9 +264,7 @@ std::shared_ptr<PackedWeights> pack(const FoldedWeights& f)
   p->exitBias = f.eb;
   for(int tap = 0; tap < 9; ++tap)
     for(int ch = 0; ch < 3; ++ch)
-      p->l1dw[tap][ch] = p->l1dw[tap][4 + ch] = f.s1dw[tap * 3 + ch];
-  packConv(f.s1pw, f.s1b, 3, 8, &p->l1pw[0][0], 8, p->l1b);
-  packConv(f.c1w, f.c1b, 8, 4, &p->c1w[0][0], 4, p->c1b);
+      p->l1dw[ch][tap] = f.s1dw[tap * 3 + ch];
   for(int l = 0; l < 8; ++l)
   {
     for(int c = 0; c < 3; ++c)
@@ -285,8 +284,6 @@ std::shared_ptr<PackedWeights> pack(const FoldedWeights& f)
   packSep(f.s4dw, f.s4pw, f.s4b, 12, 8, 32, &p->s4dw[0][0], &p->s4pw[0][0], 32, p->s4b);
   packConv(f.c4w, f.c4b, 32, 16, &p->c4w[0][0], 16, p->c4b);
   packConv(f.dw, f.db, 64, 3, &p->dw[0][0], 4, p->db);
-  for(int i = 0; i < 512; ++i)
-    p->ew[i] = f.ew[i];
   // planar exit weights (see exitLogitPlanar)
   for(int y = 0; y < 8; ++y)
     for(int xb = 0; xb < 2; ++xb)
@@ -296,8 +293,8 @@ std::shared_ptr<PackedWeights> pack(const FoldedWeights& f)
   for(int y = 0; y < 8; ++y)
     for(int xb = 0; xb < 4; ++xb)
       for(int c = 0; c < 8; ++c)
-        for(int l = 0; l < 4; ++l)
-          p->ew4[((y * 4 + xb) * 8 + c) * 4 + l] = l % 2 == 0 ? f.ew[(y * 8 + xb * 2 + l / 2) * 8 + c] : 0.f;
+        for(int l = 0; l < 2; ++l)
+          p->ew4[((y * 4 + xb) * 4 + c / 2) * 4 + (c % 2) * 2 + l] = f.ew[(y * 8 + xb * 2 + l) * 8 + c];
   return p;
 }
 } // namespace
@@ -416,7 +413,10 @@ void BallNetwork::copyFeatures(const Scratch& scratch, float* nhwc) const
   for(int y = 0; y < 16; ++y)
     for(int x = 0; x < 16; ++x)
       for(int c = 0; c < 8; ++c)
-        nhwc[(y * 16 + x) * 8 + c] = b.f[detail::featureOffset(w, y, x, c)];
+      {
+        const float v = b.f[detail::featureOffset(w, y, x, c)]; // pre-activation (Layout.h)
+        nhwc[(y * 16 + x) * 8 + c] = std::max(v, v * folded_->alpha);
+      }
 }
 
 void BallNetwork::setFeatures(const float* nhwc, Scratch& scratch) const
@@ -428,10 +428,16 @@ void BallNetwork::setFeatures(const float* nhwc, Scratch& scratch) const
     std::memcpy(b.fRef, nhwc, sizeof(b.fRef));
     return;
   }
+  // the SIMD levels keep the features before sep1's LeakyReLU: store a preimage (exact up to rounding;
+  // with alpha = 0 the features are >= 0 and their own preimage)
   const int w = vectorWidth(int(level_));
+  const float alpha = folded_->alpha;
   for(int y = 0; y < 16; ++y)
     for(int x = 0; x < 16; ++x)
       for(int c = 0; c < 8; ++c)
-        b.f[detail::featureOffset(w, y, x, c)] = nhwc[(y * 16 + x) * 8 + c];
+      {
+        const float v = nhwc[(y * 16 + x) * 8 + c];
+        b.f[detail::featureOffset(w, y, x, c)] = v < 0.f && alpha > 0.f ? v / alpha : v;
+      }
 }
 } // namespace cnn

@@ -25,6 +25,7 @@ struct VSse
   // every 4-float access of the kernels is 16-byte aligned (Layout.h), so legacy-SSE
   // instructions can take them as memory operands
   static EEB_INLINE T load(const float* p) { return _mm_load_ps(p); }
+  static EEB_INLINE T loadu(const float* p) { return _mm_loadu_ps(p); }
   static EEB_INLINE T bcast(const float* p) { return _mm_set1_ps(*p); }
   static EEB_INLINE T bcast4(const float* p) { return _mm_load_ps(p); }
   /// base[c] in every lane; base 16-byte aligned: one aligned load serves 4 consecutive c
@@ -76,6 +77,7 @@ struct VAvx
   static EEB_INLINE T zero() { return _mm256_setzero_ps(); }
   static EEB_INLINE T set1(float v) { return _mm256_set1_ps(v); }
   static EEB_INLINE T load(const float* p) { return _mm256_loadu_ps(p); }
+  static EEB_INLINE T loadu(const float* p) { return _mm256_loadu_ps(p); }
   static EEB_INLINE T bcast(const float* p) { return _mm256_broadcast_ss(p); }
   static EEB_INLINE T bcast4(const float* p) { return _mm256_broadcast_ps(reinterpret_cast<const __m128*>(p)); }
   static EEB_INLINE T bcastC(const float* base, int c) { return _mm256_broadcast_ss(base + c); }
@@ -105,93 +107,130 @@ constexpr int pixelBlock(int vectorsPerPixel, int pixels)
   return pb;
 }
 
-// ---------------------------------------------------------------- input conversion
-/// uint8 RGB 32x32 HWC -> float, layout detail::Buffers::x (pixel-parity split, RGB0).
+// ---------------------------------------------------------------- input conversion (planar)
+/// pshufb masks of the input conversion: [channel][16-byte load][output byte]. A half row (16 pixels,
+/// 48 bytes, three loads) -> one channel's even pixels in bytes 0-7 and its odd pixels in bytes 8-15.
+struct InputMasks
+{
+  alignas(16) std::int8_t m[3][3][16];
+};
+constexpr InputMasks makeInputMasks()
+{
+  InputMasks k{};
+  for(int c = 0; c < 3; ++c)
+    for(int l = 0; l < 3; ++l)
+      for(int i = 0; i < 16; ++i)
+      {
+        const int p = i < 8 ? 2 * i : 2 * (i - 8) + 1, b = 3 * p + c; // pixel of the half row, its byte
+        k.m[c][l][i] = b / 16 == l ? static_cast<std::int8_t>(b % 16) : static_cast<std::int8_t>(-1);
+      }
+  return k;
+}
+inline constexpr InputMasks kInputMasks = makeInputMasks();
+
+/// uint8 RGB 32x32 HWC rows [r0, r1) -> float, layout detail::Buffers::x (planes split by column parity).
 template <class V>
 EEB_INLINE void convertInputRows(const std::uint8_t* patch, float* x, int r0, int r1)
 {
-  // 16 bytes at 12k hold cols 4k..4k+3 (+4 spare): E gets cols 4k, 4k+2, O gets 4k+1, 4k+3
-  const __m128i mask = _mm_setr_epi8(0, 1, 2, -1, 6, 7, 8, -1, 3, 4, 5, -1, 9, 10, 11, -1);
-  alignas(16) std::uint8_t last[112];
   for(int r = r0; r < r1; ++r)
-  {
-    const std::uint8_t* row = patch + r * 96;
-    if(r == 31) // the last group would read 4 bytes past the patch
-    {
-      for(int i = 0; i < 96; ++i)
-        last[i] = row[i];
-      row = last;
-    }
-    float* e = x + r * detail::kXRowStride + detail::kXRowE;
-    float* o = x + r * detail::kXRowStride + detail::kXRowO;
     EEB_UNROLL
-    for(int k = 0; k < 8; ++k)
+    for(int h = 0; h < 2; ++h)
     {
-      const __m128i v = _mm_shuffle_epi8(_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + 12 * k)), mask);
-      if constexpr(V::W == 8)
+      const std::uint8_t* src = patch + r * 96 + h * 48;
+      const __m128i l0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src)),
+                    l1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + 16)),
+                    l2 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + 32));
+      EEB_UNROLL
+      for(int c = 0; c < 3; ++c)
       {
-        _mm256_storeu_ps(e + 8 * k, _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(v)));
-        _mm256_storeu_ps(o + 8 * k, _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_srli_si128(v, 8))));
-      }
-      else
-      {
-        _mm_storeu_ps(e + 8 * k, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(v)));
-        _mm_storeu_ps(e + 8 * k + 4, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_srli_si128(v, 4))));
-        _mm_storeu_ps(o + 8 * k, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_srli_si128(v, 8))));
-        _mm_storeu_ps(o + 8 * k + 4, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_srli_si128(v, 12))));
+        const __m128i* m = reinterpret_cast<const __m128i*>(kInputMasks.m[c]);
+        const __m128i v = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(l0, _mm_load_si128(m)),
+                                                    _mm_shuffle_epi8(l1, _mm_load_si128(m + 1))),
+                                       _mm_shuffle_epi8(l2, _mm_load_si128(m + 2)));
+        float* e = x + r * detail::kXRowStride + c * detail::kXPlane + detail::kXPlaneE + 8 * h;
+        float* o = x + r * detail::kXRowStride + c * detail::kXPlane + detail::kXPlaneO + 8 * h;
+        if constexpr(V::W == 8)
+        {
+          _mm256_store_ps(e, _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(v)));
+          _mm256_store_ps(o, _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_srli_si128(v, 8))));
+        }
+        else
+        {
+          _mm_store_ps(e, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(v)));
+          _mm_store_ps(e + 4, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_srli_si128(v, 4))));
+          _mm_store_ps(o, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_srli_si128(v, 8))));
+          _mm_store_ps(o + 4, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_srli_si128(v, 12))));
+        }
       }
     }
-  }
 }
 
-/// uint8 RGB 32x32 HWC -> float, layout detail::Buffers::x (pixel-parity split, RGB0).
+/// uint8 RGB 32x32 HWC -> float, layout detail::Buffers::x.
 template <class V>
 EEB_INLINE void convertInput(const std::uint8_t* patch, float* x)
 {
   convertInputRows<V>(patch, x, 0, 32);
 }
 
-// ---------------------------------------------------------------- first depthwise (3 -> 3, pixel pairs)
-/// Depthwise 3x3 s2 on the converted input. w: [9][8] taps x (RGB0 duplicated). out: [16*16][4].
+// ---------------------------------------------------------------- first depthwise (planar, row pairs)
+/// Depthwise 3x3 s2 on the converted input, output rows y and y + 1 (y even) of the three channels.
+/// w: [3 channels][9 taps]. t1: planar [16 y][3 c][16 x]. Two rows per pass: each weight is loaded
+/// once for both, and their shared input row once.
 template <class V>
-EEB_INLINE void depthwiseInputRow(const float* x, const float* w, float* out, int y)
+EEB_INLINE void depthwiseInputRows(const float* x, const float* w, float* t1, int y)
 {
-  constexpr int PPV = V::W / 4;         // output pixels per vector
-  constexpr int NV = 16 / PPV;          // vectors per output row
-  constexpr int PB = NV > 8 ? 8 : NV;   // vectors in flight
-  for(int v0 = 0; v0 < NV; v0 += PB)
+  constexpr int NV = 16 / V::W, PB = NV > 2 ? 2 : NV; // vectors per row, in flight per row
+  EEB_UNROLL
+  for(int c = 0; c < 3; ++c)
   {
-    typename V::T acc[PB];
+    typename V::T wt[9];
     EEB_UNROLL
-    for(int b = 0; b < PB; ++b)
-      acc[b] = V::zero();
+    for(int tap = 0; tap < 9; ++tap)
+      wt[tap] = V::bcast(w + c * 9 + tap);
     EEB_UNROLL
-    for(int dy = 0; dy < 3; ++dy)
+    for(int v0 = 0; v0 < NV; v0 += PB)
     {
-      const float* row = x + (2 * y + dy) * detail::kXRowStride;
-      const typename V::T w0 = V::load(w + (dy * 3 + 0) * 8), w1 = V::load(w + (dy * 3 + 1) * 8),
-                          w2 = V::load(w + (dy * 3 + 2) * 8);
+      typename V::T acc[2][PB];
       EEB_UNROLL
       for(int b = 0; b < PB; ++b)
+        acc[0][b] = acc[1][b] = V::zero();
+      EEB_UNROLL
+      for(int ir = 0; ir < 5; ++ir) // input rows 2y .. 2y+4: dy = ir for row y, ir - 2 for row y + 1
       {
-        const int j = (v0 + b) * PPV; // first output column of this vector
-        acc[b] = V::fma(V::load(row + detail::kXRowE + j * 4), w0, acc[b]);
-        acc[b] = V::fma(V::load(row + detail::kXRowO + j * 4), w1, acc[b]);
-        acc[b] = V::fma(V::load(row + detail::kXRowE + (j + 1) * 4), w2, acc[b]);
+        const float* plane = x + (2 * y + ir) * detail::kXRowStride + c * detail::kXPlane;
+        EEB_UNROLL
+        for(int b = 0; b < PB; ++b)
+        {
+          const int j = (v0 + b) * V::W; // first output column of this vector
+          const typename V::T e = V::load(plane + detail::kXPlaneE + j), o = V::load(plane + detail::kXPlaneO + j),
+                              e1 = V::loadu(plane + detail::kXPlaneE + j + 1);
+          EEB_UNROLL
+          for(int k = 0; k < 2; ++k)
+          {
+            const int dy = ir - 2 * k;
+            if(dy < 0 || dy > 2)
+              continue;
+            acc[k][b] = V::fma(e, wt[dy * 3], acc[k][b]);
+            acc[k][b] = V::fma(o, wt[dy * 3 + 1], acc[k][b]);
+            acc[k][b] = V::fma(e1, wt[dy * 3 + 2], acc[k][b]);
+          }
+        }
       }
+      EEB_UNROLL
+      for(int k = 0; k < 2; ++k)
+        EEB_UNROLL
+        for(int b = 0; b < PB; ++b)
+          V::store(t1 + ((y + k) * 3 + c) * 16 + (v0 + b) * V::W, acc[k][b]);
     }
-    EEB_UNROLL
-    for(int b = 0; b < PB; ++b)
-      V::store(out + (y * 16 + (v0 + b) * PPV) * 4, acc[b]);
   }
 }
 
-/// Depthwise 3x3 s2 on the converted input. w: [9][8] taps x (RGB0 duplicated). out: [16*16][4].
+/// Depthwise 3x3 s2 on the converted input, all 16 output rows.
 template <class V>
-EEB_INLINE void depthwiseInput(const float* x, const float* w, float* out)
+EEB_INLINE void depthwiseInput(const float* x, const float* w, float* t1)
 {
-  for(int y = 0; y < 16; ++y)
-    depthwiseInputRow<V>(x, w, out, y);
+  for(int y = 0; y < 16; y += 2)
+    depthwiseInputRows<V>(x, w, t1, y);
 }
 
 // ---------------------------------------------------------------- depthwise 3x3 stride 2
@@ -290,98 +329,99 @@ EEB_INLINE void pointwise(const float* in, const float* w, const float* bias, fl
 }
 
 // ---------------------------------------------------------------- sep1 pointwise (planar out)
-/// t1 [256][4] (RGB0 per pixel) -> 1x1 conv 3->8 + bias + LeakyReLU, pixel-vectorised, written as
-/// planar feature blocks (Layout.h featureOffset). wb: [32][8] pre-broadcast: weight (c, o) at
-/// row c*8+o (c < 3), bias o at row 24+o.
+/// t1 row y (planar [3][16]) -> 1x1 conv 3->8 + bias, pixel-vectorised, written as planar feature
+/// blocks (Layout.h featureOffset) BEFORE the LeakyReLU: its consumers apply it (exitRows after the
+/// max pool, where it is monotonic and so commutes; conv1Planar on load), which keeps 2 of every 5
+/// vector operations of this layer out of stage 1. wb: [32][8] pre-broadcast: weight (c, o) at row
+/// c*8+o (c < 3), bias o at row 24+o.
 template <class V>
-EEB_INLINE void pointwiseInputPlanarRow(const float* t1, const float* wb, float alpha, float* f, int y)
+EEB_INLINE void pointwiseInputPlanarRow(const float* t1, const float* wb, float* f, int y)
 {
-  constexpr int W = V::W, NB = 16 / W, PPV = W / 4;
-  const typename V::T a = V::set1(alpha);
+  constexpr int W = V::W, NB = 16 / W, XB = NB > 2 ? 2 : NB; // blocks per pass share the weight loads
   EEB_UNROLL
-  for(int blk = y * NB; blk < (y + 1) * NB; ++blk)
+  for(int xb0 = 0; xb0 < NB; xb0 += XB)
   {
-    const float* src = t1 + blk * W * 4;
-    const typename V::T t0 = V::load(src), t1v = V::load(src + PPV * 4), t2 = V::load(src + 2 * PPV * 4),
-                        t3 = V::load(src + 3 * PPV * 4);
-    const typename V::T u0 = V::unpacklo(t0, t1v), u1 = V::unpackhi(t0, t1v), u2 = V::unpacklo(t2, t3),
-                        u3 = V::unpackhi(t2, t3);
-    const typename V::T r = V::template shuffle<0x44>(u0, u2), g = V::template shuffle<0xEE>(u0, u2),
-                        b = V::template shuffle<0x44>(u1, u3);
-    float* dst = f + blk * 8 * W;
+    typename V::T r[XB], g[XB], b[XB];
+    EEB_UNROLL
+    for(int k = 0; k < XB; ++k)
+    {
+      const float* src = t1 + y * 48 + (xb0 + k) * W;
+      r[k] = V::load(src);
+      g[k] = V::load(src + 16);
+      b[k] = V::load(src + 32);
+      if constexpr(W == 8)
+      { // natural column order -> the feature lane order 0 2 4 6 1 3 5 7 (Layout.h laneToX)
+        const __m256i order = _mm256_setr_epi32(0, 2, 4, 6, 1, 3, 5, 7);
+        r[k] = _mm256_permutevar8x32_ps(r[k], order);
+        g[k] = _mm256_permutevar8x32_ps(g[k], order);
+        b[k] = _mm256_permutevar8x32_ps(b[k], order);
+      }
+    }
     EEB_UNROLL
     for(int o = 0; o < 8; ++o)
     {
-      typename V::T acc = V::fma(r, V::load(wb + o * 8), V::load(wb + (24 + o) * 8));
-      acc = V::fma(g, V::load(wb + (8 + o) * 8), acc);
-      acc = V::fma(b, V::load(wb + (16 + o) * 8), acc);
-      V::store(dst + o * W, V::leaky(acc, a));
+      const typename V::T wr = V::load(wb + o * 8), wg = V::load(wb + (8 + o) * 8), wbl = V::load(wb + (16 + o) * 8),
+                          bias = V::load(wb + (24 + o) * 8);
+      EEB_UNROLL
+      for(int k = 0; k < XB; ++k)
+      {
+        typename V::T acc = V::fma(r[k], wr, bias);
+        acc = V::fma(g[k], wg, acc);
+        acc = V::fma(b[k], wbl, acc);
+        V::store(f + ((y * NB + xb0 + k) * 8 + o) * W, acc);
+      }
     }
   }
 }
 
-/// t1 [256][4] (RGB0 per pixel) -> 1x1 conv 3->8 + bias + LeakyReLU, pixel-vectorised, written as
-/// planar feature blocks (Layout.h featureOffset). wb: [32][8] pre-broadcast: weight (c, o) at
-/// row c*8+o (c < 3), bias o at row 24+o.
+/// t1 (planar [16][3][16]) -> the pre-activation planar features, all rows.
 template <class V>
-EEB_INLINE void pointwiseInputPlanar(const float* t1, const float* wb, float alpha, float* f)
+EEB_INLINE void pointwiseInputPlanar(const float* t1, const float* wb, float* f)
 {
   for(int y = 0; y < 16; ++y)
-    pointwiseInputPlanarRow<V>(t1, wb, alpha, f, y);
+    pointwiseInputPlanarRow<V>(t1, wb, f, y);
 }
 
 // ---------------------------------------------------------------- exit head (planar features)
 /// Exit contributions of the pooled rows [y0, y1) (feature rows 2*y0 .. 2*y1-1), accumulated into acc[4].
+/// The features are pre-activation: LeakyReLU is monotonic, so it is applied to the pooled maxima.
 template <class V>
-EEB_INLINE void exitRows(const float* f, const float* ewp, typename V::T* acc, int y0, int y1)
+EEB_INLINE void exitRows(const float* f, const float* ewp, float alpha, typename V::T* acc, int y0, int y1)
 {
   constexpr int W = V::W, NB = 16 / W;
-  if constexpr(W == 8)
-  {
-    // lanes l and l+4 are horizontal neighbours: pair two channels so no lane is wasted
-    for(int y = y0; y < y1; ++y)
+  const typename V::T a = V::set1(alpha);
+  for(int y = y0; y < y1; ++y)
+    EEB_UNROLL
+    for(int xb = 0; xb < NB; ++xb)
       EEB_UNROLL
-      for(int xb = 0; xb < NB; ++xb)
-        EEB_UNROLL
-        for(int c = 0; c < 8; c += 2)
-        {
-          const float* r0 = f + (((2 * y) * NB + xb) * 8 + c) * W;
-          const float* r1 = f + (((2 * y + 1) * NB + xb) * 8 + c) * W;
-          const __m256 v0 = _mm256_max_ps(_mm256_loadu_ps(r0), _mm256_loadu_ps(r1));
-          const __m256 v1 = _mm256_max_ps(_mm256_loadu_ps(r0 + W), _mm256_loadu_ps(r1 + W));
-          const __m256 m = _mm256_max_ps(_mm256_permute2f128_ps(v0, v1, 0x20), _mm256_permute2f128_ps(v0, v1, 0x31));
-          // m = [pooled c | pooled c+1] for the pooled columns xb*4 .. xb*4+3
-          acc[(c / 2) & 3] = V::fma(m, _mm256_loadu_ps(ewp + ((y * NB + xb) * 4 + c / 2) * 8), acc[(c / 2) & 3]);
-        }
-  }
-  else
-  {
-    for(int y = y0; y < y1; ++y)
-      EEB_UNROLL
-      for(int xb = 0; xb < NB; ++xb)
-        EEB_UNROLL
-        for(int c = 0; c < 8; ++c)
-        {
-          const typename V::T v = V::max(V::load(f + (((2 * y) * NB + xb) * 8 + c) * W),
-                                         V::load(f + (((2 * y + 1) * NB + xb) * 8 + c) * W));
-          const typename V::T m = V::max(v, V::poolPartner(v));
-          acc[c & 3] = V::fma(m, V::load(ewp + ((y * NB + xb) * 8 + c) * W), acc[c & 3]);
-        }
-  }
+      for(int c = 0; c < 8; c += 2) // two channels per vector: no lane wasted
+      {
+        const float* r0 = f + (((2 * y) * NB + xb) * 8 + c) * W;
+        const float* r1 = f + (((2 * y + 1) * NB + xb) * 8 + c) * W;
+        const typename V::T v0 = V::max(V::load(r0), V::load(r1)), v1 = V::max(V::load(r0 + W), V::load(r1 + W));
+        typename V::T m;
+        if constexpr(W == 8) // lanes l and l+4 are horizontal neighbours (Layout.h laneToX)
+          m = V::max(_mm256_permute2f128_ps(v0, v1, 0x20), _mm256_permute2f128_ps(v0, v1, 0x31));
+        else // lanes 2k and 2k+1 are
+          m = V::max(V::template shuffle<0x88>(v0, v1), V::template shuffle<0xDD>(v0, v1));
+        acc[(c / 2) & 3] = V::fma(V::leaky(m, a), V::load(ewp + ((y * NB + xb) * 4 + c / 2) * W), acc[(c / 2) & 3]);
+      }
 }
 
-/// 2x2 max pool of the planar features and dot with the exit weights: W = 8: ewp [8 y][2 xb][4 c-pair][2][4]
-/// (pooled columns xb*4..+3 of channels c, c+1); W = 4: [8 y][4 xb][8 c][4], zero at partner lanes.
+/// 2x2 max pool of the planar pre-activation features, LeakyReLU, dot with the exit weights:
+/// W = 8: ewp [8 y][2 xb][4 c-pair][2 c][4] (pooled columns xb*4..+3 of channels c, c+1);
+/// W = 4: ewp [8 y][4 xb][4 c-pair][2 c][2] (pooled columns xb*2, xb*2+1).
 template <class V>
-EEB_INLINE float exitLogitPlanar(const float* f, const float* ewp, float bias)
+EEB_INLINE float exitLogitPlanar(const float* f, const float* ewp, float alpha, float bias)
 {
   typename V::T acc[4] = {V::zero(), V::zero(), V::zero(), V::zero()};
-  exitRows<V>(f, ewp, acc, 0, 8);
+  exitRows<V>(f, ewp, alpha, acc, 0, 8);
   return V::hsum(V::add(V::add(acc[0], acc[1]), V::add(acc[2], acc[3]))) + bias;
 }
 
 // ---------------------------------------------------------------- conv1 on planar features
-/// 1x1 conv 8->4 + bias + LeakyReLU on the planar features, pixel-vectorised; output NHWC
+/// LeakyReLU of the pre-activation planar features (sep1's, deferred to here), then 1x1 conv 8->4 + bias
+/// + LeakyReLU, pixel-vectorised; output NHWC
 /// [17][17][4] (zero last row/col for the next stride-2 depthwise). wb: [36][8] pre-broadcast:
 /// weight (c, k) at row c*4+k, bias k at row 32+k.
 template <class V>
@@ -395,7 +435,7 @@ EEB_INLINE void conv1Planar(const float* f, const float* wb, float alpha, float*
     typename V::T x[8];
     EEB_UNROLL
     for(int c = 0; c < 8; ++c)
-      x[c] = V::load(src + c * W);
+      x[c] = V::leaky(V::load(src + c * W), a);
     typename V::T o[4];
     EEB_UNROLL
     for(int k = 0; k < 4; ++k)
@@ -440,26 +480,25 @@ template <class V>
 EEB_INLINE float exitLogit(const detail::Packed& P, const detail::Buffers& B)
 {
   if constexpr(V::W == 8)
-    return exitLogitPlanar<V>(B.f, P.ew8, P.exitBias);
+    return exitLogitPlanar<V>(B.f, P.ew8, P.alpha, P.exitBias);
   else
-    return exitLogitPlanar<V>(B.f, P.ew4, P.exitBias);
+    return exitLogitPlanar<V>(B.f, P.ew4, P.alpha, P.exitBias);
 }
 
 template <class V, class V4>
 EEB_INLINE void features(const detail::Packed& P, const std::uint8_t* patch, detail::Buffers& B)
 {
   // row-interleaved so the shuffle-port-bound conversion overlaps the FMA-bound convolution;
-  // converted one output row ahead (no store-forwarding stalls on the split loads)
-  convertInputRows<V>(patch, B.x, 0, 3);
-  for(int y = 0; y < 16; ++y)
+  // converted one row pair ahead (no store-forwarding stalls on the unaligned E+1 loads)
+  convertInputRows<V>(patch, B.x, 0, 9);
+  for(int y = 0; y < 16; y += 2)
   {
-    if(y < 15)
-      convertInputRows<V>(patch, B.x, 2 * y + 3, 2 * y + 5 > 32 ? 32 : 2 * y + 5);
-    depthwiseInputRow<V>(B.x, &P.l1dw[0][0], B.t1, y);
-    if(y > 0)
-      pointwiseInputPlanarRow<V>(B.t1, &P.l1pwB[0][0], P.alpha, B.f, y - 1);
+    if(y < 12)
+      convertInputRows<V>(patch, B.x, 2 * y + 9, 2 * y + 13 > 32 ? 32 : 2 * y + 13);
+    depthwiseInputRows<V>(B.x, &P.l1dw[0][0], B.t1, y);
+    pointwiseInputPlanarRow<V>(B.t1, &P.l1pwB[0][0], B.f, y);
+    pointwiseInputPlanarRow<V>(B.t1, &P.l1pwB[0][0], B.f, y + 1);
   }
-  pointwiseInputPlanarRow<V>(B.t1, &P.l1pwB[0][0], P.alpha, B.f, 15);
 }
 
 template <class V, class V4>

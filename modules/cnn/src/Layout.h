@@ -13,15 +13,17 @@
 
 namespace cnn::detail
 {
-// Input, 33 rows (row 32 zero) x [E: 18 px (even cols 0,2..30, then 2 zero px) | O: 16 px (odd cols)] x 4 (RGB0)
-constexpr int kXRowE = 0, kXRowO = 18 * 4, kXRowStride = 34 * 4;
+// Input as float, planar and split by column parity: 33 rows (row 32 zero) x 3 channel planes x
+// [E: 24 (even cols 0,2..30, then zeros: E[16] is the right 'same' padding) | O: 16 (odd cols)].
+constexpr int kXPlaneE = 0, kXPlaneO = 24, kXPlane = 40, kXRowStride = 3 * kXPlane;
 constexpr int kXSize = 33 * kXRowStride;
 
 struct alignas(64) Buffers
 {
-  alignas(32) float x[kXSize]; // input as float, pixel-parity split (see above)
-  alignas(32) float t1[16 * 16 * 4]; // sep1 depthwise out (lane 3 zero)
-  alignas(32) float f[16 * 16 * 8]; // FEATURES (SIMD levels): sep1 out, planar blocks, see featureOffset()
+  alignas(32) float x[kXSize]; // input as float, planar, column-parity split (see above)
+  alignas(32) float t1[16 * 3 * 16]; // sep1 depthwise out, planar [y][c][x]
+  alignas(32) float f[16 * 16 * 8]; // FEATURES (SIMD levels): sep1 out BEFORE its LeakyReLU (applied by the
+                                    // consumers), planar blocks, see featureOffset()
   alignas(32) float fRef[16 * 16 * 8]; // FEATURES (scalar level): NHWC [16][16][8]
   alignas(32) float g[17 * 17 * 4]; // conv1 out, [17][17][4] zero row/col 16
   alignas(32) float t2[8 * 8 * 8]; // sep2 depthwise out
@@ -41,13 +43,9 @@ struct alignas(64) Packed
 {
   float alpha;
   float exitBias;
-  alignas(32) float l1dw[9][8]; // tap (dy*3+dx) x [w_r w_g w_b 0] duplicated for two pixels
-  alignas(32) float l1pw[4][8]; // rows r,g,b,0 x 8
-  alignas(32) float l1b[8];
-  alignas(32) float l1pwB[32][8]; // l1pw/l1b pre-broadcast for the pixel-vectorised kernel
-  alignas(32) float c1wB[36][8];  // c1w/c1b pre-broadcast
-  alignas(32) float c1w[8][4];
-  alignas(32) float c1b[4];
+  alignas(32) float l1dw[3][9]; // sep1 depthwise (input scale folded in): channel x tap (dy*3+dx)
+  alignas(32) float l1pwB[32][8]; // sep1 pointwise 3->8 and bias, pre-broadcast for the pixel-vectorised kernel
+  alignas(32) float c1wB[36][8];  // conv1 8->4 and bias, pre-broadcast
   alignas(32) float s2dw[9][8];
   alignas(32) float s2pw[8][16];
   alignas(32) float s2b[16];
@@ -65,9 +63,8 @@ struct alignas(64) Packed
   alignas(32) float c4b[16];
   alignas(32) float dw[64][4];
   alignas(32) float db[4];
-  alignas(32) float ew[512]; // exit dense, Keras order (y, x, c) of the pooled 8x8x8
   alignas(32) float ew8[8 * 2 * 4 * 8]; // exit dense for the planar features, W = 8: [y'][xb][c/2][c%2][4]
-  alignas(32) float ew4[8 * 4 * 8 * 4]; // the same for W = 4
+  alignas(32) float ew4[8 * 4 * 4 * 4]; // the same for W = 4: [y'][xb][c/2][c%2][2]
 };
 
 // Stage-1 features of the SIMD levels (vector width W = 4 or 8): blocks of W pixels of one row,
