@@ -9,7 +9,9 @@
    from the training frames) has not improved for --patience epochs or the --minutes budget is
    spent; the learning rate decays by a cosine over that budget (--schedule). The weights kept
    are those of the epoch with the lowest calibration loss (--select; `score` keeps the best
-   calibration recall at zero false positives instead). --cnn FILE skips this phase.
+   calibration recall at zero false positives instead). --init FILE starts this phase from a saved
+   CNN (fine-tuning, e.g. on a set grown by scripts/mine_patches.py) with the augmentation at full
+   strength from the first epoch; --cnn FILE skips this phase.
 2. All base layers frozen (trainable = False), the exit attached after the first SeparableConv2D
    block (nn.model.build_ee_cnn) and trained with the confidence loss and w_fn = 100, stopped the
    same way; kept: the epoch with the largest calibration exit share within the recall cost
@@ -161,6 +163,16 @@ def fit_phase(name, model, loss_fn, x, t, xc, tc, args, logger, ckpt_dir, epochs
             "seconds": time.time() - t0}
 
 
+def load_cnn(path):
+    """A saved CNN of the paper's architecture (train.py checkpoint or cnn.keras)."""
+    import keras
+    from nn import model as M  # noqa: F401 - registers the custom layers
+    cnn = keras.models.load_model(path, compile=False)
+    if cnn.count_params() != 6686:
+        sys.exit(f"{path}: not the paper's CNN ({cnn.count_params()} parameters, expected 6686)")
+    return cnn
+
+
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--dataset", required=True)
@@ -181,6 +193,8 @@ def main():
                                                              "many epochs without improvement")
     ap.add_argument("--cnn", help="skip phase 1: train the exit on this saved CNN (e.g. RUN/checkpoints/"
                                   "cnn_last.keras)")
+    ap.add_argument("--init", help="phase 1 starts from this saved CNN instead of random weights (fine-tuning, "
+                                   "full augmentation from the first epoch)")
     ap.add_argument("--select", choices=["loss", "score"], default="loss",
                     help="CNN checkpoint kept, chosen on calibration: loss, or score = recall at zero false "
                          "positives (hinges on the single highest negative: noisy)")
@@ -198,6 +212,8 @@ def main():
     ap.add_argument("--quiet", action="store_true")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args()
+    if args.init and args.cnn:
+        ap.error("--init and --cnn exclude each other (--cnn skips the phase --init starts)")
     real_stdout = sys.stdout
     if args.json:  # Keras progress bars print to stdout: keep stdout for the one JSON line
         sys.stdout = sys.stderr
@@ -222,21 +238,27 @@ def main():
 
     # ---- 1. the CNN
     if args.cnn:
-        cnn = keras.models.load_model(args.cnn, compile=False)
-        if cnn.count_params() != 6686:
-            sys.exit(f"{args.cnn}: not the paper's CNN ({cnn.count_params()} parameters, expected 6686)")
+        cnn = load_cnn(args.cnn)
         s1 = {"loaded": str(args.cnn)}
         last_aug_epoch = args.aug_ramp + args.photometric_from  # full augmentation, as after phase 1
         log(f"cnn: loaded {args.cnn}, phase 1 skipped")
     else:
-        cnn = M.build_cnn()
-        w, b = cnn.get_layer("dense").get_weights()
-        cnn.get_layer("dense").set_weights([w, np.array([0.0, 16.0, 16.0], np.float32)])  # start at the centre
-        sched = lambda e: A.schedule(e, args.aug_ramp, args.photometric_from)  # noqa: E731
+        if args.init:
+            cnn = load_cnn(args.init)
+            aug0 = args.aug_ramp + args.photometric_from  # the augmentation the loaded CNN ended with
+            log(f"cnn: starting from {args.init}")
+        else:
+            cnn = M.build_cnn()
+            w, b = cnn.get_layer("dense").get_weights()
+            cnn.get_layer("dense").set_weights([w, np.array([0.0, 16.0, 16.0], np.float32)])  # start at the centre
+            aug0 = 0
+        sched = lambda e: A.schedule(aug0 + e, args.aug_ramp, args.photometric_from)  # noqa: E731
         s1 = fit_phase("cnn", cnn, L.make_cnn_loss(), x, t, xc, tc, args, logger, ckpt, args.epochs, args.patience,
                        args.lr, args.minutes * 60, sched, lambda conf: calib_stats(conf, tc[:, 0].astype(int)),
                        args.select)
-        last_aug_epoch = max(0, s1["epochs"] - 1)
+        last_aug_epoch = aug0 + max(0, s1["epochs"] - 1)
+        if args.init:
+            s1["init"] = str(args.init)
     cnn.save(out / "cnn.keras")
 
     # ---- 2. the early exit on the frozen base

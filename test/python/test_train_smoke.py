@@ -83,3 +83,37 @@ def test_engine_parity_on_the_exported_model(pipeline):
     assert np.abs(e_cpp - e_k).max() < 1e-4
     assert np.abs(o_cpp[:, 0] - o_k[:, 0]).max() < 1e-4
     assert np.abs(o_cpp[:, 1:] - o_k[:, 1:]).max() < 1e-3
+
+
+def test_mining_then_fine_tuning(pipeline):
+    """mine_patches.py on new frames scored by the exported model, then train.py --init on the grown set."""
+    import evaluate as EV
+    from mine_patches import hardest
+    from train import dataset as D
+    assert list(hardest(np.array([0.1, 0.9, 0.5, 0.7]), 2)) == [1, 3]
+    assert list(hardest(np.array([0.2, 0.1]), 5)) == [0, 1]
+    tmp, ds, models = pipeline["tmp"], pipeline["ds"], pipeline["models"]
+    mined = tmp / "ds_mined"
+    used = subprocess.run([PY, "scripts/mine_patches.py", "--dataset", str(ds), "--model", str(models), "--frames", "4",
+                           "--seed", "902", "--out", str(mined)], cwd=ROOT, capture_output=True, text=True)
+    assert used.returncode != 0 and "already used" in used.stderr  # 902 = the smoke set's validation seed
+    info = json.loads(run(["scripts/mine_patches.py", "--dataset", str(ds), "--model", str(models), "--frames", "16",
+                           "--seed", "951", "--negatives", "40", "--out", str(mined), "--json", "--quiet",
+                           "--workers", "1", "--extractor", str(locate_extractor())]))
+    assert info["negatives_kept"] == min(40, info["negatives_scored"]) > 0
+    m = D.load_split(mined, "train-mined951")
+    neg = m["label"] == 0
+    assert int(neg.sum()) == info["negatives_kept"] and int((~neg).sum()) == info["positives_kept"]
+    assert (m["seed"] == 951).all() and (m["source"] == D.SOURCE_CANDIDATE).all()
+    _, out, _ = EV.infer_engine(models, m["patches"][neg])
+    assert out[:, 0].min() >= info["kept_confidence_min"] - 1e-6  # the hardest ones were kept
+    base_train, grown = D.load_split(ds, "train"), D.load_split(mined, "train")
+    assert len(grown["label"]) == len(base_train["label"]) + len(m["label"])
+    for split in ("calib", "val"):  # unchanged: thresholds and evaluation see the base set
+        assert np.array_equal(D.load_split(mined, split)["patches"], D.load_split(ds, split)["patches"])
+
+    s = json.loads(run(["scripts/train.py", "--dataset", str(mined), "--out", str(tmp / "run_ft"), "--epochs", "1",
+                        "--exit-epochs", "1", "--batch", "128", "--init", str(pipeline["run"] / "cnn.keras"),
+                        "--quiet", "--json"]))
+    assert s["train"]["total"] == len(grown["label"]) and s["cnn"]["init"].endswith("cnn.keras")
+    assert s["params"] == {"cnn": 6686, "exit": 513}

@@ -108,8 +108,8 @@ constexpr int pixelBlock(int vectorsPerPixel, int pixels)
 }
 
 // ---------------------------------------------------------------- input conversion (planar)
-/// pshufb masks of the input conversion: [channel][16-byte load][output byte]. A half row (16 pixels,
-/// 48 bytes, three loads) -> one channel's even pixels in bytes 0-7 and its odd pixels in bytes 8-15.
+/// pshufb masks of the 4-wide input conversion: [channel][16-byte load][output byte]. A half row (16
+/// pixels, 48 bytes, three loads) -> one channel's even pixels in bytes 0-7 and its odd pixels in 8-15.
 struct InputMasks
 {
   alignas(16) std::int8_t m[3][3][16];
@@ -128,6 +128,39 @@ constexpr InputMasks makeInputMasks()
 }
 inline constexpr InputMasks kInputMasks = makeInputMasks();
 
+/// The 8-wide conversion gathers bytes straight into int32 lanes: 8 values of one channel and column
+/// parity of a half row (columns 16h + 8L + 2d + parity, 128-bit lane L, dword d) come from two
+/// 32-byte sources whose 128-bit lanes start at byte srcBase(h, L, s) of the row (s = 0, 1; clamped so
+/// that no load passes the row's 96 bytes). Masks: [half][channel][parity][source][byte].
+constexpr int srcBase(int h, int lane, int s)
+{
+  const int b = 48 * h + 24 * lane + 16 * s;
+  return b > 80 ? 80 : b;
+}
+struct InputMasks8
+{
+  alignas(32) std::int8_t m[2][3][2][2][32];
+};
+constexpr InputMasks8 makeInputMasks8()
+{
+  InputMasks8 k{};
+  for(int h = 0; h < 2; ++h)
+    for(int c = 0; c < 3; ++c)
+      for(int par = 0; par < 2; ++par)
+        for(int s = 0; s < 2; ++s)
+          for(int lane = 0; lane < 2; ++lane)
+            for(int d = 0; d < 4; ++d)
+            {
+              const int b = 3 * (16 * h + 8 * lane + 2 * d + par) + c, b0 = srcBase(h, lane, 0), b1 = srcBase(h, lane, 1);
+              const bool in0 = b >= b0 && b < b0 + 16, mine = s == 0 ? in0 : !in0 && b >= b1 && b < b1 + 16;
+              for(int i = 0; i < 4; ++i) // byte i of dword d: the value's byte, then zeros
+                k.m[h][c][par][s][lane * 16 + d * 4 + i] =
+                  i == 0 && mine ? static_cast<std::int8_t>(b - (s == 0 ? b0 : b1)) : static_cast<std::int8_t>(-1);
+            }
+  return k;
+}
+inline constexpr InputMasks8 kInputMasks8 = makeInputMasks8();
+
 /// uint8 RGB 32x32 HWC rows [r0, r1) -> float, layout detail::Buffers::x (planes split by column parity).
 template <class V>
 EEB_INLINE void convertInputRows(const std::uint8_t* patch, float* x, int r0, int r1)
@@ -136,26 +169,41 @@ EEB_INLINE void convertInputRows(const std::uint8_t* patch, float* x, int r0, in
     EEB_UNROLL
     for(int h = 0; h < 2; ++h)
     {
-      const std::uint8_t* src = patch + r * 96 + h * 48;
-      const __m128i l0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src)),
-                    l1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + 16)),
-                    l2 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + 32));
-      EEB_UNROLL
-      for(int c = 0; c < 3; ++c)
+      float* dst = x + r * detail::kXRowStride + 8 * h;
+      if constexpr(V::W == 8)
       {
-        const __m128i* m = reinterpret_cast<const __m128i*>(kInputMasks.m[c]);
-        const __m128i v = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(l0, _mm_load_si128(m)),
-                                                    _mm_shuffle_epi8(l1, _mm_load_si128(m + 1))),
-                                       _mm_shuffle_epi8(l2, _mm_load_si128(m + 2)));
-        float* e = x + r * detail::kXRowStride + c * detail::kXPlane + detail::kXPlaneE + 8 * h;
-        float* o = x + r * detail::kXRowStride + c * detail::kXPlane + detail::kXPlaneO + 8 * h;
-        if constexpr(V::W == 8)
+        const std::uint8_t* row = patch + r * 96;
+        const __m256i s0 = _mm256_loadu2_m128i(reinterpret_cast<const __m128i*>(row + srcBase(h, 1, 0)),
+                                               reinterpret_cast<const __m128i*>(row + srcBase(h, 0, 0)));
+        const __m256i s1 = _mm256_loadu2_m128i(reinterpret_cast<const __m128i*>(row + srcBase(h, 1, 1)),
+                                               reinterpret_cast<const __m128i*>(row + srcBase(h, 0, 1)));
+        EEB_UNROLL
+        for(int c = 0; c < 3; ++c)
+          EEB_UNROLL
+          for(int par = 0; par < 2; ++par)
+          {
+            const __m256i* m = reinterpret_cast<const __m256i*>(kInputMasks8.m[h][c][par]);
+            const __m256i v = _mm256_or_si256(_mm256_shuffle_epi8(s0, _mm256_load_si256(m)),
+                                              _mm256_shuffle_epi8(s1, _mm256_load_si256(m + 1)));
+            _mm256_store_ps(dst + c * detail::kXPlane + (par ? detail::kXPlaneO : detail::kXPlaneE),
+                            _mm256_cvtepi32_ps(v));
+          }
+      }
+      else
+      {
+        const std::uint8_t* src = patch + r * 96 + h * 48;
+        const __m128i l0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src)),
+                      l1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + 16)),
+                      l2 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + 32));
+        EEB_UNROLL
+        for(int c = 0; c < 3; ++c)
         {
-          _mm256_store_ps(e, _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(v)));
-          _mm256_store_ps(o, _mm256_cvtepi32_ps(_mm256_cvtepu8_epi32(_mm_srli_si128(v, 8))));
-        }
-        else
-        {
+          const __m128i* m = reinterpret_cast<const __m128i*>(kInputMasks.m[c]);
+          const __m128i v = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(l0, _mm_load_si128(m)),
+                                                      _mm_shuffle_epi8(l1, _mm_load_si128(m + 1))),
+                                         _mm_shuffle_epi8(l2, _mm_load_si128(m + 2)));
+          float* e = dst + c * detail::kXPlane + detail::kXPlaneE;
+          float* o = dst + c * detail::kXPlane + detail::kXPlaneO;
           _mm_store_ps(e, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(v)));
           _mm_store_ps(e + 4, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_srli_si128(v, 4))));
           _mm_store_ps(o, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_srli_si128(v, 8))));
