@@ -123,7 +123,11 @@ int main(int argc, char** argv)
     n.copyFeatures(t, g.data());
     CHECK(f == g);
     const cnn::Result viaCopy = n.stage2(t);
-    CHECK(direct.confidence == viaCopy.confidence && direct.x == viaCopy.x && direct.y == viaCopy.y);
+    // the SIMD levels keep sep1's pre-activation features: setFeatures stores a preimage of the copied
+    // activations, exact up to rounding, so stage 2 agrees to float precision (bit-exact on scalar)
+    const float tol = l == cnn::Level::scalar ? 0.f : 1e-5f;
+    CHECK(std::fabs(direct.confidence - viaCopy.confidence) <= tol && std::fabs(direct.x - viaCopy.x) <= 16 * tol &&
+          std::fabs(direct.y - viaCopy.y) <= 16 * tol);
     // detect() = stage1 + threshold + stage2
     float e = -1.f;
     const bool passed = n.detect(patches.data(), s, r, &e);
