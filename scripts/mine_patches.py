@@ -118,8 +118,8 @@ def main():
     pos = np.flatnonzero(d["label"] == 1) if not a.no_positives else np.zeros(0, np.int64)
     _, full, _ = EV.infer_engine(model, d["patches"][neg])
     conf = full[:, 0]
-    keep_neg = neg[hardest(conf, a.negatives)]
-    kept_conf = np.sort(conf)[::-1][:len(keep_neg)]
+    top = hardest(conf, a.negatives)
+    keep_neg, kept_conf = neg[top], conf[top]  # highest first
     mined = D.take(d, np.sort(np.concatenate([keep_neg, pos])))
 
     link_base(base, out, manifest)

@@ -50,8 +50,6 @@ struct VSse
   static EEB_INLINE T unpackhi(T a, T b) { return _mm_unpackhi_ps(a, b); }
   template <int IMM>
   static EEB_INLINE T shuffle(T a, T b) { return _mm_shuffle_ps(a, b, IMM); }
-  /// the horizontal max-pool partner of each lane (planar feature blocks)
-  static EEB_INLINE T poolPartner(T v) { return _mm_shuffle_ps(v, v, _MM_SHUFFLE(2, 3, 0, 1)); }
   static EEB_INLINE float hsum(T v)
   {
     v = _mm_add_ps(v, _mm_movehl_ps(v, v));
@@ -91,7 +89,6 @@ struct VAvx
   static EEB_INLINE T unpackhi(T a, T b) { return _mm256_unpackhi_ps(a, b); }
   template <int IMM>
   static EEB_INLINE T shuffle(T a, T b) { return _mm256_shuffle_ps(a, b, IMM); }
-  static EEB_INLINE T poolPartner(T v) { return _mm256_permute2f128_ps(v, v, 1); }
   static EEB_INLINE float hsum(T v)
   {
     return VSse::hsum(_mm_add_ps(_mm256_castps256_ps128(v), _mm256_extractf128_ps(v, 1)));
