@@ -123,7 +123,7 @@ constexpr InputMasks makeInputMasks()
       }
   return k;
 }
-inline constexpr InputMasks kInputMasks = makeInputMasks();
+constexpr InputMasks kInputMasks = makeInputMasks(); // internal linkage: no symbol shared between levels
 
 /// The 8-wide conversion gathers bytes straight into int32 lanes: 8 values of one channel and column
 /// parity of a half row (columns 16h + 8L + 2d + parity, 128-bit lane L, dword d) come from two
@@ -156,7 +156,7 @@ constexpr InputMasks8 makeInputMasks8()
             }
   return k;
 }
-inline constexpr InputMasks8 kInputMasks8 = makeInputMasks8();
+constexpr InputMasks8 kInputMasks8 = makeInputMasks8();
 
 /// uint8 RGB 32x32 HWC rows [r0, r1) -> float, layout detail::Buffers::x (planes split by column parity).
 template <class V>
