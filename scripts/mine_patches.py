@@ -41,13 +41,8 @@ def mined_prefix(seed: int) -> str:
 
 
 def dataset_seeds(manifest: dict) -> set[int]:
-    seeds = set()
-    for v in manifest.get("splits", {}).values():
-        if "seed" in v:
-            seeds.add(int(v["seed"]))
-    for v in manifest.get("mined_passes", []):
-        seeds.add(int(v["seed"]))
-    return seeds
+    """Every simulator seed of a dataset (its splits; a mining pass adds its own split entry)."""
+    return {int(v["seed"]) for v in manifest.get("splits", {}).values() if "seed" in v}
 
 
 def link_base(base: Path, out: Path, manifest: dict) -> None:

@@ -237,15 +237,16 @@ def main():
     logger = Logger(out / "log.csv")
 
     # ---- 1. the CNN
+    full_aug_epoch = args.aug_ramp + args.photometric_from  # first epoch at full augmentation strength
     if args.cnn:
         cnn = load_cnn(args.cnn)
         s1 = {"loaded": str(args.cnn)}
-        last_aug_epoch = args.aug_ramp + args.photometric_from  # full augmentation, as after phase 1
+        last_aug_epoch = full_aug_epoch  # as after phase 1
         log(f"cnn: loaded {args.cnn}, phase 1 skipped")
     else:
         if args.init:
             cnn = load_cnn(args.init)
-            aug0 = args.aug_ramp + args.photometric_from  # the augmentation the loaded CNN ended with
+            aug0 = full_aug_epoch  # the augmentation the loaded CNN ended with
             log(f"cnn: starting from {args.init}")
         else:
             cnn = M.build_cnn()
