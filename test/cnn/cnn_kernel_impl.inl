@@ -116,6 +116,62 @@ void testPointwise(Rng& r)
   expectNear(float(touched), 0.f, "pointwise wrote outside its pixels", 0);
 }
 
+#if defined(__AVX2__) && defined(__FMA__)
+// ---------------------------------------------------------------- pointwise, 8 * NVF + 4 outputs (AVX2)
+template <int NPIX, int PW, int CIN, int IN_STRIDE, int NVF, int WS, int OUT_STRIDE, int OUT_ROWPIX>
+void testPointwiseHalfTail(Rng& r)
+{
+  constexpr int COUT = 8 * NVF + 4;
+  const float alpha = r.next(0.f, 0.5f);
+  fill(A, NPIX * IN_STRIDE, r, -2.f, 2.f);
+  fill(Wk, CIN * COUT, r);
+  fill(Bias, COUT, r);
+  for(int i = 0; i < CIN * WS; ++i)
+    Wt[i] = 0.f;
+  for(int c = 0; c < CIN; ++c)
+    for(int o = 0; o < COUT; ++o)
+      Wt[c * WS + o] = Wk[c * COUT + o];
+  alignas(64) float bias[256] = {}, tailW[64][8] = {}, tailB[8] = {};
+  for(int o = 0; o < COUT; ++o)
+    bias[o] = Bias[o];
+  for(int o = 0; o < 4; ++o) // input-channel pairs, as BallNetwork.cpp packs them
+  {
+    for(int i = 0; i < CIN / 2; ++i)
+      for(int l = 0; l < 2; ++l)
+        tailW[i][2 * o + l] = Wk[(2 * i + l) * COUT + 8 * NVF + o];
+    tailB[2 * o] = Bias[8 * NVF + o];
+  }
+  constexpr int rows = NPIX / PW + 1, outSize = rows * OUT_ROWPIX * OUT_STRIDE;
+  for(int i = 0; i < outSize; ++i)
+    C[i] = 12345.f;
+  cnn::kernels::pointwiseHalfTail<NPIX, PW, CIN, IN_STRIDE, NVF, WS, OUT_STRIDE, OUT_ROWPIX>(A, Wt, bias, &tailW[0][0],
+                                                                                           tailB, alpha, C);
+  for(int p = 0; p < NPIX; ++p)
+    for(int c = 0; c < CIN; ++c)
+      Bf[p * CIN + c] = A[p * IN_STRIDE + c];
+  cnn::ref::pointwise(Bf, NPIX, CIN, Wk, Bias, COUT, D);
+  cnn::ref::leakyRelu(D, NPIX * COUT, alpha);
+  int touched = 0;
+  for(int y = 0; y < rows; ++y)
+    for(int x = 0; x < OUT_ROWPIX; ++x)
+    {
+      const float* o = C + (y * OUT_ROWPIX + x) * OUT_STRIDE;
+      const int p = y * PW + x;
+      if(x < PW && p < NPIX)
+      {
+        for(int k = 0; k < COUT; ++k)
+          expectNear(o[k], D[p * COUT + k], "pointwiseHalfTail", p);
+        for(int k = COUT; k < OUT_STRIDE; ++k) // padding lanes are left as they were
+          touched += o[k] != 12345.f;
+      }
+      else
+        for(int k = 0; k < OUT_STRIDE; ++k)
+          touched += o[k] != 12345.f;
+    }
+  expectNear(float(touched), 0.f, "pointwiseHalfTail wrote outside its outputs", 0);
+}
+#endif
+
 // ---------------------------------------------------------------- first layer + planar features
 template <class V>
 void testInputLayers(Rng& r)
@@ -264,6 +320,15 @@ int run(const char* name, std::uint64_t seed)
     testPointwise<V, 9, 3, 40, 40, 24, 24, 24, 3>(r);
     testPointwise<V, 7, 7, 3, 4, 8, 8, 8, 7>(r);
     testPointwise<V4, 20, 5, 8, 8, 4, 4, 4, 6>(r);
+#if defined(__AVX2__) && defined(__FMA__)
+    if constexpr(V::W == 8)
+    {
+      testPointwiseHalfTail<16, 4, 32, 32, 2, 24, 24, 4>(r); // the engine's sep3, conv3
+      testPointwiseHalfTail<16, 4, 20, 24, 1, 16, 16, 5>(r);
+      testPointwiseHalfTail<12, 6, 6, 8, 3, 32, 28, 7>(r); // other shapes
+      testPointwiseHalfTail<8, 2, 2, 4, 1, 12, 12, 3>(r);
+    }
+#endif
     testInputLayers<V>(r);
     testDense<V4>(r);
   }

@@ -281,6 +281,19 @@ std::shared_ptr<PackedWeights> pack(const FoldedWeights& f)
   packConv(f.c2w, f.c2b, 16, 8, &p->c2w[0][0], 8, p->c2b);
   packSep(f.s3dw, f.s3pw, f.s3b, 8, 4, 20, &p->s3dw[0][0], &p->s3pw[0][0], 24, p->s3b);
   packConv(f.c3w, f.c3b, 20, 12, &p->c3w[0][0], 16, p->c3b);
+  // the last 4 outputs of sep3 (20) and conv3 (12) by input-channel pair (kernels::pointwiseHalfTail)
+  for(int o = 0; o < 4; ++o)
+  {
+    for(int l = 0; l < 2; ++l)
+    {
+      for(int i = 0; i < 16; ++i)
+        p->s3pwT[i][2 * o + l] = p->s3pw[2 * i + l][16 + o];
+      for(int i = 0; i < 10; ++i)
+        p->c3wT[i][2 * o + l] = p->c3w[2 * i + l][8 + o];
+    }
+    p->s3bT[2 * o] = p->s3b[16 + o];
+    p->c3bT[2 * o] = p->c3b[8 + o];
+  }
   packSep(f.s4dw, f.s4pw, f.s4b, 12, 8, 32, &p->s4dw[0][0], &p->s4pw[0][0], 32, p->s4b);
   packConv(f.c4w, f.c4b, 32, 16, &p->c4w[0][0], 16, p->c4b);
   packConv(f.dw, f.db, 64, 3, &p->dw[0][0], 4, p->db);

@@ -96,10 +96,12 @@ struct VAvx
 };
 #endif
 
-constexpr int pixelBlock(int vectorsPerPixel, int pixels)
+/// Pixels per block of a kernel that keeps vectorsPerPixel accumulators per pixel: the largest power of
+/// two (<= 8, dividing the pixel count) with at most maxAcc accumulators in flight.
+constexpr int pixelBlock(int vectorsPerPixel, int pixels, int maxAcc = 8)
 {
   int pb = 1;
-  while(pb * 2 * vectorsPerPixel <= 8 && pixels % (pb * 2) == 0 && pb < 8)
+  while(pb * 2 * vectorsPerPixel <= maxAcc && pixels % (pb * 2) == 0 && pb < 8)
     pb *= 2;
   return pb;
 }
@@ -331,7 +333,9 @@ EEB_INLINE void pointwise(const float* in, const float* w, const float* bias, fl
   constexpr int NV = (COUT + V::W - 1) / V::W;
   static_assert(NV * V::W <= WS && NV * V::W <= OUT_STRIDE, "pointwise: padded widths");
   static_assert(IN_STRIDE % 4 == 0 && WS % 4 == 0 && OUT_STRIDE % 4 == 0, "pointwise: 16-byte aligned rows");
-  constexpr int PB = pixelBlock(NV, NPIX);
+  // with FMA (AVX2) 12 accumulators leave registers for the weights and the broadcast; SSE's mul + add
+  // needs a temporary too
+  constexpr int PB = pixelBlock(NV, NPIX, V::W == 8 ? 12 : 8);
   static_assert(NPIX % PB == 0, "pointwise: pixel block");
   const typename V::T a = V::set1(alpha);
   for(int p0 = pBegin; p0 < pEnd; p0 += PB)
@@ -372,6 +376,79 @@ EEB_INLINE void pointwise(const float* in, const float* w, const float* bias, fl
     }
   }
 }
+
+#if defined(__AVX2__) && defined(__FMA__)
+/// 1x1 convolution + bias + LeakyReLU with COUT = 8 * NVF + 4 on the AVX2 level, without the 4 padding
+/// lanes pointwise() would compute: the NVF full vectors as there, the last 4 outputs from one vector per
+/// PAIR of input channels (vbroadcastsd puts x[c], x[c+1] in every lane pair; wt [CIN/2][8] holds
+/// w(c, o), w(c+1, o) for o = 0..3, bt [8] the bias in the even lanes), the lane pairs summed for two
+/// pixels by one hadd. w, bias, in/out layouts: as pointwise().
+template <int NPIX, int PW, int CIN, int IN_STRIDE, int NVF, int WS, int OUT_STRIDE, int OUT_ROWPIX>
+EEB_INLINE void pointwiseHalfTail(const float* in, const float* w, const float* bias, const float* wt, const float* bt,
+                                  float alpha, float* out)
+{
+  using V = VAvx;
+  constexpr int PB = pixelBlock(NVF + 1, NPIX, 12) < 2 ? 2 : pixelBlock(NVF + 1, NPIX, 12);
+  static_assert(CIN % 2 == 0 && NPIX % PB == 0 && PW % 2 == 0, "pointwiseHalfTail: pixel and channel pairs");
+  static_assert(8 * NVF + 4 <= WS && 8 * NVF + 4 <= OUT_STRIDE && IN_STRIDE % 4 == 0 && OUT_STRIDE % 4 == 0,
+                "pointwiseHalfTail: padded widths");
+  const V::T a = V::set1(alpha);
+  for(int p0 = 0; p0 < NPIX; p0 += PB)
+  {
+    V::T acc[PB][NVF], tail[PB];
+    EEB_UNROLL
+    for(int b = 0; b < PB; ++b)
+    {
+      tail[b] = V::load(bt);
+      EEB_UNROLL
+      for(int k = 0; k < NVF; ++k)
+        acc[b][k] = V::load(bias + k * 8);
+    }
+    EEB_UNROLL
+    for(int c = 0; c < CIN; c += 2)
+    {
+      EEB_UNROLL
+      for(int h = 0; h < 2; ++h)
+      {
+        V::T wk[NVF];
+        EEB_UNROLL
+        for(int k = 0; k < NVF; ++k)
+          wk[k] = V::load(w + (c + h) * WS + k * 8);
+        EEB_UNROLL
+        for(int b = 0; b < PB; ++b)
+        {
+          const V::T x = V::bcast(in + (p0 + b) * IN_STRIDE + c + h);
+          EEB_UNROLL
+          for(int k = 0; k < NVF; ++k)
+            acc[b][k] = V::fma(x, wk[k], acc[b][k]);
+        }
+      }
+      const V::T wp = V::load(wt + (c / 2) * 8);
+      EEB_UNROLL
+      for(int b = 0; b < PB; ++b)
+        tail[b] = V::fma(_mm256_castpd_ps(_mm256_broadcast_sd(reinterpret_cast<const double*>(in + (p0 + b) * IN_STRIDE + c))),
+                         wp, tail[b]);
+    }
+    EEB_UNROLL
+    for(int b = 0; b < PB; b += 2)
+    {
+      // [p o0, p o1, q o0, q o1 | p o2, p o3, q o2, q o3] -> [p o0..o3 | q o0..o3]
+      const V::T pairs = _mm256_hadd_ps(tail[b], tail[b + 1]);
+      const V::T t = V::leaky(_mm256_castpd_ps(_mm256_permute4x64_pd(_mm256_castps_pd(pairs), 0xD8)), a);
+      EEB_UNROLL
+      for(int q = 0; q < 2; ++q)
+      {
+        const int p = p0 + b + q;
+        float* o = out + ((p / PW) * OUT_ROWPIX + p % PW) * OUT_STRIDE;
+        EEB_UNROLL
+        for(int k = 0; k < NVF; ++k)
+          V::store(o + k * 8, V::leaky(acc[b + q][k], a));
+        _mm_store_ps(o + 8 * NVF, q == 0 ? _mm256_castps256_ps128(t) : _mm256_extractf128_ps(t, 1));
+      }
+    }
+  }
+}
+#endif
 
 // ---------------------------------------------------------------- sep1 pointwise (planar out)
 /// t1 row y (planar [3][16]) -> 1x1 conv 3->8 + bias, pixel-vectorised, written as planar feature
@@ -554,8 +631,18 @@ EEB_INLINE void stage2(const detail::Packed& P, detail::Buffers& B, float* out4)
   pointwise<V, 64, 8, 8, 8, 16, 16, 16, 8>(B.t2, &P.s2pw[0][0], P.s2b, P.alpha, B.h);
   pointwise<V, 64, 8, 16, 16, 8, 8, 8, 9>(B.h, &P.c2w[0][0], P.c2b, P.alpha, B.c3);
   depthwise<V, 8, 8, 8, 4>(B.c3, &P.s3dw[0][0], B.t3);
-  pointwise<V, 16, 4, 32, 32, 20, 24, 24, 4>(B.t3, &P.s3pw[0][0], P.s3b, P.alpha, B.m);
-  pointwise<V, 16, 4, 20, 24, 12, 16, 16, 5>(B.m, &P.c3w[0][0], P.c3b, P.alpha, B.c4);
+#if defined(__AVX2__) && defined(__FMA__)
+  if constexpr(V::W == 8) // 20 and 12 outputs: 2 and 1 full vectors + 4 (4-wide levels: no padding anyway)
+  {
+    pointwiseHalfTail<16, 4, 32, 32, 2, 24, 24, 4>(B.t3, &P.s3pw[0][0], P.s3b, &P.s3pwT[0][0], P.s3bT, P.alpha, B.m);
+    pointwiseHalfTail<16, 4, 20, 24, 1, 16, 16, 5>(B.m, &P.c3w[0][0], P.c3b, &P.c3wT[0][0], P.c3bT, P.alpha, B.c4);
+  }
+  else
+#endif
+  {
+    pointwise<V, 16, 4, 32, 32, 20, 24, 24, 4>(B.t3, &P.s3pw[0][0], P.s3b, P.alpha, B.m);
+    pointwise<V, 16, 4, 20, 24, 12, 16, 16, 5>(B.m, &P.c3w[0][0], P.c3b, P.alpha, B.c4);
+  }
   depthwise<V, 4, 12, 16, 8>(B.c4, &P.s4dw[0][0], B.t4);
   pointwise<V, 4, 2, 96, 96, 32, 32, 32, 2>(B.t4, &P.s4pw[0][0], P.s4b, P.alpha, B.n);
   pointwise<V, 4, 2, 32, 32, 16, 16, 16, 2>(B.n, &P.c4w[0][0], P.c4b, P.alpha, B.p);

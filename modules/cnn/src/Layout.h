@@ -54,8 +54,12 @@ struct alignas(64) Packed
   alignas(32) float s3dw[9][32];
   alignas(32) float s3pw[32][24];
   alignas(32) float s3b[24];
+  alignas(32) float s3pwT[16][8]; // sep3 outputs 16..19 by input-channel pair, for pointwiseHalfTail (AVX2)
+  alignas(32) float s3bT[8];
   alignas(32) float c3w[20][16];
   alignas(32) float c3b[16];
+  alignas(32) float c3wT[10][8]; // conv3 outputs 8..11 alike
+  alignas(32) float c3bT[8];
   alignas(32) float s4dw[9][96];
   alignas(32) float s4pw[96][32];
   alignas(32) float s4b[32];
