@@ -388,7 +388,7 @@ EEB_INLINE void pointwiseHalfTail(const float* in, const float* w, const float* 
                                   float alpha, float* out)
 {
   using V = VAvx;
-  constexpr int PB = pixelBlock(NVF + 1, NPIX, 12) < 2 ? 2 : pixelBlock(NVF + 1, NPIX, 12);
+  constexpr int PB1 = pixelBlock(NVF + 1, NPIX, 12), PB = PB1 < 2 ? 2 : PB1; // pixels come in hadd pairs
   static_assert(CIN % 2 == 0 && NPIX % PB == 0 && PW % 2 == 0, "pointwiseHalfTail: pixel and channel pairs");
   static_assert(8 * NVF + 4 <= WS && 8 * NVF + 4 <= OUT_STRIDE && IN_STRIDE % 4 == 0 && OUT_STRIDE % 4 == 0,
                 "pointwiseHalfTail: padded widths");
