@@ -71,31 +71,44 @@ void testDepthwise(Rng& r)
 }
 
 // ---------------------------------------------------------------- pointwise
+/// Random pointwise case: input A [npix][inStride], Keras weights Wk [cin][cout] and Bias, the engine's
+/// padded weights Wt [cin][ws] and bias (zero beyond cout), output C filled with a marker.
+void pointwiseCase(Rng& r, int npix, int cin, int inStride, int cout, int ws, float* bias, int outSize)
+{
+  fill(A, npix * inStride, r, -2.f, 2.f);
+  fill(Wk, cin * cout, r);
+  fill(Bias, cout, r);
+  for(int i = 0; i < cin * ws; ++i)
+    Wt[i] = 0.f;
+  for(int c = 0; c < cin; ++c)
+    for(int o = 0; o < cout; ++o)
+      Wt[c * ws + o] = Wk[c * cout + o];
+  for(int o = 0; o < cout; ++o)
+    bias[o] = Bias[o];
+  for(int i = 0; i < outSize; ++i)
+    C[i] = 12345.f;
+}
+
+/// The reference of a pointwiseCase into D [npix][cout]: 1x1 conv + bias + LeakyReLU.
+void pointwiseReference(int npix, int cin, int inStride, int cout, float alpha)
+{
+  for(int p = 0; p < npix; ++p)
+    for(int c = 0; c < cin; ++c)
+      Bf[p * cin + c] = A[p * inStride + c];
+  cnn::ref::pointwise(Bf, npix, cin, Wk, Bias, cout, D);
+  cnn::ref::leakyRelu(D, npix * cout, alpha);
+}
+
 template <class V, int NPIX, int PW, int CIN, int IN_STRIDE, int COUT, int WS, int OUT_STRIDE, int OUT_ROWPIX>
 void testPointwise(Rng& r)
 {
   constexpr int NV = (COUT + V::W - 1) / V::W;
   const float alpha = r.next(0.f, 0.5f);
-  fill(A, NPIX * IN_STRIDE, r, -2.f, 2.f);
-  fill(Wk, CIN * COUT, r);
-  fill(Bias, COUT, r);
-  for(int i = 0; i < CIN * WS; ++i)
-    Wt[i] = 0.f;
-  for(int c = 0; c < CIN; ++c)
-    for(int o = 0; o < COUT; ++o)
-      Wt[c * WS + o] = Wk[c * COUT + o];
   alignas(64) float bias[256] = {};
-  for(int o = 0; o < COUT; ++o)
-    bias[o] = Bias[o];
   constexpr int rows = (NPIX + PW - 1) / PW + 1, outSize = rows * OUT_ROWPIX * OUT_STRIDE;
-  for(int i = 0; i < outSize; ++i)
-    C[i] = 12345.f;
+  pointwiseCase(r, NPIX, CIN, IN_STRIDE, COUT, WS, bias, outSize);
   cnn::kernels::pointwise<V, NPIX, PW, CIN, IN_STRIDE, COUT, WS, OUT_STRIDE, OUT_ROWPIX>(A, Wt, bias, alpha, C);
-  for(int p = 0; p < NPIX; ++p)
-    for(int c = 0; c < CIN; ++c)
-      Bf[p * CIN + c] = A[p * IN_STRIDE + c];
-  cnn::ref::pointwise(Bf, NPIX, CIN, Wk, Bias, COUT, D);
-  cnn::ref::leakyRelu(D, NPIX * COUT, alpha);
+  pointwiseReference(NPIX, CIN, IN_STRIDE, COUT, alpha);
   for(int p = 0; p < NPIX; ++p)
   {
     const float* o = C + ((p / PW) * OUT_ROWPIX + p % PW) * OUT_STRIDE;
@@ -123,17 +136,9 @@ void testPointwiseHalfTail(Rng& r)
 {
   constexpr int COUT = 8 * NVF + 4;
   const float alpha = r.next(0.f, 0.5f);
-  fill(A, NPIX * IN_STRIDE, r, -2.f, 2.f);
-  fill(Wk, CIN * COUT, r);
-  fill(Bias, COUT, r);
-  for(int i = 0; i < CIN * WS; ++i)
-    Wt[i] = 0.f;
-  for(int c = 0; c < CIN; ++c)
-    for(int o = 0; o < COUT; ++o)
-      Wt[c * WS + o] = Wk[c * COUT + o];
   alignas(64) float bias[256] = {}, tailW[64][8] = {}, tailB[8] = {};
-  for(int o = 0; o < COUT; ++o)
-    bias[o] = Bias[o];
+  constexpr int rows = NPIX / PW + 1, outSize = rows * OUT_ROWPIX * OUT_STRIDE;
+  pointwiseCase(r, NPIX, CIN, IN_STRIDE, COUT, WS, bias, outSize);
   for(int o = 0; o < 4; ++o) // input-channel pairs, as BallNetwork.cpp packs them
   {
     for(int i = 0; i < CIN / 2; ++i)
@@ -141,16 +146,9 @@ void testPointwiseHalfTail(Rng& r)
         tailW[i][2 * o + l] = Wk[(2 * i + l) * COUT + 8 * NVF + o];
     tailB[2 * o] = Bias[8 * NVF + o];
   }
-  constexpr int rows = NPIX / PW + 1, outSize = rows * OUT_ROWPIX * OUT_STRIDE;
-  for(int i = 0; i < outSize; ++i)
-    C[i] = 12345.f;
   cnn::kernels::pointwiseHalfTail<NPIX, PW, CIN, IN_STRIDE, NVF, WS, OUT_STRIDE, OUT_ROWPIX>(A, Wt, bias, &tailW[0][0],
                                                                                            tailB, alpha, C);
-  for(int p = 0; p < NPIX; ++p)
-    for(int c = 0; c < CIN; ++c)
-      Bf[p * CIN + c] = A[p * IN_STRIDE + c];
-  cnn::ref::pointwise(Bf, NPIX, CIN, Wk, Bias, COUT, D);
-  cnn::ref::leakyRelu(D, NPIX * COUT, alpha);
+  pointwiseReference(NPIX, CIN, IN_STRIDE, COUT, alpha);
   int touched = 0;
   for(int y = 0; y < rows; ++y)
     for(int x = 0; x < OUT_ROWPIX; ++x)
