@@ -357,8 +357,7 @@ float BallNetwork::stage1(const std::uint8_t* patch, Scratch& scratch) const
   scratch.featuresLevel = int(level_);
   if(const auto* fns = levelFns(level_))
   {
-    fns->features(*packed_, patch, b);
-    return sigmoid(fns->exitLogit(*packed_, b));
+    return sigmoid(fns->stage1(*packed_, patch, b));
   }
   return ref::stage1(*folded_, patch, b.fRef);
 }

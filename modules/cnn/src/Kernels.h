@@ -127,89 +127,90 @@ constexpr InputMasks makeInputMasks()
 }
 constexpr InputMasks kInputMasks = makeInputMasks(); // internal linkage: no symbol shared between levels
 
-/// The 8-wide conversion gathers bytes straight into int32 lanes: 8 values of one channel and column
-/// parity of a half row (columns 16h + 8L + 2d + parity, 128-bit lane L, dword d) come from two
-/// 32-byte sources whose 128-bit lanes start at byte srcBase(h, L, s) of the row (s = 0, 1; clamped so
-/// that no load passes the row's 96 bytes). Masks: [half][channel][parity][source][byte].
-constexpr int srcBase(int h, int lane, int s)
+/// uint8 RGB 32x32 HWC, half h (16 pixels) of row r -> float, layout detail::Buffers::x (planes split by
+/// column parity), 4-wide.
+EEB_INLINE void convertHalfRow4(const std::uint8_t* patch, float* x, int r, int h)
 {
-  const int b = 48 * h + 24 * lane + 16 * s;
-  return b > 80 ? 80 : b;
+  float* dst = x + r * detail::kXRowStride + 8 * h;
+  const std::uint8_t* src = patch + r * 96 + h * 48;
+  const __m128i l0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src)),
+                l1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + 16)),
+                l2 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + 32));
+  EEB_UNROLL
+  for(int c = 0; c < 3; ++c)
+  {
+    const __m128i* m = reinterpret_cast<const __m128i*>(kInputMasks.m[c]);
+    const __m128i v = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(l0, _mm_load_si128(m)),
+                                                _mm_shuffle_epi8(l1, _mm_load_si128(m + 1))),
+                                   _mm_shuffle_epi8(l2, _mm_load_si128(m + 2)));
+    float* e = dst + c * detail::kXPlane + detail::kXPlaneE;
+    float* o = dst + c * detail::kXPlane + detail::kXPlaneO;
+    _mm_store_ps(e, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(v)));
+    _mm_store_ps(e + 4, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_srli_si128(v, 4))));
+    _mm_store_ps(o, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_srli_si128(v, 8))));
+    _mm_store_ps(o + 4, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_srli_si128(v, 12))));
+  }
 }
-struct InputMasks8
-{
-  alignas(32) std::int8_t m[2][3][2][2][32];
-};
-constexpr InputMasks8 makeInputMasks8()
-{
-  InputMasks8 k{};
-  for(int h = 0; h < 2; ++h)
-    for(int c = 0; c < 3; ++c)
-      for(int par = 0; par < 2; ++par)
-        for(int s = 0; s < 2; ++s)
-          for(int lane = 0; lane < 2; ++lane)
-            for(int d = 0; d < 4; ++d)
-            {
-              const int b = 3 * (16 * h + 8 * lane + 2 * d + par) + c, b0 = srcBase(h, lane, 0), b1 = srcBase(h, lane, 1);
-              const bool in0 = b >= b0 && b < b0 + 16, mine = s == 0 ? in0 : !in0 && b >= b1 && b < b1 + 16;
-              for(int i = 0; i < 4; ++i) // byte i of dword d: the value's byte, then zeros
-                k.m[h][c][par][s][lane * 16 + d * 4 + i] =
-                  i == 0 && mine ? static_cast<std::int8_t>(b - (s == 0 ? b0 : b1)) : static_cast<std::int8_t>(-1);
-            }
-  return k;
-}
-constexpr InputMasks8 kInputMasks8 = makeInputMasks8();
 
-/// uint8 RGB 32x32 HWC rows [r0, r1) -> float, layout detail::Buffers::x (planes split by column parity).
+#if defined(__AVX2__)
+/// 8-wide: a whole row at once, the two half rows in the two 128-bit lanes: the 4-wide byte shuffles
+/// (3 per channel), then vpmovzxbd from a stack copy (a load, not a shuffle) -> 12 float vectors.
+EEB_INLINE void convertRow8(const std::uint8_t* patch, float* x, int r)
+{
+  const std::uint8_t* row = patch + r * 96;
+  __m256i l[3];
+  EEB_UNROLL
+  for(int k = 0; k < 3; ++k)
+    l[k] = _mm256_loadu2_m128i(reinterpret_cast<const __m128i*>(row + 48 + 16 * k),
+                               reinterpret_cast<const __m128i*>(row + 16 * k));
+  alignas(32) std::uint8_t bytes[3][32]; // [channel][half][8 even, 8 odd]
+  EEB_UNROLL
+  for(int c = 0; c < 3; ++c)
+  {
+    const __m128i* m = reinterpret_cast<const __m128i*>(kInputMasks.m[c]);
+    const __m256i v = _mm256_or_si256(_mm256_or_si256(_mm256_shuffle_epi8(l[0], _mm256_broadcastsi128_si256(_mm_load_si128(m))),
+                                                      _mm256_shuffle_epi8(l[1], _mm256_broadcastsi128_si256(_mm_load_si128(m + 1)))),
+                                      _mm256_shuffle_epi8(l[2], _mm256_broadcastsi128_si256(_mm_load_si128(m + 2))));
+    _mm256_store_si256(reinterpret_cast<__m256i*>(bytes[c]), v);
+  }
+  EEB_UNROLL
+  for(int c = 0; c < 3; ++c)
+    EEB_UNROLL
+    for(int h = 0; h < 2; ++h)
+      EEB_UNROLL
+      for(int par = 0; par < 2; ++par)
+      {
+        const __m256i v = _mm256_cvtepu8_epi32(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(bytes[c] + 16 * h + 8 * par)));
+        _mm256_store_ps(x + r * detail::kXRowStride + c * detail::kXPlane + (par ? detail::kXPlaneO : detail::kXPlaneE) + 8 * h,
+                        _mm256_cvtepi32_ps(v));
+      }
+}
+#endif
+
+/// Part 0 or 1 of row r of the conversion (the unit of the kernels' fill hooks): 4-wide: half row
+/// `part`; 8-wide: the whole row in part 0.
+template <class V>
+EEB_INLINE void convertRowPart(const std::uint8_t* patch, float* x, int r, int part)
+{
+#if defined(__AVX2__)
+  if constexpr(V::W == 8)
+  {
+    if(part == 0)
+      convertRow8(patch, x, r);
+    return;
+  }
+#endif
+  convertHalfRow4(patch, x, r, part);
+}
+
+/// Rows [r0, r1) of the conversion.
 template <class V>
 EEB_INLINE void convertInputRows(const std::uint8_t* patch, float* x, int r0, int r1)
 {
   for(int r = r0; r < r1; ++r)
     EEB_UNROLL
     for(int h = 0; h < 2; ++h)
-    {
-      float* dst = x + r * detail::kXRowStride + 8 * h;
-      if constexpr(V::W == 8)
-      {
-        const std::uint8_t* row = patch + r * 96;
-        const __m256i s0 = _mm256_loadu2_m128i(reinterpret_cast<const __m128i*>(row + srcBase(h, 1, 0)),
-                                               reinterpret_cast<const __m128i*>(row + srcBase(h, 0, 0)));
-        const __m256i s1 = _mm256_loadu2_m128i(reinterpret_cast<const __m128i*>(row + srcBase(h, 1, 1)),
-                                               reinterpret_cast<const __m128i*>(row + srcBase(h, 0, 1)));
-        EEB_UNROLL
-        for(int c = 0; c < 3; ++c)
-          EEB_UNROLL
-          for(int par = 0; par < 2; ++par)
-          {
-            const __m256i* m = reinterpret_cast<const __m256i*>(kInputMasks8.m[h][c][par]);
-            const __m256i v = _mm256_or_si256(_mm256_shuffle_epi8(s0, _mm256_load_si256(m)),
-                                              _mm256_shuffle_epi8(s1, _mm256_load_si256(m + 1)));
-            _mm256_store_ps(dst + c * detail::kXPlane + (par ? detail::kXPlaneO : detail::kXPlaneE),
-                            _mm256_cvtepi32_ps(v));
-          }
-      }
-      else
-      {
-        const std::uint8_t* src = patch + r * 96 + h * 48;
-        const __m128i l0 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src)),
-                      l1 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + 16)),
-                      l2 = _mm_loadu_si128(reinterpret_cast<const __m128i*>(src + 32));
-        EEB_UNROLL
-        for(int c = 0; c < 3; ++c)
-        {
-          const __m128i* m = reinterpret_cast<const __m128i*>(kInputMasks.m[c]);
-          const __m128i v = _mm_or_si128(_mm_or_si128(_mm_shuffle_epi8(l0, _mm_load_si128(m)),
-                                                      _mm_shuffle_epi8(l1, _mm_load_si128(m + 1))),
-                                         _mm_shuffle_epi8(l2, _mm_load_si128(m + 2)));
-          float* e = dst + c * detail::kXPlane + detail::kXPlaneE;
-          float* o = dst + c * detail::kXPlane + detail::kXPlaneO;
-          _mm_store_ps(e, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(v)));
-          _mm_store_ps(e + 4, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_srli_si128(v, 4))));
-          _mm_store_ps(o, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_srli_si128(v, 8))));
-          _mm_store_ps(o + 4, _mm_cvtepi32_ps(_mm_cvtepu8_epi32(_mm_srli_si128(v, 12))));
-        }
-      }
-    }
+      convertRowPart<V>(patch, x, r, h);
 }
 
 /// uint8 RGB 32x32 HWC -> float, layout detail::Buffers::x.
@@ -219,12 +220,19 @@ EEB_INLINE void convertInput(const std::uint8_t* patch, float* x)
   convertInputRows<V>(patch, x, 0, 32);
 }
 
+/// The default of the kernels' fill hooks: no work to interleave.
+struct NoFill
+{
+  EEB_INLINE void operator()(int) const {}
+};
+
 // ---------------------------------------------------------------- first depthwise (planar, row pairs)
 /// Depthwise 3x3 s2 on the converted input, output rows y and y + 1 (y even) of the three channels.
 /// w: [3 channels][9 taps]. t1: planar [16 y][3 c][16 x]. Two rows per pass: each weight is loaded
-/// once for both, and their shared input row once.
-template <class V>
-EEB_INLINE void depthwiseInputRows(const float* x, const float* w, float* t1, int y)
+/// once for both, and their shared input row once. fill(c) runs after channel c: shuffle-port work
+/// placed between the FMA blocks, close enough for the scheduler to overlap the two.
+template <class V, class Fill = NoFill>
+EEB_INLINE void depthwiseInputRows(const float* x, const float* w, float* t1, int y, Fill fill = {})
 {
   constexpr int NV = 16 / V::W, PB = NV > 2 ? 2 : NV; // vectors per row, in flight per row
   EEB_UNROLL
@@ -269,6 +277,7 @@ EEB_INLINE void depthwiseInputRows(const float* x, const float* w, float* t1, in
         for(int b = 0; b < PB; ++b)
           V::store(t1 + ((y + k) * 3 + c) * 16 + (v0 + b) * V::W, acc[k][b]);
     }
+    fill(c);
   }
 }
 
@@ -456,8 +465,8 @@ EEB_INLINE void pointwiseHalfTail(const float* in, const float* w, const float* 
 /// max pool, where it is monotonic and so commutes; conv1Planar on load), which keeps 2 of every 5
 /// vector operations of this layer out of stage 1. wb: [32][8] pre-broadcast: weight (c, o) at row
 /// c*8+o (c < 3), bias o at row 24+o.
-template <class V>
-EEB_INLINE void pointwiseInputPlanarRow(const float* t1, const float* wb, float* f, int y)
+template <class V, class Fill = NoFill>
+EEB_INLINE void pointwiseInputPlanarRow(const float* t1, const float* wb, float* f, int y, Fill fill = {})
 {
   constexpr int W = V::W, NB = 16 / W, XB = NB > 2 ? 2 : NB; // blocks per pass share the weight loads
   EEB_UNROLL
@@ -492,6 +501,8 @@ EEB_INLINE void pointwiseInputPlanarRow(const float* t1, const float* wb, float*
         acc = V::fma(b[k], wbl, acc);
         V::store(f + ((y * NB + xb0 + k) * 8 + o) * W, acc);
       }
+      if(o % 4 == 3)
+        fill(o / 4); // see depthwiseInputRows
     }
   }
 }
@@ -598,29 +609,35 @@ EEB_INLINE void denseHead(const float* in, const float* w, const float* b, float
 }
 
 // ---------------------------------------------------------------- the network
-template <class V>
-EEB_INLINE float exitLogit(const detail::Packed& P, const detail::Buffers& B)
+/// Stage 1's features into B.f; with EXIT, then the exit logit. (The exit rows interleaved into the
+/// row loop, each pooled row once its two feature rows exist, measured slower: docs/cnn.md.)
+template <class V, class V4, bool EXIT>
+EEB_INLINE float features(const detail::Packed& P, const std::uint8_t* patch, detail::Buffers& B)
 {
-  if constexpr(V::W == 8)
-    return exitLogitPlanar<V>(B.f, P.ew8, P.alpha, P.exitBias);
-  else
-    return exitLogitPlanar<V>(B.f, P.ew4, P.alpha, P.exitBias);
-}
-
-template <class V, class V4>
-EEB_INLINE void features(const detail::Packed& P, const std::uint8_t* patch, detail::Buffers& B)
-{
-  // row-interleaved so the shuffle-port-bound conversion overlaps the FMA-bound convolution;
-  // converted one row pair ahead (no store-forwarding stalls on the unaligned E+1 loads)
+  // Row-interleaved so the shuffle-port-bound conversion overlaps the FMA-bound convolution; converted
+  // one row pair ahead (no store-forwarding stalls on the unaligned E+1 loads). 8-wide: each row pair's
+  // conversion is spread over the FMA blocks (the fill hooks), 4 rows in 8 slots; the 4-wide level
+  // measured faster with it in one block.
+  constexpr bool kSpread = V::W == 8;
   convertInputRows<V>(patch, B.x, 0, 9);
   for(int y = 0; y < 16; y += 2)
   {
-    if(y < 12)
-      convertInputRows<V>(patch, B.x, 2 * y + 9, 2 * y + 13 > 32 ? 32 : 2 * y + 13);
-    depthwiseInputRows<V>(B.x, &P.l1dw[0][0], B.t1, y);
-    pointwiseInputPlanarRow<V>(B.t1, &P.l1pwB[0][0], B.f, y);
-    pointwiseInputPlanarRow<V>(B.t1, &P.l1pwB[0][0], B.f, y + 1);
+    const int r0 = 2 * y + 9; // this row pair converts input rows r0 .. r0 + 3 (< 32)
+    if(!kSpread && y < 12)
+      convertInputRows<V>(patch, B.x, r0, r0 + 4 > 32 ? 32 : r0 + 4);
+    const auto fill = [&](int k) {
+      const int r = r0 + k / 2;
+      if(kSpread && r < 32)
+        convertRowPart<V>(patch, B.x, r, k % 2);
+    };
+    depthwiseInputRows<V>(B.x, &P.l1dw[0][0], B.t1, y, [&](int c) { fill(c); });
+    pointwiseInputPlanarRow<V>(B.t1, &P.l1pwB[0][0], B.f, y, [&](int k) { fill(3 + k); });
+    pointwiseInputPlanarRow<V>(B.t1, &P.l1pwB[0][0], B.f, y + 1, [&](int k) { fill(5 + k); });
+    fill(7);
   }
+  if constexpr(EXIT)
+    return exitLogitPlanar<V>(B.f, V::W == 8 ? P.ew8 : P.ew4, P.alpha, P.exitBias);
+  return 0.f;
 }
 
 template <class V, class V4>

@@ -6,9 +6,9 @@ namespace cnn::detail
 {
 namespace
 {
-void featuresImpl(const Packed& p, const std::uint8_t* patch, Buffers& b) { kernels::features<kernels::VSse, kernels::VSse>(p, patch, b); }
-float exitImpl(const Packed& p, const Buffers& b) { return kernels::exitLogit<kernels::VSse>(p, b); }
+void featuresImpl(const Packed& p, const std::uint8_t* patch, Buffers& b) { kernels::features<kernels::VSse, kernels::VSse, false>(p, patch, b); }
+float stage1Impl(const Packed& p, const std::uint8_t* patch, Buffers& b) { return kernels::features<kernels::VSse, kernels::VSse, true>(p, patch, b); }
 void stage2Impl(const Packed& p, Buffers& b, float* out4) { kernels::stage2<kernels::VSse, kernels::VSse>(p, b, out4); }
 } // namespace
-const LevelFns kSse42 = {featuresImpl, exitImpl, stage2Impl};
+const LevelFns kSse42 = {featuresImpl, stage1Impl, stage2Impl};
 } // namespace cnn::detail

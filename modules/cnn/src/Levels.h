@@ -8,8 +8,8 @@ namespace cnn::detail
 {
 struct LevelFns
 {
-  void (*features)(const Packed&, const std::uint8_t*, Buffers&);
-  float (*exitLogit)(const Packed&, const Buffers&);
+  void (*features)(const Packed&, const std::uint8_t*, Buffers&); // the features alone (full pass)
+  float (*stage1)(const Packed&, const std::uint8_t*, Buffers&); // the features and the exit logit
   void (*stage2)(const Packed&, Buffers&, float* out4); // out4[0] is the logit
 };
 #ifdef EEBALL_CNN_HAVE_SSE42
