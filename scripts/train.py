@@ -202,6 +202,9 @@ def main():
                     help="exit checkpoint kept, chosen on calibration: score = exit share within the recall "
                          "cost (a mean over all patches), or loss")
     ap.add_argument("--minutes", type=float, default=40, help="time budget of the CNN phase")
+    ap.add_argument("--exit-target", choices=["cnn", "label"], default="cnn",
+                    help="exit training targets: cnn = ball AND accepted by the frozen CNN (what the exit's "
+                         "recall cost counts), label = the ball labels")
     ap.add_argument("--exit-minutes", type=float, default=10, help="time budget of the exit phase")
     ap.add_argument("--aug-ramp", type=int, default=4)
     ap.add_argument("--photometric-from", type=int, default=3)
@@ -266,18 +269,24 @@ def main():
     ee = M.build_ee_cnn(cnn)
     for layer in cnn.layers:
         layer.trainable = False
-    exit_model = keras.Model(ee.input, ee.outputs[0], name="ball_exit_train")
-
     # the base is frozen: its calibration confidences and acceptance threshold are fixed for this phase
     lab = ca["label"].astype(int)
     cnn_conf = cnn.predict(xc, batch_size=2048, verbose=0)[:, 0]
     accept = C.acceptance_threshold(cnn_conf, lab)
+    if args.exit_target == "cnn":  # the exit learns the CNN's decision (loss.cnn_decision_targets)
+        both = keras.layers.Concatenate(name="exit_and_cnn_conf")([ee.outputs[0], ee.outputs[1][:, :1]])
+        exit_model = keras.Model(ee.input, both, name="ball_exit_train")
+        exit_loss = L.make_exit_loss(cnn_accept=accept)
+    else:
+        exit_model = keras.Model(ee.input, ee.outputs[0], name="ball_exit_train")
+        exit_loss = L.make_exit_loss()
+    log(f"exit targets: {args.exit_target} (CNN acceptance threshold on calibration {accept:.6g})")
 
     def exit_stats(exit_conf):
         _, info = C.exit_threshold(exit_conf, cnn_conf, lab, accept, args.max_recall_cost / 100)
         return {"exit_share": info["exit_share"], "recall_cost_points": info["recall_cost_points"],
                 "score": info["exit_share"]}
-    s2 = fit_phase("exit", exit_model, L.make_exit_loss(), x, t, xc, tc, args, logger, ckpt, args.exit_epochs,
+    s2 = fit_phase("exit", exit_model, exit_loss, x, t, xc, tc, args, logger, ckpt, args.exit_epochs,
                    args.exit_patience, args.exit_lr, args.exit_minutes * 60,
                    lambda e: A.schedule(last_aug_epoch + e, args.aug_ramp, args.photometric_from), exit_stats,
                    args.exit_select)
@@ -298,7 +307,8 @@ def main():
                "calib": D.class_table(ca), "cnn": s1, "exit": s2, "thresholds": thr,
                "params": {"cnn": int(cnn.count_params()), "exit": int(ee.get_layer("exit_dense").count_params())},
                "loss": {"gamma": L.GAMMA, "alpha": L.ALPHA, "beta": L.BETA, "kappa": L.KAPPA, "w_c": L.W_C,
-                        "w_p": L.W_P, "cnn_cells": L.CNN_CELLS, "exit_cells": L.EXIT_CELLS},
+                        "w_p": L.W_P, "cnn_cells": L.CNN_CELLS, "exit_cells": L.EXIT_CELLS,
+                        "exit_target": args.exit_target},
                "args": vars(args)}
 
     # ---- 4. export

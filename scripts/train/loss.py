@@ -13,6 +13,7 @@ Formulas (p = predicted confidence, clipped to [eps, 1 - eps], y = label):
     yhat   = stop_gradient(p >= 0.5)
     w_cell = w_tp (y=1, yhat=1) | w_fn (y=1, yhat=0) | w_fp (y=0, yhat=1) | w_tn (y=0, yhat=0)
              CNN: w_fp = 1000, others 1.    Early exit: w_fn = 100, others 1.
+    Early exit targets (train.py --exit-target cnn, the default): y = label AND (CNN conf >= accept).
     L_conf = sum(w_s * w_cell * FL) / N
     L_pos  = sum(y * (|x - cx| + |y - cy|)) / max(1, sum(y))           (Manhattan, patch px)
     L      = w_c * L_conf + w_p * L_pos                                 (w_c = 1.0, w_p = 0.5)
@@ -75,10 +76,23 @@ def make_cnn_loss(w_c=W_C, w_p=W_P, cells=None, **kw):
     return cnn_loss
 
 
-def make_exit_loss(cells=None, **kw):
+def cnn_decision_targets(y_true, cnn_conf, accept):
+    """Exit targets from the frozen CNN: a patch is positive only if it is a ball AND the CNN accepts it.
+    The exit's cost is the CNN's true positives it rejects; a ball the CNN rejects anyway costs nothing
+    when it exits, so it is trained as background instead of as the hardest positive."""
+    keep = tf.stop_gradient(tf.cast(cnn_conf >= accept, tf.float32))
+    return tf.concat([y_true[:, :1] * keep[:, None], y_true[:, 1:]], axis=1)
+
+
+def make_exit_loss(cells=None, cnn_accept=None, **kw):
+    """Exit loss on y_pred [N, 1] (targets: the labels) or, with cnn_accept, on y_pred [N, 2] =
+    [exit confidence, CNN confidence] (targets: cnn_decision_targets)."""
     cells = dict(EXIT_CELLS if cells is None else cells)
 
     def exit_loss(y_true, y_pred):
         y_true = tf.cast(y_true, tf.float32)
-        return confidence_loss(y_true, tf.cast(y_pred, tf.float32)[:, 0], cells, **kw)
+        y_pred = tf.cast(y_pred, tf.float32)
+        if cnn_accept is not None:
+            y_true = cnn_decision_targets(y_true, y_pred[:, 1], cnn_accept)
+        return confidence_loss(y_true, y_pred[:, 0], cells, **kw)
     return exit_loss

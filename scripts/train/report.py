@@ -107,7 +107,8 @@ def main():
           f"this run {run['seconds'] / 60:.1f} min on this machine (2 cores, no GPU)",
           f"- loss: focal gamma {run['loss']['gamma']}, alpha {run['loss']['alpha']}, w_c {run['loss']['w_c']}, "
           f"w_p {run['loss']['w_p']}, CNN cells {run['loss']['cnn_cells']}, exit cells {run['loss']['exit_cells']}, "
-          f"sample weight 1 + {run['loss']['beta']} v (1 - {run['loss']['kappa']} c)",
+          f"sample weight 1 + {run['loss']['beta']} v (1 - {run['loss']['kappa']} c), exit targets "
+          f"{run['loss'].get('exit_target', 'label')} (train.py --exit-target)",
           f"- calibration: {json.dumps(run['thresholds']['calibration'])}",
           f"- seed {run['args']['seed']}, batch {run['args']['batch']}, lr {run['args']['lr']}", "",
           "## Commands", "", "```", a.train_command, a.eval_command, "```", ""]

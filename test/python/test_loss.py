@@ -91,3 +91,20 @@ def test_exit_loss_weights_missed_balls_by_100():
     fn = 100 * 4.0 * 0.5 * 0.7 ** 2 * -math.log(0.3)   # missed visible ball
     fp = 1 * 1.0 * 0.5 * 0.7 ** 2 * -math.log(0.3)     # a kept background patch costs little
     assert float(L.make_exit_loss()(y_true, e)) == pytest.approx((fn + fp) / 2, rel=1e-5)
+
+
+def test_exit_loss_on_cnn_decisions_treats_balls_the_cnn_rejects_as_background():
+    # [ball the CNN accepts, ball the CNN rejects, background the CNN accepts]; CNN accept threshold 0.6
+    y_true = t([[1, 16, 16, 1.0, 0], [1, 16, 16, 1.0, 0], [0, 16, 16, 0, 0]])
+    pred = t([[0.3, 0.9], [0.3, 0.2], [0.3, 0.9]])   # [exit confidence, CNN confidence]
+    kept_ball = 100 * 4.0 * 0.5 * 0.7 ** 2 * -math.log(0.3)   # the exit rejects a CNN true positive
+    as_background = 1 * 1.0 * 0.5 * 0.3 ** 2 * -math.log(0.7)  # exiting a ball the CNN misses is right
+    got = float(L.make_exit_loss(cnn_accept=0.6)(y_true, pred))
+    assert got == pytest.approx((kept_ball + 2 * as_background) / 3, rel=1e-5)
+    # the CNN-decision targets keep the other label columns and carry no gradient into the CNN output
+    with tf.GradientTape() as tape:
+        tape.watch(pred)
+        targets = L.cnn_decision_targets(y_true, pred[:, 1], 0.6)
+    np.testing.assert_array_equal(targets.numpy()[:, 0], [1, 0, 0])
+    np.testing.assert_array_equal(targets.numpy()[:, 1:], y_true.numpy()[:, 1:])
+    assert tape.gradient(targets, pred) is None
