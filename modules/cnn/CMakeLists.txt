@@ -2,7 +2,9 @@
 # Levels compiled in follow EEBALL_SIMD_RESOLVED: scalar < sse42 < avx2 (each includes the lower
 # ones); at run time BallNetwork picks the best level the CPU supports.
 set(EEBALL_CNN_SSE42_FLAGS -march=silvermont -mtune=silvermont CACHE STRING "Flags of the SSE4.2 level (NAO V6 Atom)")
-set(EEBALL_CNN_AVX2_FLAGS -mavx2 -mfma CACHE STRING "Flags of the AVX2 level")
+# -mtune only schedules (the code runs on any AVX2+FMA CPU); tuned for this project's machines (Sapphire
+# Rapids): the full pass 1.4 % faster than with the generic tuning (docs/cnn.md)
+set(EEBALL_CNN_AVX2_FLAGS -mavx2 -mfma -mtune=sapphirerapids CACHE STRING "Flags of the AVX2 level")
 
 add_library(eeball_cnn STATIC src/BallNetwork.cpp src/ModelFile.cpp src/Reference.cpp src/TestVectors.cpp)
 target_include_directories(eeball_cnn PUBLIC ${CMAKE_SOURCE_DIR}/modules)
