@@ -614,10 +614,11 @@ EEB_INLINE void denseHead(const float* in, const float* w, const float* b, float
 template <class V, class V4, bool EXIT>
 EEB_INLINE float features(const detail::Packed& P, const std::uint8_t* patch, detail::Buffers& B)
 {
-  // Row-interleaved so the shuffle-port-bound conversion overlaps the FMA-bound convolution; converted
-  // one row pair ahead (no store-forwarding stalls on the unaligned E+1 loads). 8-wide: each row pair's
-  // conversion is spread over the FMA blocks (the fill hooks), 4 rows in 8 slots; the 4-wide level
-  // measured faster with it in one block.
+  // Row-interleaved so the shuffle-port-bound conversion overlaps the FMA-bound convolution. The rows a
+  // row pair converts are first read two row pairs later (no store-forwarding stalls on the unaligned
+  // E+1 loads). 8-wide: the 4 rows are spread over the row pair's FMA blocks through the fill hooks
+  // (slots 0, 2, 4, 6: after the depthwise's channels 0 and 2 and after each pointwise row); the
+  // 4-wide level measured faster with them in one block.
   constexpr bool kSpread = V::W == 8;
   convertInputRows<V>(patch, B.x, 0, 9);
   for(int y = 0; y < 16; y += 2)
