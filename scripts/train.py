@@ -273,13 +273,11 @@ def main():
     lab = ca["label"].astype(int)
     cnn_conf = cnn.predict(xc, batch_size=2048, verbose=0)[:, 0]
     accept = C.acceptance_threshold(cnn_conf, lab)
-    if args.exit_target == "cnn":  # the exit learns the CNN's decision (loss.cnn_decision_targets)
-        both = keras.layers.Concatenate(name="exit_and_cnn_conf")([ee.outputs[0], ee.outputs[1][:, :1]])
-        exit_model = keras.Model(ee.input, both, name="ball_exit_train")
-        exit_loss = L.make_exit_loss(cnn_accept=accept)
-    else:
-        exit_model = keras.Model(ee.input, ee.outputs[0], name="ball_exit_train")
-        exit_loss = L.make_exit_loss()
+    on_cnn = args.exit_target == "cnn"  # the exit learns the CNN's decision (loss.cnn_decision_targets)
+    exit_out = (keras.layers.Concatenate(name="exit_and_cnn_conf")([ee.outputs[0], ee.outputs[1][:, :1]]) if on_cnn
+                else ee.outputs[0])
+    exit_model = keras.Model(ee.input, exit_out, name="ball_exit_train")
+    exit_loss = L.make_exit_loss(cnn_accept=accept if on_cnn else None)
     log(f"exit targets: {args.exit_target} (CNN acceptance threshold on calibration {accept:.6g})")
 
     def exit_stats(exit_conf):

@@ -631,7 +631,7 @@ EEB_INLINE float features(const detail::Packed& P, const std::uint8_t* patch, de
       if(kSpread && r < 32)
         convertRowPart<V>(patch, B.x, r, k % 2);
     };
-    depthwiseInputRows<V>(B.x, &P.l1dw[0][0], B.t1, y, [&](int c) { fill(c); });
+    depthwiseInputRows<V>(B.x, &P.l1dw[0][0], B.t1, y, fill);
     pointwiseInputPlanarRow<V>(B.t1, &P.l1pwB[0][0], B.f, y, [&](int k) { fill(3 + k); });
     pointwiseInputPlanarRow<V>(B.t1, &P.l1pwB[0][0], B.f, y + 1, [&](int k) { fill(5 + k); });
     fill(7);
