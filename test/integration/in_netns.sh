@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs a command in a fresh network namespace whose only interface is loopback,
 # with multicast routed over it: LCM udpm traffic of a test never reaches a real
-# interface (DESIGN.md). Needs root (or user namespaces).
+# interface (docs/architecture.md, "Processes"). Needs root (or user namespaces).
 set -euo pipefail
 if [ "${EEBALL_IN_NETNS:-}" = 1 ]; then
   exec "$@"
