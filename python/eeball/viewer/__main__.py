@@ -1,0 +1,3 @@
+from eeball.viewer.cli import main
+
+raise SystemExit(main())
