@@ -22,7 +22,8 @@ class Stop:
 
 
 def live(url: str, channels, stop: Stop, duration: float | None = None) -> Iterator[tuple[str, bytes, int]]:
-    """Messages of the given channels as they arrive, until stop is set or duration seconds passed."""
+    """Messages of the given channels as they arrive, until stop is set or duration seconds
+    passed. Subscribes at once: nothing published after this call returns is missed."""
     lc = lcm.LCM(url)
     queue = collections.deque()
 
@@ -30,15 +31,27 @@ def live(url: str, channels, stop: Stop, duration: float | None = None) -> Itera
         queue.append((channel, data, int(time.time() * 1e6)))
 
     subs = [lc.subscribe(c, on_message) for c in channels]
-    end = None if not duration else time.monotonic() + duration
-    try:
-        while not stop.flag and (end is None or time.monotonic() < end):
-            lc.handle_timeout(50)
-            while queue:
-                yield queue.popleft()
-    finally:
-        for s in subs:
-            lc.unsubscribe(s)
+
+    def messages():
+        end = None if not duration else time.monotonic() + duration
+        errors = 0
+        try:
+            while not stop.flag and (end is None or time.monotonic() < end):
+                try:
+                    lc.handle_timeout(50)
+                    errors = 0
+                except OSError:
+                    # a signal interrupts the wait (EINTR; the handler that sets stop runs right
+                    # after); a broken socket fails every time
+                    errors += 1
+                    if errors > 20:
+                        raise
+                while queue:
+                    yield queue.popleft()
+        finally:
+            for s in subs:
+                lc.unsubscribe(s)
+    return messages()
 
 
 def log_file(path: str, channels, stop: Stop, realtime: float = 0.0) -> Iterator[tuple[str, bytes, int]]:

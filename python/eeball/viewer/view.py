@@ -5,9 +5,9 @@ frame a percept or candidate list belongs to, so boxes sit on their own image):
 
   cameras/{top,bottom}              the camera image (JPEG, or raw RGB with jpeg_quality 0)
   cameras/<cam>/candidates          BALL_CANDIDATES boxes, class = the detector's decision
-                                    (annotation context on ``cameras``: grey not run, blue early
+                                    (annotation context on ``cameras``: grey not run, orange early
                                     exit, red rejected, green accepted)
-  cameras/<cam>/ball                BALL_PERCEPT circle when seen, labelled with its confidence
+  cameras/<cam>/ball                BALL_PERCEPT circle (cyan) when seen, labelled with its confidence
   cameras/<cam>/truth               SIM_GROUND_TRUTH ball box (simulator only)
   field/lines, field/goals          SPL field, static
   field/robot                       robot (SIM_GROUND_TRUTH robot pose, else --robot-pose)
@@ -34,13 +34,13 @@ from eeball.viewer import field, images
 CAMERAS = {0: "top", 1: "bottom"}
 IMAGE_CHANNELS = {"CAMERA_TOP": 0, "CAMERA_BOTTOM": 1}
 
-DECISIONS = [  # ball_candidate_t.DECISION_*: id, name, colour
+DECISIONS = [  # ball_candidate_t.DECISION_*: id, name, colour (those of the demo's annotated frames)
     (0, "not run", (150, 150, 150)),
-    (1, "early exit", (70, 140, 255)),
-    (2, "rejected", (255, 70, 50)),
-    (3, "accepted", (40, 230, 60)),
+    (1, "early exit", (255, 160, 0)),
+    (2, "rejected", (255, 40, 40)),
+    (3, "accepted", (0, 255, 0)),
 ]
-BALL_COLOUR = (255, 215, 0)
+BALL_COLOUR = (0, 230, 255)
 TRUTH_COLOUR = (255, 255, 255)
 ROBOT_COLOUR = (0, 160, 255)
 MODEL_COLOUR, LOST_COLOUR = (255, 120, 0), (140, 140, 140)
