@@ -1,14 +1,20 @@
-cmake_minimum_required(VERSION 3.20)
-project(eeball LANGUAGES C CXX)
+cmake_minimum_required(VERSION 3.24)  # $<LINK_LIBRARY:WHOLE_ARCHIVE,...> in exported targets
+project(eeball VERSION 0.7.0 LANGUAGES C CXX)
 
 # ---------------------------------------------------------------------------
 # Options
 # ---------------------------------------------------------------------------
-set(EEBALL_SIMD_LEVEL "auto" CACHE STRING
-    "Highest SIMD level compiled into the CNN engine: auto, scalar, sse42, avx2")
-set_property(CACHE EEBALL_SIMD_LEVEL PROPERTY STRINGS auto scalar sse42 avx2)
+# No CPU probing at build time: every level up to this one is compiled and BallNetwork picks the
+# best one the running CPU supports (a cross build for the NAO sets sse42, see cmake/nao-v6.cmake).
+set(EEBALL_CNN_MAX_LEVEL "avx2" CACHE STRING
+    "Highest SIMD level compiled into the CNN engine (all lower ones are compiled too): scalar, sse42, avx2")
+set_property(CACHE EEBALL_CNN_MAX_LEVEL PROPERTY STRINGS scalar sse42 avx2)
+if(NOT EEBALL_CNN_MAX_LEVEL MATCHES "^(scalar|sse42|avx2)$")
+  message(FATAL_ERROR "EEBALL_CNN_MAX_LEVEL must be scalar, sse42 or avx2 (got '${EEBALL_CNN_MAX_LEVEL}')")
+endif()
 option(EEBALL_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(EEBALL_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
+option(EEBALL_BUILD_TESTS "Build the ctest suite" ON)
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -18,6 +24,7 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static libraries can go into a team's shared objects
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
@@ -26,52 +33,45 @@ if(EEBALL_SANITIZE)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
-# Resolve "auto" to what the build machine can run.
-if(EEBALL_SIMD_LEVEL STREQUAL "auto")
-  include(CheckCXXSourceRuns)
-  set(CMAKE_REQUIRED_FLAGS "")
-  check_cxx_source_runs("int main(){__builtin_cpu_init();return (__builtin_cpu_supports(\"avx2\")&&__builtin_cpu_supports(\"fma\"))?0:1;}" EEBALL_CPU_HAS_AVX2)
-  check_cxx_source_runs("int main(){__builtin_cpu_init();return __builtin_cpu_supports(\"sse4.2\")?0:1;}" EEBALL_CPU_HAS_SSE42)
-  if(EEBALL_CPU_HAS_AVX2)
-    set(EEBALL_SIMD_RESOLVED avx2)
-  elseif(EEBALL_CPU_HAS_SSE42)
-    set(EEBALL_SIMD_RESOLVED sse42)
-  else()
-    set(EEBALL_SIMD_RESOLVED scalar)
-  endif()
-else()
-  set(EEBALL_SIMD_RESOLVED ${EEBALL_SIMD_LEVEL})
-endif()
-if(NOT EEBALL_SIMD_RESOLVED MATCHES "^(scalar|sse42|avx2)$")
-  message(FATAL_ERROR "EEBALL_SIMD_LEVEL must be auto, scalar, sse42 or avx2 (got '${EEBALL_SIMD_LEVEL}')")
-endif()
-message(STATUS "CNN engine SIMD level: ${EEBALL_SIMD_RESOLVED}")
+include(GNUInstallDirs)
+# Installed binaries find config/ and the models here (src/eeball/framework/DataPaths.h).
+set(EEBALL_INSTALL_DATADIR ${CMAKE_INSTALL_DATADIR}/eeball)
+set(EEBALL_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/eeball)
 
 # ---------------------------------------------------------------------------
-# Dependencies (DESIGN.md): LCM from the official wheel in .venv, OpenCV, Eigen
+# Dependencies: LCM from the official wheel in .venv, OpenCV, Eigen, toml++
 # ---------------------------------------------------------------------------
 find_package(lcm 1.5.3 REQUIRED CONFIG)
 include(${LCM_USE_FILE})
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
-find_package(PkgConfig REQUIRED)
 find_package(Threads REQUIRED)
 find_package(Java 11 COMPONENTS Development)
 find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
 
+include(cmake/EeballTargets.cmake)
+
 # ---------------------------------------------------------------------------
-# Messages: C++ headers, Python package and a Java jar for lcm-spy
+# Messages: C++ headers (eeball::messages), Python package and a Java jar for lcm-spy
 # ---------------------------------------------------------------------------
-file(GLOB EEBALL_LCM_FILES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/messages/*.lcm)
-set(EEBALL_LCMTYPES_DIR ${CMAKE_BINARY_DIR}/lcmtypes)
+file(GLOB EEBALL_LCM_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/messages/*.lcm)
+set(EEBALL_LCMTYPES_DIR ${PROJECT_BINARY_DIR}/lcmtypes)
 lcm_wrap_types(
   CPP_HEADERS spl_cpp_headers
   PYTHON_SOURCES spl_python_sources
   JAVA_SOURCES spl_java_sources
   DESTINATION ${EEBALL_LCMTYPES_DIR}
   ${EEBALL_LCM_FILES})
-lcm_add_library(spl_messages CPP ${spl_cpp_headers})
-target_include_directories(spl_messages INTERFACE ${EEBALL_LCMTYPES_DIR})
+add_custom_target(eeball_lcm_cpp_headers DEPENDS ${spl_cpp_headers})
+add_library(eeball_messages INTERFACE)
+add_dependencies(eeball_messages eeball_lcm_cpp_headers)
+target_include_directories(eeball_messages INTERFACE
+  $<BUILD_INTERFACE:${EEBALL_LCMTYPES_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/eeball/lcmtypes>)
+target_link_libraries(eeball_messages INTERFACE lcm)
+eeball_export(eeball_messages messages)
+install(DIRECTORY ${EEBALL_LCMTYPES_DIR}/spl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/eeball/lcmtypes
+        FILES_MATCHING PATTERN "*.hpp")
+
 add_custom_target(spl_python ALL DEPENDS ${spl_python_sources})
 # lcm-gen --python-no-init leaves the package without __init__.py
 add_custom_command(TARGET spl_python POST_BUILD
@@ -81,24 +81,42 @@ if(Java_FOUND)
   include(UseJava)
   get_target_property(LCM_JAR lcm-java JAR_FILE)
   add_jar(spl_types_jar SOURCES ${spl_java_sources} INCLUDE_JARS ${LCM_JAR}
-          OUTPUT_NAME spl_types OUTPUT_DIR ${CMAKE_BINARY_DIR}/lcmtypes)
+          OUTPUT_NAME spl_types OUTPUT_DIR ${EEBALL_LCMTYPES_DIR})
+  install_jar(spl_types_jar DESTINATION ${EEBALL_INSTALL_DATADIR}/java)
 else()
   message(WARNING "No Java compiler: the lcm-spy types jar is not built")
 endif()
 
 # ---------------------------------------------------------------------------
-# Code
+# Code: one folder per library, in dependency order (docs/architecture.md)
 # ---------------------------------------------------------------------------
-# EEBALL_SKIP: folders left out of this build (work in progress elsewhere)
-set(EEBALL_SKIP "" CACHE STRING "modules/ and test/ folders to leave out, e.g. \"cnn;perception\"")
-foreach(dir framework image representations infrastructure cnn perception modeling behaviour processes)
-  if(EXISTS ${CMAKE_SOURCE_DIR}/modules/${dir}/CMakeLists.txt AND NOT dir IN_LIST EEBALL_SKIP)
-    add_subdirectory(modules/${dir})
-  endif()
+foreach(dir framework representations image cnn infrastructure perception modeling behaviour processes)
+  add_subdirectory(src/eeball/${dir})
 endforeach()
 
-enable_testing()
-add_subdirectory(test)
+# ---------------------------------------------------------------------------
+# Install: headers, configs and models, the CMake package
+# ---------------------------------------------------------------------------
+install(DIRECTORY src/eeball DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
+        FILES_MATCHING PATTERN "*.h"
+        PATTERN "src/eeball/cnn/src" EXCLUDE     # the engine's kernels are private
+        PATTERN "tools" EXCLUDE)
+install(DIRECTORY config/ DESTINATION ${EEBALL_INSTALL_DATADIR}/config)
+install(FILES src/eeball/cnn/MODEL_FORMAT.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
+
+install(EXPORT eeballTargets NAMESPACE eeball:: DESTINATION ${EEBALL_INSTALL_CMAKEDIR})
+include(CMakePackageConfigHelpers)
+configure_package_config_file(cmake/eeballConfig.cmake.in ${PROJECT_BINARY_DIR}/eeballConfig.cmake
+  INSTALL_DESTINATION ${EEBALL_INSTALL_CMAKEDIR}
+  PATH_VARS EEBALL_INSTALL_DATADIR)
+write_basic_package_version_file(${PROJECT_BINARY_DIR}/eeballConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${PROJECT_BINARY_DIR}/eeballConfig.cmake ${PROJECT_BINARY_DIR}/eeballConfigVersion.cmake
+        DESTINATION ${EEBALL_INSTALL_CMAKEDIR})
+
+if(EEBALL_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(test)
+endif()
 if(EEBALL_FUZZ)
   add_subdirectory(fuzz)
 endif()

@@ -10,13 +10,13 @@
 #include <memory>
 #include <string>
 
-#include "framework/ModuleManager.h"
-#include "representations/BallCandidates.h"
-#include "representations/BallPatches.h"
-#include "representations/BallPrediction.h"
-#include "representations/CameraInfo.h"
-#include "representations/CameraMatrix.h"
-#include "representations/Image.h"
+#include "eeball/framework/ModuleManager.h"
+#include "eeball/representations/BallCandidates.h"
+#include "eeball/representations/BallPatches.h"
+#include "eeball/representations/BallPrediction.h"
+#include "eeball/representations/CameraInfo.h"
+#include "eeball/representations/CameraMatrix.h"
+#include "eeball/representations/Image.h"
 
 namespace
 {

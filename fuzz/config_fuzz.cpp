@@ -5,7 +5,7 @@
 #include <string>
 #include <string_view>
 
-#include "framework/ModuleManager.h"
+#include "eeball/framework/ModuleManager.h"
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
 {

@@ -7,10 +7,10 @@
 #include <memory>
 #include <string>
 
-#include "framework/ModuleManager.h"
-#include "representations/Image.h"
-#include "representations/ImageStatus.h"
-#include "representations/IncomingImage.h"
+#include "eeball/framework/ModuleManager.h"
+#include "eeball/representations/Image.h"
+#include "eeball/representations/ImageStatus.h"
+#include "eeball/representations/IncomingImage.h"
 
 namespace
 {

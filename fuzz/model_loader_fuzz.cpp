@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "cnn/BallNetwork.h"
-#include "cnn/ModelFile.h"
+#include "eeball/cnn/BallNetwork.h"
+#include "eeball/cnn/ModelFile.h"
 
 namespace
 {

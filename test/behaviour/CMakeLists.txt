@@ -1,5 +1,5 @@
 add_executable(ball_chaser_test ball_chaser_test.cpp)
-target_link_libraries(ball_chaser_test PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,eeball_behaviour>")
+target_link_libraries(ball_chaser_test PRIVATE eeball_behaviour)
 target_compile_definitions(ball_chaser_test PRIVATE EEBALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 foreach(c search approach fast_ball lost)
   add_test(NAME ball_chaser.${c} COMMAND ball_chaser_test ${c})

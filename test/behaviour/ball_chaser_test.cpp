@@ -4,9 +4,9 @@
 #include <string>
 
 #include "../common/Check.h"
-#include "framework/ModuleManager.h"
-#include "representations/BehaviourInput.h"
-#include "representations/BehaviourStatus.h"
+#include "eeball/framework/ModuleManager.h"
+#include "eeball/representations/BehaviourInput.h"
+#include "eeball/representations/BehaviourStatus.h"
 
 namespace
 {

@@ -11,7 +11,7 @@
 #include <vector>
 
 #include "../common/Check.h"
-#include "cnn/BallNetwork.h"
+#include "eeball/cnn/BallNetwork.h"
 
 namespace
 {

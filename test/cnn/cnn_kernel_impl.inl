@@ -4,8 +4,8 @@
 #include <cstdint>
 #include <cstdio>
 
-#include "../../modules/cnn/src/Kernels.h"
-#include "cnn/Reference.h"
+#include "eeball/cnn/src/Kernels.h"
+#include "eeball/cnn/Reference.h"
 
 namespace kt
 {

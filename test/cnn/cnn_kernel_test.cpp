@@ -4,7 +4,7 @@
 #include <cstdlib>
 #include <string>
 
-#include "cnn/BallNetwork.h"
+#include "eeball/cnn/BallNetwork.h"
 
 #ifdef EEBALL_CNN_HAVE_SSE42
 int cnnKernelTestSse42(unsigned long long seed);

@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "../common/Check.h"
-#include "cnn/BallNetwork.h"
-#include "cnn/ModelFile.h"
+#include "eeball/cnn/BallNetwork.h"
+#include "eeball/cnn/ModelFile.h"
 
 namespace
 {

@@ -7,8 +7,8 @@
 #include <vector>
 
 #include "../common/Check.h"
-#include "cnn/BallNetwork.h"
-#include "cnn/TestVectors.h"
+#include "eeball/cnn/BallNetwork.h"
+#include "eeball/cnn/TestVectors.h"
 
 namespace
 {

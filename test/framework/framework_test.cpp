@@ -6,8 +6,8 @@
 #include <string>
 
 #include "../common/Check.h"
-#include "framework/Module.h"
-#include "framework/ModuleManager.h"
+#include "eeball/framework/Module.h"
+#include "eeball/framework/ModuleManager.h"
 
 struct RepA { int value = 0; };
 struct RepB { int value = 0; };

@@ -9,11 +9,11 @@
 #include <vector>
 
 #include "../common/Check.h"
-#include "framework/ModuleManager.h"
-#include "representations/CameraMatrix.h"
-#include "representations/Image.h"
-#include "representations/ImageStatus.h"
-#include "representations/IncomingImage.h"
+#include "eeball/framework/ModuleManager.h"
+#include "eeball/representations/CameraMatrix.h"
+#include "eeball/representations/Image.h"
+#include "eeball/representations/ImageStatus.h"
+#include "eeball/representations/IncomingImage.h"
 #include "spl/image_t.hpp"
 
 namespace

@@ -1,5 +1,5 @@
 add_executable(ball_model_test ball_model_test.cpp)
-target_link_libraries(ball_model_test PRIVATE "$<LINK_LIBRARY:WHOLE_ARCHIVE,eeball_modeling>")
+target_link_libraries(ball_model_test PRIVATE eeball_modeling)
 target_compile_definitions(ball_model_test PRIVATE EEBALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 foreach(c rolling outlier teleport timeout)
   add_test(NAME ball_model.${c} COMMAND ball_model_test ${c})

@@ -5,9 +5,9 @@
 #include <string>
 
 #include "../common/Check.h"
-#include "framework/ModuleManager.h"
-#include "representations/BallModel.h"
-#include "representations/BallPerceptInput.h"
+#include "eeball/framework/ModuleManager.h"
+#include "eeball/representations/BallModel.h"
+#include "eeball/representations/BallPerceptInput.h"
 
 namespace
 {

@@ -8,10 +8,10 @@
 #include <Eigen/Geometry>
 #include <opencv2/core.hpp>
 
-#include "image/YuyvConversion.h"
-#include "representations/CameraInfo.h"
-#include "representations/CameraMatrix.h"
-#include "representations/Image.h"
+#include "eeball/image/YuyvConversion.h"
+#include "eeball/representations/CameraInfo.h"
+#include "eeball/representations/CameraMatrix.h"
+#include "eeball/representations/Image.h"
 
 namespace synthetic
 {

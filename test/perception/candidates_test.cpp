@@ -6,7 +6,7 @@
 
 #include "../common/Check.h"
 #include "SyntheticScene.h"
-#include "perception/CandidatePipeline.h"
+#include "eeball/perception/CandidatePipeline.h"
 
 using namespace eeball;
 

@@ -15,15 +15,15 @@
 
 #include "../common/Check.h"
 #include "SyntheticScene.h"
-#include "cnn/BallNetwork.h"
-#include "cnn/TestVectors.h"
-#include "framework/Config.h"
-#include "framework/ModuleManager.h"
-#include "perception/geometry/CameraGeometry.h"
-#include "representations/BallCandidateDecisions.h"
-#include "representations/BallCandidates.h"
-#include "representations/BallPatches.h"
-#include "representations/BallPercept.h"
+#include "eeball/cnn/BallNetwork.h"
+#include "eeball/cnn/TestVectors.h"
+#include "eeball/framework/Config.h"
+#include "eeball/framework/ModuleManager.h"
+#include "eeball/perception/geometry/CameraGeometry.h"
+#include "eeball/representations/BallCandidateDecisions.h"
+#include "eeball/representations/BallCandidates.h"
+#include "eeball/representations/BallPatches.h"
+#include "eeball/representations/BallPercept.h"
 
 using Decision = BallCandidateDecision::Decision;
 using Status = BallPercept::Status;

@@ -5,7 +5,7 @@
 
 #include "../common/Check.h"
 #include "SyntheticScene.h"
-#include "perception/geometry/CameraGeometry.h"
+#include "eeball/perception/geometry/CameraGeometry.h"
 
 using eeball::geometry::CameraModel;
 

@@ -8,14 +8,14 @@
 
 #include "../common/Check.h"
 #include "SyntheticScene.h"
-#include "framework/Config.h"
-#include "framework/ModuleManager.h"
-#include "perception/BallCandidateProvider.h"
-#include "perception/BallPatchProvider.h"
-#include "perception/CandidatePipeline.h"
-#include "perception/FieldBoundaryProvider.h"
-#include "perception/FieldColorProvider.h"
-#include "perception/ScanLinesProvider.h"
+#include "eeball/framework/Config.h"
+#include "eeball/framework/ModuleManager.h"
+#include "eeball/perception/BallCandidateProvider.h"
+#include "eeball/perception/BallPatchProvider.h"
+#include "eeball/perception/CandidatePipeline.h"
+#include "eeball/perception/FieldBoundaryProvider.h"
+#include "eeball/perception/FieldColorProvider.h"
+#include "eeball/perception/ScanLinesProvider.h"
 
 using namespace eeball;
 

@@ -8,8 +8,8 @@
 
 #include "../common/Check.h"
 #include "SyntheticScene.h"
-#include "perception/PatchExtractor.h"
-#include "image/YuyvConversion.h"
+#include "eeball/perception/PatchExtractor.h"
+#include "eeball/image/YuyvConversion.h"
 
 using namespace eeball;
 

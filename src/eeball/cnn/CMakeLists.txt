@@ -1,0 +1,32 @@
+# The early-exit CNN inference engine (docs/cnn.md, MODEL_FORMAT.md).
+# Every level up to EEBALL_CNN_MAX_LEVEL is compiled (scalar < sse42 < avx2), each source with its
+# own flags; at run time BallNetwork picks the best level the CPU supports.
+set(EEBALL_CNN_SSE42_FLAGS -march=silvermont -mtune=silvermont CACHE STRING "Flags of the SSE4.2 level (NAO V6 Atom)")
+# -mtune only schedules (the code runs on any AVX2+FMA CPU); tuned for Sapphire Rapids, where the
+# full pass was 1.4 % faster than with the generic tuning (docs/cnn.md)
+set(EEBALL_CNN_AVX2_FLAGS -mavx2 -mfma -mtune=sapphirerapids CACHE STRING "Flags of the AVX2 level")
+
+add_library(eeball_cnn STATIC src/BallNetwork.cpp src/ModelFile.cpp src/Reference.cpp src/TestVectors.cpp)
+target_compile_options(eeball_cnn PRIVATE -O3)
+
+set(EEBALL_CNN_LEVELS scalar)
+if(EEBALL_CNN_MAX_LEVEL STREQUAL "sse42" OR EEBALL_CNN_MAX_LEVEL STREQUAL "avx2")
+  target_sources(eeball_cnn PRIVATE src/Level_sse42.cpp)
+  set_source_files_properties(src/Level_sse42.cpp PROPERTIES COMPILE_OPTIONS "${EEBALL_CNN_SSE42_FLAGS};-O3")
+  target_compile_definitions(eeball_cnn PRIVATE EEBALL_CNN_HAVE_SSE42)
+  list(APPEND EEBALL_CNN_LEVELS sse42)
+endif()
+if(EEBALL_CNN_MAX_LEVEL STREQUAL "avx2")
+  target_sources(eeball_cnn PRIVATE src/Level_avx2.cpp)
+  set_source_files_properties(src/Level_avx2.cpp PROPERTIES COMPILE_OPTIONS "${EEBALL_CNN_AVX2_FLAGS};-O3")
+  target_compile_definitions(eeball_cnn PRIVATE EEBALL_CNN_HAVE_AVX2)
+  list(APPEND EEBALL_CNN_LEVELS avx2)
+endif()
+set(EEBALL_CNN_LEVELS ${EEBALL_CNN_LEVELS} PARENT_SCOPE)
+message(STATUS "CNN engine levels compiled: ${EEBALL_CNN_LEVELS} (chosen at run time)")
+eeball_export(eeball_cnn cnn)
+
+# batch inference for eeball-evaluate (the C++ engine on a file of patches)
+eeball_binary(cnn_infer SOURCES tools/cnn_infer.cpp LINKS eeball_cnn eeball_framework)
+eeball_binary(cnn_bench SOURCES tools/cnn_bench.cpp LINKS eeball_cnn eeball_framework)
+target_compile_options(cnn_bench PRIVATE -O2)

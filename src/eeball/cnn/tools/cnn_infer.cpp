@@ -1,0 +1,104 @@
+// cnn_infer: batch inference of the C++ ball engine (modules/cnn) for scripts/evaluate.py.
+//
+//   cnn_infer STAGE1.eenn STAGE2.eenn PATCHES.u8 OUT.f32 [--level scalar|sse42|avx2] [--repeat K]
+//
+// PATCHES.u8: N x 32 x 32 x 3 uint8 RGB. OUT.f32: N x 4 float32 rows
+// [exit confidence, stage-2 confidence, x, y] (stage 2 is run on every patch, so both of the
+// paper's tables can be computed). Prints one JSON line: n, level, thresholds and the mean
+// microseconds per patch of stage1, stage2 and full (best of K passes).
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "eeball/cnn/BallNetwork.h"
+
+int main(int argc, char** argv)
+{
+  if(argc < 5)
+  {
+    std::cerr << "usage: engine_infer STAGE1 STAGE2 PATCHES.u8 OUT.f32 [--level L] [--repeat K]\n";
+    return 2;
+  }
+  int repeat = 1;
+  cnn::Level level = cnn::bestAvailableLevel();
+  for(int i = 5; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    if(a == "--repeat" && i + 1 < argc)
+      repeat = std::max(1, std::stoi(argv[++i]));
+    else if(a == "--level" && i + 1 < argc)
+    {
+      if(!cnn::levelFromName(argv[++i], level))
+      {
+        std::cerr << "engine_infer: unknown level\n";
+        return 2;
+      }
+    }
+    else
+    {
+      std::cerr << "engine_infer: unknown argument " << a << "\n";
+      return 2;
+    }
+  }
+  try
+  {
+    cnn::BallNetwork net = cnn::BallNetwork::load(argv[1], argv[2], level);
+    std::ifstream in(argv[3], std::ios::binary);
+    std::vector<std::uint8_t> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    const size_t side = 32 * 32 * 3;
+    if(data.size() % side != 0)
+      throw std::runtime_error("patch file size is not a multiple of 3072");
+    const size_t n = data.size() / side;
+    std::vector<float> out(n * 4);
+    cnn::Scratch scratch;
+    using clk = std::chrono::steady_clock;
+    double best1 = 1e300, best2 = 1e300, bestFull = 1e300;
+    volatile float sink = 0.f;
+    for(int k = 0; k < repeat; ++k)
+    {
+      double t1 = 0, t2 = 0;
+      for(size_t i = 0; i < n; ++i)
+      {
+        auto a = clk::now();
+        const float e = net.stage1(&data[i * side], scratch);
+        auto b = clk::now();
+        const cnn::Result r = net.stage2(scratch);
+        auto c = clk::now();
+        t1 += std::chrono::duration<double, std::micro>(b - a).count();
+        t2 += std::chrono::duration<double, std::micro>(c - b).count();
+        out[i * 4 + 0] = e;
+        out[i * 4 + 1] = r.confidence;
+        out[i * 4 + 2] = r.x;
+        out[i * 4 + 3] = r.y;
+      }
+      auto a = clk::now();
+      for(size_t i = 0; i < n; ++i)
+        sink = sink + net.full(&data[i * side], scratch).confidence;
+      const double tf = std::chrono::duration<double, std::micro>(clk::now() - a).count();
+      if(n)
+      {
+        best1 = std::min(best1, t1 / n);
+        best2 = std::min(best2, t2 / n);
+        bestFull = std::min(bestFull, tf / n);
+      }
+    }
+    std::ofstream o(argv[4], std::ios::binary);
+    o.write(reinterpret_cast<const char*>(out.data()), static_cast<std::streamsize>(out.size() * sizeof(float)));
+    if(!o)
+      throw std::runtime_error("cannot write output");
+    std::printf("{\"n\": %zu, \"level\": \"%s\", \"exit_threshold\": %.9g, \"accept_threshold\": %.9g, "
+                "\"stage1_us\": %.4f, \"stage2_us\": %.4f, \"full_us\": %.4f, \"repeat\": %d}\n",
+                n, cnn::levelName(net.level()), net.exitThreshold(), net.acceptThreshold(), n ? best1 : 0.0,
+                n ? best2 : 0.0, n ? bestFull : 0.0, repeat);
+  }
+  catch(const std::exception& e)
+  {
+    std::cerr << "engine_infer: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,5 @@
+# LCM in/out: image decoding and validation (the ImageReceiver module), the frame
+# queue, and the telemetry messages.
+eeball_module_library(infrastructure
+  SOURCES ImageReceiver.cpp TimingPublisher.cpp MessageConversion.cpp
+  LINKS eeball_representations eeball_image eeball_messages lcm ${OpenCV_LIBS} Eigen3::Eigen Threads::Threads)

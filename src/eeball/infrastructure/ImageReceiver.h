@@ -1,0 +1,53 @@
+#pragma once
+// Decodes and validates one image_t from the wire and provides the image, its
+// intrinsics and its camera pose. A message that fails any check is rejected
+// with a reason (ImageStatus) and every later module sees invalid inputs.
+#include <cstdint>
+#include <optional>
+
+#include "eeball/framework/Module.h"
+#include "eeball/representations/CameraInfo.h"
+#include "eeball/representations/CameraMatrix.h"
+#include "eeball/representations/Image.h"
+#include "eeball/representations/ImageStatus.h"
+#include "eeball/representations/IncomingImage.h"
+#include "spl/image_t.hpp"
+
+// ImageStatus comes first: its update decodes the message once for all four.
+MODULE(ImageReceiver,
+  REQUIRES(IncomingImage),
+  PROVIDES(ImageStatus),
+  PROVIDES(Image),
+  PROVIDES(CameraInfo),
+  PROVIDES(CameraMatrix),
+  PARAMETER(int, maxMessageBytes, 16 << 20, 1024, 1 << 30),  // larger messages are not decoded
+  PARAMETER(int, maxWidth, 2560, 2, 16384),
+  PARAMETER(int, maxHeight, 1920, 2, 16384),
+  PARAMETER(int, reorderWindow, 100, 0, 1000000),   // older frame_ids within this are stale, beyond it a restart
+  PARAMETER(double, maxRotationError, 1e-3, 1e-9, 0.5),  // max |R^T R - I| entry
+  PARAMETER(double, maxCameraHeight, 3.0, 0.01, 100.0),  // metres above the ground
+  PARAMETER(bool, requireCameraMatch, true));
+
+class ImageReceiver : public ImageReceiverBase
+{
+public:
+  /// Checks a decoded message; returns the reason and fills detail when it is unusable.
+  RejectReason validate(const spl::image_t& msg, std::string& detail) const;
+  /// Decodes raw bytes without trusting the length fields (LCM's own decoder would
+  /// allocate whatever 'size' says before noticing the buffer is shorter).
+  static RejectReason decode(const uint8_t* data, std::size_t size, spl::image_t& msg, std::string& detail);
+
+private:
+  void update(ImageStatus& status) override;
+  void update(Image& image) override;
+  void update(CameraInfo& info) override;
+  void update(CameraMatrix& matrix) override;
+
+  bool convertPixels(const spl::image_t& msg, std::string& detail);
+
+  spl::image_t msg_;          ///< reused: its data vector keeps its capacity
+  cv::Mat yuyv_;              ///< the accepted frame, packed YUYV
+  cv::Mat scratch_;           ///< conversion buffer
+  bool accepted_ = false;
+  std::optional<int64_t> lastFrameId_;
+};

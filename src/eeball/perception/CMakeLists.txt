@@ -1,0 +1,25 @@
+# Perception: field colour, scan lines, field boundary, ball candidates, patches and the
+# early-exit ball detector.
+#
+#  eeball::perception_core   the algorithms as plain classes (no framework)
+#  eeball::perception        the framework modules (registered when linked, see EeballTargets.cmake)
+#  extract_candidates        the dataset builder's and the evaluation's front end
+
+add_library(eeball_perception_core STATIC
+  geometry/CameraGeometry.cpp
+  FieldColorEstimator.cpp
+  ScanLineScanner.cpp
+  FieldBoundaryDetector.cpp
+  BallCandidateDetector.cpp
+  PatchExtractor.cpp
+  CandidatePipeline.cpp)
+target_link_libraries(eeball_perception_core PUBLIC eeball_image ${OpenCV_LIBS} Eigen3::Eigen)
+eeball_export(eeball_perception_core perception_core)
+
+eeball_module_library(perception
+  SOURCES FieldColorProvider.cpp ScanLinesProvider.cpp FieldBoundaryProvider.cpp BallCandidateProvider.cpp
+          BallPatchProvider.cpp EarlyExitBallDetector.cpp
+  LINKS eeball_representations eeball_perception_core eeball_cnn ${OpenCV_LIBS} Eigen3::Eigen)
+
+# runs the modules themselves through the framework's ModuleManager
+eeball_binary(extract_candidates SOURCES tools/ExtractCandidates.cpp LINKS eeball_perception ${OpenCV_LIBS})

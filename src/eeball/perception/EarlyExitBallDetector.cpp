@@ -1,0 +1,110 @@
+#include "eeball/perception/EarlyExitBallDetector.h"
+
+#include <map>
+#include <mutex>
+#include <stdexcept>
+
+#include "eeball/framework/DataPaths.h"
+#include "eeball/perception/geometry/CameraGeometry.h"
+
+std::shared_ptr<const cnn::BallNetwork> EarlyExitBallDetector::sharedNetwork(const std::string& stage1,
+                                                                              const std::string& stage2,
+                                                                              const std::string& levelName)
+{
+  cnn::Level lv = cnn::bestAvailableLevel();
+  if(levelName != "auto")
+  {
+    if(!cnn::levelFromName(levelName, lv))
+      throw std::invalid_argument("EarlyExitBallDetector.level: unknown level '" + levelName +
+                                  "' (expected auto, scalar, sse42 or avx2)");
+    if(!cnn::levelSupported(lv))
+      throw std::invalid_argument("EarlyExitBallDetector.level: '" + levelName +
+                                  "' is not available in this build on this CPU (best: " +
+                                  cnn::levelName(cnn::bestAvailableLevel()) + ")");
+  }
+  static std::mutex mutex;
+  static std::map<std::string, std::shared_ptr<const cnn::BallNetwork>> cache;
+  const std::string key = stage1 + "|" + stage2 + "|" + cnn::levelName(lv);
+  std::lock_guard<std::mutex> lock(mutex);
+  auto& slot = cache[key];
+  if(!slot)
+    slot = std::make_shared<const cnn::BallNetwork>(cnn::BallNetwork::load(stage1, stage2, lv));
+  return slot;
+}
+
+void EarlyExitBallDetector::init()
+{
+  // relative model paths are taken from the data root, not the current directory
+  network_ = sharedNetwork(eeball::framework::dataPath(stage1Model), eeball::framework::dataPath(stage2Model), level);
+  accept_ = acceptThreshold >= 0 ? static_cast<float>(acceptThreshold) : network_->acceptThreshold();
+  exit_ = exitThreshold >= 0 ? static_cast<float>(exitThreshold) : network_->exitThreshold();
+}
+
+void EarlyExitBallDetector::update(BallPercept& percept)
+{
+  using Decision = BallCandidateDecision::Decision;
+  percept = BallPercept{};
+  percept.utime = theImage.utime;
+  percept.frameId = theImage.frameId;
+  percept.camera = theImage.camera;
+  const auto& candidates = theBallCandidates.candidates;
+  const auto& patches = theBallPatches.patches;
+  decisions_.decisions.assign(candidates.size(), BallCandidateDecision{});
+
+  eeball::geometry::CameraModel camera;
+  if(!theImage.valid || !camera.set(theCameraInfo, theCameraMatrix))
+  {
+    percept.status = BallPercept::Status::invalidFrame;
+    return;
+  }
+  percept.candidates = static_cast<int>(candidates.size());
+  percept.status = candidates.empty() ? BallPercept::Status::noCandidates : BallPercept::Status::allRejected;
+  const std::size_t n = std::min(candidates.size(), patches.size());
+  for(std::size_t i = 0; i < n; ++i)
+  {
+    const BallPatch& patch = patches[i];
+    BallCandidateDecision& d = decisions_.decisions[i];
+    ++percept.candidatesTried;
+    cnn::Result r;
+    if(useEarlyExit)
+    {
+      d.exitConfidence = network_->stage1(patch.data(), scratch_);
+      if(!(d.exitConfidence >= exit_))  // a NaN exit confidence exits too
+      {
+        d.decision = Decision::earlyExit;
+        ++percept.earlyExits;
+        continue;
+      }
+      r = network_->stage2(scratch_);
+    }
+    else
+      r = network_->full(patch.data(), scratch_);
+    d.confidence = r.confidence;
+    d.ballX = patch.toImageX(r.x);
+    d.ballY = patch.toImageY(r.y);
+    percept.confidence = std::max(percept.confidence, r.confidence);
+    d.decision = Decision::rejected;
+    if(!(r.confidence >= accept_))  // also rejects a NaN confidence
+      continue;
+    // A ball must lie on the ground in front of the camera: above the horizon it cannot be one.
+    const auto onGround = camera.imageToPlane(d.ballX, d.ballY, ballRadius);
+    if(!onGround)
+      continue;
+    const auto radius = camera.sphereRadiusInImage(*onGround, ballRadius);
+    d.decision = Decision::accepted;
+    percept.seen = true;
+    percept.status = BallPercept::Status::seen;
+    percept.confidence = r.confidence;
+    percept.positionInImage = {d.ballX, d.ballY};
+    percept.radiusInImage = radius ? static_cast<float>(*radius) : candidates[i].radius;
+    percept.positionOnField = onGround->head<2>();
+    break;  // one ball per frame
+  }
+}
+
+void EarlyExitBallDetector::update(BallCandidateDecisions& decisions)
+{
+  std::swap(decisions.decisions, decisions_.decisions);
+}
+
+MAKE_MODULE(EarlyExitBallDetector)

@@ -1,0 +1,53 @@
+#pragma once
+// Classifies the ball candidates' patches with the early-exit CNN, in
+// candidate order, and stops at the first accepted ball (the paper's rule: one
+// ball per frame, so a high-precision accept ends the search). Stage 1 runs on
+// every candidate; stage 2 only where the exit does not reject. The network's
+// ball centre is mapped back through the patch transform, the radius comes
+// from the camera geometry at that position, and the ball is projected onto
+// the plane z = ballRadius to give its position relative to the robot.
+#include <memory>
+
+#include "eeball/cnn/BallNetwork.h"
+#include "eeball/framework/Module.h"
+#include "eeball/representations/BallCandidateDecisions.h"
+#include "eeball/representations/BallCandidates.h"
+#include "eeball/representations/BallPatches.h"
+#include "eeball/representations/BallPercept.h"
+#include "eeball/representations/CameraInfo.h"
+#include "eeball/representations/CameraMatrix.h"
+#include "eeball/representations/Image.h"
+
+MODULE(EarlyExitBallDetector,
+  REQUIRES(Image),
+  REQUIRES(CameraInfo),
+  REQUIRES(CameraMatrix),
+  REQUIRES(BallCandidates),
+  REQUIRES(BallPatches),
+  PROVIDES(BallPercept),
+  PROVIDES(BallCandidateDecisions),
+  PARAMETER(std::string, stage1Model, "config/models/ball_stage1.eenn"),
+  PARAMETER(std::string, stage2Model, "config/models/ball_stage2.eenn"),
+  PARAMETER(std::string, level, "auto"),                // auto | scalar | sse42 | avx2
+  PARAMETER(bool, useEarlyExit, true),                  // false: the full CNN on every candidate
+  PARAMETER(double, acceptThreshold, -1.0, -1.0, 1.0),  // < 0: the threshold stored in the model file
+  PARAMETER(double, exitThreshold, -1.0, -1.0, 1.0),    // < 0: the threshold stored in the model file
+  PARAMETER(double, ballRadius, 0.05, 0.01, 1.0));      // m (SPL ball: 100 mm diameter)
+
+class EarlyExitBallDetector : public EarlyExitBallDetectorBase
+{
+public:
+  /// Loads (once per process) and shares the networks between module instances.
+  static std::shared_ptr<const cnn::BallNetwork> sharedNetwork(const std::string& stage1, const std::string& stage2,
+                                                               const std::string& level);
+private:
+  void init() override;
+  void update(BallPercept& percept) override;
+  void update(BallCandidateDecisions& decisions) override;
+
+  std::shared_ptr<const cnn::BallNetwork> network_;
+  cnn::Scratch scratch_;  ///< per module instance, i.e. per camera
+  float accept_ = 0.5f;
+  float exit_ = 0.5f;
+  BallCandidateDecisions decisions_;  ///< filled during update(BallPercept&), handed over after
+};

@@ -1,0 +1,463 @@
+// extract_candidates: runs the perception process's candidate modules
+// (FieldColorProvider, ScanLinesProvider, FieldBoundaryProvider,
+// BallCandidateProvider, BallPatchProvider) through the framework's
+// ModuleManager on frames read from files, and writes the candidates and
+// their 32x32 RGB patches. Input: a simulator folder (frames.jsonl) or a
+// COCO-style annotation file whose image entries carry the camera pose.
+// Output format: docs/candidates.md.
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <numeric>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "eeball/framework/Config.h"
+#include "eeball/framework/ModuleManager.h"
+#include "eeball/image/YuyvConversion.h"
+#include "eeball/representations/BallCandidates.h"
+#include "eeball/representations/BallPatches.h"
+#include "eeball/representations/BallPrediction.h"
+#include "eeball/representations/CameraInfo.h"
+#include "eeball/representations/CameraMatrix.h"
+#include "eeball/representations/FieldBoundary.h"
+#include "eeball/representations/FieldColor.h"
+#include "eeball/representations/FrameTiming.h"
+#include "eeball/representations/Image.h"
+#include "eeball/representations/ScanLines.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace
+{
+const char* kModules[][2] = {{"FieldColor", "FieldColorProvider"},
+                             {"ScanLines", "ScanLinesProvider"},
+                             {"FieldBoundary", "FieldBoundaryProvider"},
+                             {"BallCandidates", "BallCandidateProvider"},
+                             {"BallPatches", "BallPatchProvider"}};
+
+void usage()
+{
+  std::cerr <<
+    "usage: extract_candidates (--sim DIR | --coco ANNOTATIONS.json [--images DIR]) [--out DIR]\n"
+    "                          [--config FILE] [--limit N] [--repeat K] [--no-patches] [--json] [--quiet]\n"
+    "  --sim DIR       simulator output: DIR/frames.jsonl, images relative to DIR\n"
+    "  --coco FILE     COCO-style annotations; every image entry needs fx, fy, cx, cy, rotation[9],\n"
+    "                  translation[3] (and optionally camera 0/1); images relative to --images (default:\n"
+    "                  the annotation file's folder)\n"
+    "  --out DIR       write DIR/candidates.jsonl, DIR/patches.u8 (N x 32 x 32 x 3 RGB), DIR/summary.json\n"
+    "  --config FILE   take [parameters.<Module>] of the candidate modules from this TOML file\n"
+    "  --limit N       only the first N frames\n"
+    "  --repeat K      run every frame K times, report the fastest run (timing only)\n"
+    "  --no-patches    do not write patches.u8 (patches are still extracted and timed)\n"
+    "  --json          one JSON summary on stdout\n"
+    "  --debug DIR     also write DIR/<image>_debug.png: scan-line colour classes, field boundary, candidates\n"
+    "  --only TEXT     only frames whose file name contains TEXT\n";
+}
+
+struct Frame
+{
+  std::string file;
+  int64_t frameId = -1, utime = 0;
+  int camera = 0;
+  double fx = 0, fy = 0, cx = 0, cy = 0;
+  double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  double t[3] = {0, 0, 0};
+  bool poseOk = false;
+  json groundTruth;
+};
+
+double num(const json& j, const char* key, double def = NAN)
+{
+  auto it = j.find(key);
+  if(it == j.end() || it->is_null())
+    return def;
+  if(it->is_number())
+    return it->get<double>();
+  return def;
+}
+
+void readPose(const json& j, Frame& f)
+{
+  f.fx = num(j, "fx");
+  f.fy = num(j, "fy");
+  f.cx = num(j, "cx");
+  f.cy = num(j, "cy");
+  f.camera = static_cast<int>(num(j, "camera", 0));
+  bool ok = std::isfinite(f.fx) && std::isfinite(f.fy) && std::isfinite(f.cx) && std::isfinite(f.cy);
+  auto r = j.find("rotation");
+  auto t = j.find("translation");
+  if(r != j.end() && r->is_array() && r->size() == 9 && t != j.end() && t->is_array() && t->size() == 3)
+  {
+    for(int i = 0; i < 9; ++i)
+      f.R[i] = (*r)[i].is_number() ? (*r)[i].get<double>() : NAN;
+    for(int i = 0; i < 3; ++i)
+      f.t[i] = (*t)[i].is_number() ? (*t)[i].get<double>() : NAN;
+  }
+  else
+    ok = false;
+  f.poseOk = ok;
+}
+
+std::vector<Frame> readSim(const fs::path& dir)
+{
+  std::ifstream in(dir / "frames.jsonl");
+  if(!in)
+    throw std::runtime_error("cannot read " + (dir / "frames.jsonl").string());
+  std::vector<Frame> frames;
+  std::string line;
+  int n = 0;
+  while(std::getline(in, line))
+  {
+    ++n;
+    if(line.find_first_not_of(" \t\r") == std::string::npos)
+      continue;
+    json j = json::parse(line, nullptr, false);
+    if(j.is_discarded() || !j.is_object() || !j.contains("file"))
+      throw std::runtime_error((dir / "frames.jsonl").string() + ":" + std::to_string(n) + ": not a frame object");
+    Frame f;
+    f.file = (dir / j["file"].get<std::string>()).string();
+    f.frameId = static_cast<int64_t>(num(j, "frame_id", -1));
+    f.utime = static_cast<int64_t>(num(j, "utime", 0));
+    readPose(j, f);
+    if(j.contains("ground_truth"))
+      f.groundTruth = j["ground_truth"];
+    frames.push_back(std::move(f));
+  }
+  return frames;
+}
+
+std::vector<Frame> readCoco(const fs::path& file, const fs::path& imageDir)
+{
+  std::ifstream in(file);
+  if(!in)
+    throw std::runtime_error("cannot read " + file.string());
+  json j = json::parse(in);
+  std::map<int64_t, json> balls;
+  std::set<int64_t> ballCategories;
+  for(const json& c : j.value("categories", json::array()))
+    if(c.value("name", "") == "ball" || c.value("name", "") == "sports ball")
+      ballCategories.insert(c.value("id", -1));
+  for(const json& a : j.value("annotations", json::array()))
+  {
+    if(!ballCategories.empty() && !ballCategories.count(a.value("category_id", -1)))
+      continue;
+    const int64_t id = a.value("image_id", -1);
+    if(!balls.count(id))
+      balls[id] = json::array();
+    balls[id].push_back(a);
+  }
+  std::vector<Frame> frames;
+  for(const json& im : j.value("images", json::array()))
+  {
+    Frame f;
+    f.file = (imageDir / im.value("file_name", "")).string();
+    f.frameId = im.value("id", static_cast<int64_t>(-1));
+    f.utime = static_cast<int64_t>(num(im, "utime", 0));
+    readPose(im.contains("camera_pose") ? im["camera_pose"] : im, f);
+    json gt = {{"annotations", balls.count(f.frameId) ? balls[f.frameId] : json::array()}};
+    f.groundTruth = gt;
+    frames.push_back(std::move(f));
+  }
+  return frames;
+}
+
+double percentile(std::vector<double> v, double p)
+{
+  if(v.empty())
+    return 0.0;
+  std::sort(v.begin(), v.end());
+  const double idx = p * (v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(idx)), hi = static_cast<size_t>(std::ceil(idx));
+  return v[lo] + (v[hi] - v[lo]) * (idx - lo);
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  std::string simDir, cocoFile, imageDir, outDir, configFile, debugDir, only;
+  long limit = -1;
+  int repeat = 1;
+  bool writePatches = true, jsonOut = false, quiet = false;
+  for(int i = 1; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if(i + 1 >= argc)
+      {
+        std::cerr << "extract_candidates: " << a << " needs a value\n";
+        usage();
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if(a == "--sim")
+      simDir = next();
+    else if(a == "--coco")
+      cocoFile = next();
+    else if(a == "--images")
+      imageDir = next();
+    else if(a == "--out")
+      outDir = next();
+    else if(a == "--config")
+      configFile = next();
+    else if(a == "--limit")
+      limit = std::stol(next());
+    else if(a == "--repeat")
+      repeat = std::max(1, std::stoi(next()));
+    else if(a == "--no-patches")
+      writePatches = false;
+    else if(a == "--debug")
+      debugDir = next();
+    else if(a == "--only")
+      only = next();
+    else if(a == "--json")
+      jsonOut = true;
+    else if(a == "--quiet")
+      quiet = true;
+    else if(a == "-h" || a == "--help")
+    {
+      usage();
+      return 0;
+    }
+    else
+    {
+      std::cerr << "extract_candidates: unknown argument " << a << "\n";
+      usage();
+      return 2;
+    }
+  }
+  if(simDir.empty() == cocoFile.empty())
+  {
+    std::cerr << "extract_candidates: give exactly one of --sim and --coco\n";
+    usage();
+    return 2;
+  }
+
+  // one thread, as on the robot (one core per camera process): OpenCV's thread pool costs more
+  // than it saves on 32x32 patches
+  cv::setNumThreads(1);
+  try
+  {
+    std::vector<Frame> frames = !simDir.empty()
+      ? readSim(simDir)
+      : readCoco(cocoFile, imageDir.empty() ? fs::path(cocoFile).parent_path() : fs::path(imageDir));
+    if(!only.empty())
+      frames.erase(std::remove_if(frames.begin(), frames.end(),
+                                  [&](const Frame& f) { return f.file.find(only) == std::string::npos; }),
+                   frames.end());
+    if(limit >= 0 && static_cast<long>(frames.size()) > limit)
+      frames.resize(static_cast<size_t>(limit));
+
+    // the module graph: our five modules, parameters from --config
+    toml::table config;
+    toml::table providers;
+    for(auto& m : kModules)
+      providers.insert(m[0], m[1]);
+    config.insert("providers", providers);
+    std::string configName = "extract_candidates (built-in graph)";
+    if(!configFile.empty())
+    {
+      toml::table file = framework::parseConfigFile(configFile);
+      toml::table params;
+      if(const toml::table* p = file["parameters"].as_table())
+        for(auto& m : kModules)
+          if(const toml::table* own = (*p)[m[1]].as_table())
+            params.insert(m[1], *own);
+      config.insert("parameters", params);
+      configName = configFile;
+    }
+    framework::ModuleManager manager(configName, config, {"Image", "CameraInfo", "CameraMatrix", "BallPrediction"});
+    framework::Blackboard& bb = manager.blackboard();
+    Image& image = bb.get<Image>("Image");
+    CameraInfo& info = bb.get<CameraInfo>("CameraInfo");
+    CameraMatrix& matrix = bb.get<CameraMatrix>("CameraMatrix");
+    bb.get<BallPrediction>("BallPrediction").valid = false;
+    const BallCandidates& candidates = bb.get<BallCandidates>("BallCandidates");
+    const BallPatches& patches = bb.get<BallPatches>("BallPatches");
+    const FieldColor& fieldColor = bb.get<FieldColor>("FieldColor");
+    const FieldBoundary& boundary = bb.get<FieldBoundary>("FieldBoundary");
+    const FrameTiming& timing = manager.timing();
+
+    std::ofstream jsonl, patchFile;
+    if(!outDir.empty())
+    {
+      fs::create_directories(outDir);
+      jsonl.open(fs::path(outDir) / "candidates.jsonl");
+      if(writePatches)
+        patchFile.open(fs::path(outDir) / "patches.u8", std::ios::binary);
+      if(!jsonl || (writePatches && !patchFile))
+        throw std::runtime_error("cannot write to " + outDir);
+    }
+
+    std::vector<double> stageTop, stageBottom, totalTop, totalBottom, counts;
+    int64_t patchCount = 0;
+    long skipped = 0, processed = 0;
+    int maxCount = 0;
+    cv::Mat bgr;
+    for(size_t fi = 0; fi < frames.size(); ++fi)
+    {
+      const Frame& f = frames[fi];
+      bgr = cv::imread(f.file, cv::IMREAD_COLOR);
+      if(bgr.empty() || bgr.cols % 2 != 0)
+      {
+        std::cerr << "extract_candidates: skipping " << f.file << (bgr.empty() ? " (unreadable)" : " (odd width)") << "\n";
+        ++skipped;
+        continue;
+      }
+      eeball::bgrToYuyv(bgr, image.yuyv);
+      image.valid = true;
+      image.frameId = f.frameId;
+      image.utime = f.utime;
+      image.camera = f.camera == 1 ? CameraId::bottom : CameraId::top;
+      info.camera = image.camera;
+      info.width = bgr.cols;
+      info.height = bgr.rows;
+      info.fx = f.fx;
+      info.fy = f.fy;
+      info.cx = f.cx;
+      info.cy = f.cy;
+      info.valid = f.poseOk && f.fx > 0 && f.fy > 0;
+      matrix.setPose(f.R, f.t);
+      matrix.valid = f.poseOk && matrix.cameraToRobot.matrix().allFinite();
+
+      std::vector<double> best(timing.moduleMicros.size(), 1e300);
+      double bestTotal = 1e300;
+      for(int k = 0; k < repeat; ++k)
+      {
+        manager.runFrame();
+        for(size_t m = 0; m < best.size(); ++m)
+          best[m] = std::min(best[m], timing.moduleMicros[m]);
+        bestTotal = std::min(bestTotal, timing.totalMicros);
+      }
+      ++processed;
+      double stage = 0, patchUs = 0;
+      json tj = json::object();
+      for(size_t m = 0; m < best.size(); ++m)
+      {
+        tj[timing.moduleNames[m]] = best[m];
+        if(timing.moduleNames[m] == "BallPatchProvider")
+          patchUs += best[m];
+        else
+          stage += best[m];
+      }
+      tj["candidates"] = stage;
+      tj["patches"] = patchUs;
+      tj["total"] = stage + patchUs;
+      (f.camera == 1 ? stageBottom : stageTop).push_back(stage);
+      (f.camera == 1 ? totalBottom : totalTop).push_back(stage + patchUs);
+      const int n = static_cast<int>(candidates.candidates.size());
+      counts.push_back(n);
+      maxCount = std::max(maxCount, n);
+
+      if(jsonl.is_open())
+      {
+        json cj = json::array();
+        for(int i = 0; i < n; ++i)
+        {
+          const BallCandidate& c = candidates.candidates[i];
+          const BallPatch& p = patches.patches[i];
+          cj.push_back({{"x", c.x}, {"y", c.y}, {"radius", c.radius}, {"score", c.score},
+                        {"source", sourceName(c.source)}, {"box", {p.originX, p.originY, p.size}},
+                        {"patch", writePatches ? patchCount + i : -1}});
+        }
+        json line = {{"index", fi}, {"file", f.file}, {"frame_id", f.frameId}, {"utime", f.utime},
+                     {"camera", f.camera}, {"width", image.width()}, {"height", image.height()},
+                     {"pose_valid", info.valid && matrix.valid},
+                     {"field_color", {{"valid", fieldColor.valid}, {"y", fieldColor.y}, {"u", fieldColor.u},
+                                      {"v", fieldColor.v}, {"support", fieldColor.support}}},
+                     {"field_boundary_valid", boundary.valid},
+                     {"raw_count", candidates.rawCount},
+                     {"timing_us", tj},
+                     {"patch_offset", writePatches ? patchCount : -1},
+                     {"candidates", cj},
+                     {"ground_truth", f.groundTruth}};
+        jsonl << line.dump() << "\n";
+        if(writePatches)
+          for(int i = 0; i < n; ++i)
+            patchFile.write(reinterpret_cast<const char*>(patches.patches[i].data()), BallPatch::side * BallPatch::side * 3);
+      }
+      if(writePatches)
+        patchCount += n;
+      if(!debugDir.empty())
+      {
+        fs::create_directories(debugDir);
+        cv::Mat dbg = bgr.clone();
+        const ScanLines& lines = bb.get<ScanLines>("ScanLines");
+        const cv::Vec3b colours[4] = {{0, 120, 0}, {255, 255, 255}, {0, 0, 0}, {255, 0, 255}};
+        for(const ScanLines::Line& l : lines.lines)
+          for(uint32_t k = 0; k < l.segmentCount; ++k)
+          {
+            const ScanLines::Segment& sg = lines.segments[l.firstSegment + k];
+            for(int y = sg.yStart; y < sg.yEnd && y < dbg.rows; ++y)
+              dbg.at<cv::Vec3b>(y, l.x) = colours[static_cast<int>(sg.color) & 3];
+          }
+        for(size_t k = 1; k < boundary.points.size(); ++k)
+          cv::line(dbg, cv::Point(cvRound(boundary.points[k - 1].x), cvRound(boundary.points[k - 1].y)),
+                   cv::Point(cvRound(boundary.points[k].x), cvRound(boundary.points[k].y)), cv::Scalar(0, 255, 255), 1);
+        for(int i = 0; i < n; ++i)
+        {
+          const BallPatch& p = patches.patches[i];
+          cv::rectangle(dbg, cv::Rect(cvRound(p.originX), cvRound(p.originY), cvRound(p.size), cvRound(p.size)),
+                        candidates.candidates[i].source == BallCandidate::Source::prediction ? cv::Scalar(255, 0, 0)
+                                                                                             : cv::Scalar(0, 0, 255), 1);
+        }
+        if(f.groundTruth.is_object() && f.groundTruth.value("ball_visible", false) && f.groundTruth.contains("center"))
+        {
+          const double gu = f.groundTruth["center"][0].get<double>(), gv = f.groundTruth["center"][1].get<double>();
+          const double gr = f.groundTruth.value("radius", 3.0);
+          cv::circle(dbg, cv::Point(cvRound(gu), cvRound(gv)), std::max(1, cvRound(gr)), cv::Scalar(255, 255, 0), 1);
+        }
+        cv::imwrite((fs::path(debugDir) / (fs::path(f.file).stem().string() + "_debug.png")).string(), dbg);
+      }
+    }
+
+    auto mean = [](const std::vector<double>& v) {
+      return v.empty() ? 0.0 : std::accumulate(v.begin(), v.end(), 0.0) / v.size();
+    };
+    const double m = mean(counts);
+    double var = 0;
+    for(double c : counts)
+      var += (c - m) * (c - m);
+    const double sd = counts.empty() ? 0.0 : std::sqrt(var / counts.size());
+    json summary = {{"frames", processed}, {"skipped", skipped}, {"candidates", std::accumulate(counts.begin(), counts.end(), 0.0)},
+                    {"patches_written", writePatches && !outDir.empty() ? patchCount : 0},
+                    {"candidates_per_frame_mean", m}, {"candidates_per_frame_std", sd},
+                    {"candidates_per_frame_max", maxCount},
+                    {"frame_ms_median_top", percentile(stageTop, 0.5) / 1000.0},
+                    {"frame_ms_p99_top", percentile(stageTop, 0.99) / 1000.0},
+                    {"frame_ms_median_bottom", percentile(stageBottom, 0.5) / 1000.0},
+                    {"frame_ms_p99_bottom", percentile(stageBottom, 0.99) / 1000.0},
+                    {"with_patches_ms_median_top", percentile(totalTop, 0.5) / 1000.0},
+                    {"with_patches_ms_median_bottom", percentile(totalBottom, 0.5) / 1000.0},
+                    {"repeat", repeat},
+                    {"out", outDir}};
+    if(!outDir.empty())
+      std::ofstream(fs::path(outDir) / "summary.json") << summary.dump(2) << "\n";
+    if(jsonOut)
+      std::cout << summary.dump() << std::endl;
+    else if(!quiet)
+      std::cout << "extract_candidates: " << processed << " frames (" << skipped << " skipped), candidates per frame "
+                << m << " +- " << sd << " (max " << maxCount << "), candidate stage median "
+                << percentile(stageTop, 0.5) / 1000.0 << " ms top / " << percentile(stageBottom, 0.5) / 1000.0
+                << " ms bottom" << (outDir.empty() ? "" : ", written to " + outDir) << "\n";
+  }
+  catch(const std::exception& e)
+  {
+    std::cerr << "extract_candidates: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

@@ -1,0 +1,201 @@
+// The perception process: camera images in over LCM, the module graph per
+// frame (one blackboard per camera), ball percepts and timing out.
+//
+//   build/bin/perception [--config config/perception.modules.toml] [--url URL]
+//                        [--print-graph] [--max-frames N]
+//
+// Exits 2 with one message naming the file and line when the configuration or a
+// model file is unusable, before subscribing to anything. SIGINT/SIGTERM stop it.
+#include <atomic>
+#include <cerrno>
+#include <csignal>
+#include <cstdio>
+#include <cstring>
+#include <memory>
+#include <string>
+#include <thread>
+
+#include <lcm/lcm-cpp.hpp>
+#include <malloc.h>
+#include <opencv2/core.hpp>
+
+#include "eeball/framework/ModuleManager.h"
+#include "eeball/framework/Stopwatch.h"
+#include "eeball/infrastructure/FrameQueue.h"
+#include "eeball/infrastructure/MessageConversion.h"
+#include "eeball/infrastructure/RawSubscription.h"
+#include "eeball/infrastructure/PerceptionCounters.h"
+#include "eeball/infrastructure/TimingPublisher.h"
+#include "eeball/processes/ProcessConfig.h"
+#include "eeball/processes/ProcessMain.h"
+#include "eeball/representations/BallCandidateDecisions.h"
+#include "eeball/representations/BallCandidates.h"
+#include "eeball/representations/BallPatches.h"
+#include "eeball/representations/BallPercept.h"
+#include "eeball/representations/ImageStatus.h"
+#include "eeball/representations/IncomingImage.h"
+
+namespace
+{
+/// One camera's module graph on its own blackboard.
+struct CameraPipeline
+{
+  std::unique_ptr<framework::ModuleManager> modules;
+  IncomingImage* incoming = nullptr;
+  const ImageStatus* status = nullptr;
+  const BallPercept* percept = nullptr;           ///< when the graph detects balls
+  const BallCandidates* candidates = nullptr;     ///< when it also provides the debug record
+  const BallPatches* patches = nullptr;
+  const BallCandidateDecisions* decisions = nullptr;
+};
+
+} // namespace
+
+int main(int argc, char** argv)
+{
+  const processes::Options options = processes::parseOptions(argc, argv, "perception", "config/perception.modules.toml",
+                                                             {"--max-frames"});
+  const long long maxFrames = options.extra.count("--max-frames") ? std::atoll(options.extra.at("--max-frames").c_str()) : -1;
+
+  // Everything that can be wrong with the files is found here, before any subscription.
+  std::string url, channelTop, channelBottom, timingChannel, perceptChannel, candidatesChannel;
+  bool publishCandidates = true;
+  int queueCapacity = 4;
+  CameraPipeline pipelines[2];
+  try
+  {
+    const toml::table config = framework::parseConfigFile(options.config);
+    processes::ProcessSection process(options.config, config);
+    url = process.get<std::string>("lcm_url", "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608");
+    queueCapacity = process.get<int>("queue_capacity", 4, true, 1, 1000);
+    channelTop = process.get<std::string>("channel_top", "CAMERA_TOP");
+    channelBottom = process.get<std::string>("channel_bottom", "CAMERA_BOTTOM");
+    timingChannel = process.get<std::string>("timing_channel", "PERCEPTION_TIMING");
+    perceptChannel = process.get<std::string>("percept_channel", "BALL_PERCEPT");
+    candidatesChannel = process.get<std::string>("candidates_channel", "BALL_CANDIDATES");
+    publishCandidates = process.get<bool>("publish_candidates", true);
+    process.rejectUnknownKeys();
+    for(CameraPipeline& p : pipelines)
+    {
+      p.modules = std::make_unique<framework::ModuleManager>(options.config, config, std::set<std::string>{"IncomingImage"});
+      p.incoming = &p.modules->blackboard().get<IncomingImage>("IncomingImage");
+      if(!p.modules->hasProvider("ImageStatus") || !p.modules->hasProvider("Image"))
+        throw framework::ConfigError(options.config + ": [providers] must choose providers for ImageStatus and Image (ImageReceiver)");
+      framework::Blackboard& bb = p.modules->blackboard();
+      p.status = &bb.get<ImageStatus>("ImageStatus");
+      if(p.modules->hasProvider("BallPercept"))
+        p.percept = &bb.get<BallPercept>("BallPercept");
+      if(p.percept && p.modules->hasProvider("BallCandidates") && p.modules->hasProvider("BallPatches") &&
+         p.modules->hasProvider("BallCandidateDecisions"))
+      {
+        p.candidates = &bb.get<BallCandidates>("BallCandidates");
+        p.patches = &bb.get<BallPatches>("BallPatches");
+        p.decisions = &bb.get<BallCandidateDecisions>("BallCandidateDecisions");
+      }
+    }
+  }
+  catch(const std::exception& e)
+  {
+    std::fprintf(stderr, "perception: %s\n", e.what());
+    return 2;
+  }
+  if(!options.url.empty())
+    url = options.url;
+  if(options.printGraph)
+  {
+    std::printf("%s", pipelines[0].modules->describe().c_str());
+    return 0;
+  }
+
+  processes::installStopHandlers();
+  // Frame-sized buffers (LCM reassembles every fragmented message into a fresh one) always come from
+  // mmap and go back on free: a fixed threshold stops glibc from moving them onto the heap, where
+  // fragmentation makes resident memory drift.
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
+  cv::setNumThreads(1);  // one frame at a time on one core: OpenCV's thread pool only adds latency
+
+  lcm::LCM lcm(url);
+  if(!lcm.good())
+  {
+    std::fprintf(stderr, "perception: cannot open LCM at %s\n", url.c_str());
+    return 3;
+  }
+  infrastructure::FrameQueue queue(static_cast<std::size_t>(queueCapacity));
+  infrastructure::PerceptionCounters counters;
+  std::atomic<int64_t> received{0};
+  infrastructure::RawSubscriptions subscriptions(lcm);
+  for(const auto& [channel, camera] : {std::pair{channelTop, CameraId::top}, std::pair{channelBottom, CameraId::bottom}})
+    if(!subscriptions.subscribe(channel, [&queue, &received, cam = camera](const uint8_t* data, std::size_t size, const char*) {
+         ++received;
+         queue.push(cam, framework::wallMicros(), data, size);
+       }))
+    {
+      std::fprintf(stderr, "perception: cannot subscribe to %s\n", channel.c_str());
+      return 3;
+    }
+
+  std::thread receiver([&] {
+    while(!processes::stopRequested())
+      if(lcm.handleTimeout(50) < 0 && !processes::stopRequested() && errno != EINTR)
+      {
+        std::fprintf(stderr, "perception: LCM receive failed\n");
+        processes::requestStop();
+      }
+  });
+  std::fprintf(stderr, "perception: listening on %s (%s, %s)\n", url.c_str(), channelTop.c_str(), channelBottom.c_str());
+
+  infrastructure::RawFrame frame;
+  while(!processes::stopRequested())
+  {
+    if(!queue.pop(frame, std::chrono::milliseconds(50)))
+      continue;
+    CameraPipeline& p = pipelines[frame.camera == CameraId::top ? 0 : 1];
+    *p.incoming = IncomingImage{frame.bytes.data(), frame.bytes.size(), frame.camera, frame.receiveUtime};
+    bool ran = true;
+    try
+    {
+      p.modules->runFrame();
+    }
+    catch(const std::exception& e)
+    {
+      ran = false;
+      ++counters.moduleErrors;
+      std::fprintf(stderr, "perception: frame abandoned, a module failed: %s\n", e.what());
+    }
+    counters.framesReceived = received;
+    counters.framesDropped = queue.dropped();
+    infrastructure::FrameWork work;
+    if(ran)
+    {
+      if(p.status->accepted)
+      {
+        ++counters.framesProcessed;
+        counters.frameIdJumps += p.status->frameIdJump ? 1 : 0;
+        if(p.percept)  // one percept per processed frame, seen or not
+        {
+          const spl::ball_percept_t percept = infrastructure::toMessage(*p.percept);
+          lcm.publish(perceptChannel, &percept);
+          work = {p.percept->candidates, p.percept->earlyExits, p.percept->candidatesTried - p.percept->earlyExits};
+          if(publishCandidates && p.candidates)
+          {
+            const spl::ball_candidates_t debug =
+                infrastructure::toMessage(*p.percept, *p.candidates, *p.patches, *p.decisions);
+            lcm.publish(candidatesChannel, &debug);
+          }
+        }
+      }
+      else
+        ++counters.rejected[static_cast<std::size_t>(p.status->reason)];
+    }
+    const spl::timing_t timing = infrastructure::makeTiming("perception", p.status->frameId, frame.camera,
+                                                            p.modules->timing(), counters, work);
+    lcm.publish(timingChannel, &timing);
+    if(maxFrames >= 0 && counters.framesProcessed >= maxFrames)
+      processes::requestStop();
+  }
+  receiver.join();
+  std::fprintf(stderr, "perception: stopped after %lld frames processed, %lld rejected, %lld dropped\n",
+               static_cast<long long>(counters.framesProcessed), static_cast<long long>(counters.totalRejected()),
+               static_cast<long long>(counters.framesDropped));
+  return 0;
+}
