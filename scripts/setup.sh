@@ -53,6 +53,17 @@ if [ "$(cat .venv/.requirements.sha256 2>/dev/null || true)" != "$REQ_HASH" ]; t
 else
   log ".venv: up to date"
 fi
+# The project's Python package (python/eeball, pyproject.toml), editable: code changes need no
+# re-install, a changed pyproject.toml (entry points) does. Its dependencies are requirements.txt.
+PKG_HASH=$(sha256sum pyproject.toml | cut -d' ' -f1)
+PKG_AT=$(.venv/bin/python -c 'import eeball, pathlib; print(pathlib.Path(eeball.__file__).resolve().parent)' 2>/dev/null || true)
+if [ "$(cat .venv/.eeball.sha256 2>/dev/null || true)" != "$PKG_HASH" ] || [ "$PKG_AT" != "$ROOT/python/eeball" ]; then
+  log "installing the eeball package into .venv (editable)"
+  .venv/bin/python -m pip install -q --no-deps --no-build-isolation -e .
+  echo "$PKG_HASH" > .venv/.eeball.sha256
+else
+  log "eeball package: up to date"
+fi
 
 # --- 3. Configure and build ---------------------------------------------------
 SITE=$(.venv/bin/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
@@ -66,3 +77,30 @@ log "building $BUILD_DIR"
 # progress lines hidden; errors and warnings shown; the pipeline fails if ninja does
 ninja -C "$BUILD_DIR" -j"$(nproc)" | { grep -vE '^\[[0-9]+/[0-9]+\]|^ninja: Entering' || true; }
 log "done: binaries in $ROOT/$BUILD_DIR/bin, LCM types in $ROOT/$BUILD_DIR/lcmtypes"
+
+# --- 4. Generated LCM Python types: the installed package `spl` ---------------
+# The build generates spl/ from messages/*.lcm into $BUILD_DIR/lcmtypes; a small pyproject next
+# to it makes it a package, installed (copied) into .venv, again whenever the generated sources change.
+SPL_SRC="$BUILD_DIR/lcmtypes"
+SPL_HASH=$(cat "$SPL_SRC"/spl/*.py | sha256sum | cut -d' ' -f1)
+if [ "$(cat .venv/.spl.sha256 2>/dev/null || true)" != "$SPL_HASH" ] || ! .venv/bin/python -c 'import spl.image_t' 2>/dev/null; then
+  log "installing the generated LCM types (package spl) into .venv"
+  cat > "$SPL_SRC/pyproject.toml" <<'EOF'
+# written by scripts/setup.sh: the generated LCM Python types as an installable package
+[build-system]
+requires = ["setuptools>=70.1"]
+build-backend = "setuptools.build_meta"
+
+[project]
+name = "eeball-spl-types"
+version = "0.0.0"
+description = "LCM Python types of the eeball messages (generated from messages/*.lcm)"
+
+[tool.setuptools]
+packages = ["spl"]
+EOF
+  .venv/bin/python -m pip install -q --no-deps --no-build-isolation --force-reinstall "$SPL_SRC"
+  echo "$SPL_HASH" > .venv/.spl.sha256
+else
+  log "LCM types (package spl): up to date"
+fi

@@ -5,9 +5,9 @@ import time
 
 import pytest
 
-from common.images import field_frame, image_msg
-from common.lcmtypes import spl
-from common.process import Process, binary, wait_for
+from eeball.imaging import field_frame, image_msg
+from eeball.bus.lcmtypes import spl
+from eeball.bus.process import Process, binary, wait_for
 from lcm_helpers import TEST_URL, Client
 
 

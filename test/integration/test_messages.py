@@ -9,7 +9,8 @@ from pathlib import Path
 
 import pytest
 
-from common.lcmtypes import build_dir, spl
+from eeball.bus.lcmtypes import spl
+from eeball.paths import build_dir
 
 TYPES = ["image_t", "ball_percept_t", "ball_candidate_t", "ball_candidates_t", "timing_t",
          "ball_model_t", "behaviour_status_t", "sim_ground_truth_t"]

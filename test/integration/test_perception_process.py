@@ -7,9 +7,9 @@ import time
 import numpy as np
 import pytest
 
-from common.images import field_frame, image_msg, pitched_pose
-from common.lcmtypes import spl
-from common.process import Process, binary, wait_for
+from eeball.imaging import field_frame, image_msg, pitched_pose
+from eeball.bus.lcmtypes import spl
+from eeball.bus.process import Process, binary, wait_for
 from lcm_helpers import TEST_URL, Client
 
 

@@ -1,4 +1,4 @@
-"""The running stack end to end (issue 7): a short run of scripts/e2e_bench.py
+"""The running stack end to end (issue 7): a short run of eeball-e2e-bench
 (every frame accounted for, a percept for every processed frame, in particular
 for the frames with a ball), and a log replay that reproduces the recorded
 percepts exactly. Runs in its own network namespace (ctest wraps it)."""
@@ -7,16 +7,15 @@ import subprocess
 import sys
 import time
 
-from common.framepool import scenario_pool
-from common.lcmtypes import REPO_ROOT
-from common.process import Process, binary
+from eeball.bus.framepool import scenario_pool
+from eeball.bus.process import Process, binary
 from lcm_helpers import TEST_URL, Client
 
 PY = sys.executable
 
 
 def test_e2e_short_run_accounts_for_every_frame():
-    out = subprocess.run([PY, str(REPO_ROOT / "scripts" / "e2e_bench.py"), "--frames", "120", "--rate", "30",
+    out = subprocess.run([PY, "-m", "eeball.tools.e2e_bench", "--frames", "120", "--rate", "30",
                           "--pool", "30", "--json"], check=True, capture_output=True, text=True, timeout=300)
     r = json.loads(out.stdout.strip().splitlines()[-1])
     assert r["frames_unaccounted"] == 0, r
@@ -49,7 +48,7 @@ def test_replay_reproduces_the_recorded_percepts(tmp_path):
         perception.stop()
         logger.stop()
         client.close()
-    out = subprocess.run([PY, str(REPO_ROOT / "scripts" / "replay.py"), str(log), "--out", str(tmp_path / "replay"),
+    out = subprocess.run([PY, "-m", "eeball.tools.replay", str(log), "--out", str(tmp_path / "replay"),
                           "--json"], capture_output=True, text=True, timeout=120)
     r = json.loads(out.stdout.strip().splitlines()[-1])
     assert r["recorded"] == len(pool), r

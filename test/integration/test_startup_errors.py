@@ -7,16 +7,16 @@ import subprocess
 
 import pytest
 
-from common.lcmtypes import REPO_ROOT
-from common.process import binary
+from eeball import paths
+from eeball.bus.process import binary
 
-CONFIG = REPO_ROOT / "config" / "perception.modules.toml"
-MODELS = REPO_ROOT / "config" / "models"
+CONFIG = paths.config_dir() / "perception.modules.toml"
+MODELS = paths.models_dir()
 
 
 def run_perception(config_path):
     return subprocess.run([str(binary("perception")), "--config", str(config_path)], capture_output=True,
-                          text=True, timeout=30, cwd=REPO_ROOT)
+                          text=True, timeout=30, cwd=paths.root())
 
 
 def config_with(tmp_path, old, new, name="perception.toml"):

@@ -1,14 +1,11 @@
-"""scripts/train/augment.py: the growing schedule and labels that move with the image."""
-import sys
-from pathlib import Path
+"""eeball.training.augment: the growing schedule and labels that move with the image."""
 
 import cv2
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
 tf = pytest.importorskip("tensorflow")
-from train import augment as A  # noqa: E402
+from eeball.training import augment as A
 
 YY, XX = np.mgrid[0:32, 0:32] + 0.5
 

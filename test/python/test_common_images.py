@@ -1,13 +1,10 @@
-"""scripts/common/images.py: the test publishers' camera model and colour conversion."""
+"""eeball.imaging: the test publishers' camera model and colour conversion."""
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
-from common.images import intrinsics, pitched_pose, rgb_to_yuyv  # noqa: E402
+from eeball.imaging import intrinsics, pitched_pose, rgb_to_yuyv
 
 
 def test_intrinsics_match_the_nao_opening_angles():

@@ -1,20 +1,14 @@
-"""scripts/train/dataset.py, calibrate.py, metrics.py: labels, shard IO, the Python replica of the
+"""eeball.training.dataset, calibrate, metrics: labels, shard IO, the Python replica of the
 C++ patch extractor (bit-exact against extract_candidates when it is built) and the thresholds."""
 import json
 import subprocess
-import sys
-from pathlib import Path
 
 import cv2
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "scripts"))
-from train import calibrate as C, dataset as D, metrics as MET  # noqa: E402
-from build_dataset import locate_extractor  # noqa: E402
-
-
+from eeball.training import calibrate as C, dataset as D, metrics as MET
+from eeball.training.build_dataset import locate_extractor
 
 
 def test_lround_and_box_follow_the_cpp_rounding():
@@ -86,7 +80,7 @@ def test_shards_round_trip_with_the_schema(tmp_path):
 
 @pytest.mark.skipif(locate_extractor() is None, reason="extract_candidates is not built")
 def test_python_patches_are_bit_exact_with_the_cpp_extractor(tmp_path):
-    import sim
+    from eeball import sim
     lines = []
     (tmp_path / "images").mkdir()
     for f in range(6):

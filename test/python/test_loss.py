@@ -1,14 +1,11 @@
-"""scripts/train/loss.py: every term of the composite loss against hand-computed values."""
+"""eeball.training.loss: every term of the composite loss against hand-computed values."""
 import math
-import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
 tf = pytest.importorskip("tensorflow")
-from train import loss as L  # noqa: E402
+from eeball.training import loss as L
 
 
 def t(x):

@@ -1,11 +1,8 @@
-"""scripts/train/lr_schedule.py: the cosine decay's end points, midpoint, monotony and clamping."""
-import sys
-from pathlib import Path
+"""eeball.training.lr_schedule: the cosine decay's end points, midpoint, monotony and clamping."""
 
 import pytest
 
-sys.path.insert(0, str(Path(__file__).resolve().parents[2] / "scripts"))
-from train.lr_schedule import cosine_lr  # noqa: E402
+from eeball.training.lr_schedule import cosine_lr
 
 
 def test_cosine_end_points_and_midpoint():

@@ -1,18 +1,18 @@
 """The Keras model is the paper's (parameter counts, layer sequence) and the export round-trips."""
 import os
 import sys
-from pathlib import Path
 
 import numpy as np
 import pytest
 
 os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "3")
-ROOT = Path(__file__).resolve().parents[2]
-sys.path.insert(0, str(ROOT / "scripts"))
 
+from eeball import paths
+
+ROOT = paths.root()
 keras = pytest.importorskip("keras")
-from nn import export as E  # noqa: E402
-from nn import model as M  # noqa: E402
+from eeball.nn import export as E
+from eeball.nn import model as M
 
 
 @pytest.fixture(scope="module")
@@ -113,14 +113,14 @@ def test_shipped_model_files_match_architecture():
 
 
 def test_bench_script_smoke():
-    """scripts/bench_cnn.py runs end to end (few measurements) and reports the required keys."""
+    """eeball-bench-cnn runs end to end (few measurements) and reports the required keys."""
     import json
     import subprocess
-    exes = [ROOT / "build/bin/cnn_bench", *sorted(ROOT.glob("build*/bin/cnn_bench"))]
+    exes = [paths.bin_dir() / "cnn_bench", ROOT / "build/bin/cnn_bench", *sorted(ROOT.glob("build*/bin/cnn_bench"))]
     exe = next((e for e in exes if e.exists()), None)
     if exe is None or not (ROOT / "config/models/test_vectors.bin").exists():
         pytest.skip("cnn_bench not built or no exported model")
-    out = subprocess.run([sys.executable, str(ROOT / "scripts/bench_cnn.py"), "--json", "--measurements", "200",
+    out = subprocess.run([sys.executable, "-m", "eeball.tools.bench_cnn", "--json", "--measurements", "200",
                           "--rounds", "2", "--bench-exe", str(exe)], check=True, capture_output=True, text=True,
                          timeout=600).stdout
     d = json.loads(out)

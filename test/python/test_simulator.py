@@ -1,27 +1,24 @@
-"""Tests of the scene simulator (scripts/sim, scripts/simulate.py)."""
+"""Tests of the scene simulator (eeball.sim, eeball-simulate)."""
 from __future__ import annotations
 
 import json
 import math
-import os
 import subprocess
 import sys
-from pathlib import Path
 
 import cv2
 import numpy as np
 import pytest
 
-import sim
-from sim import yuv
-from sim.camera import (BOTTOM_CAMERA_TILT, CAMERA_BOTTOM, CAMERA_TOP, TOP_CAMERA_TILT, BodyPose,
-                        make_view)
-from sim.objects import BALL_RADIUS, Robot, ball_pattern
-from sim.render import Renderer
-from sim.scenarios import Scenario
-from sim.scene import Ball, Scene
+from eeball import sim
+from eeball.sim import yuv
+from eeball.sim.camera import (BOTTOM_CAMERA_TILT, CAMERA_BOTTOM, CAMERA_TOP, TOP_CAMERA_TILT, BodyPose,
+                               make_view)
+from eeball.sim.objects import BALL_RADIUS, Robot, ball_pattern
+from eeball.sim.render import Renderer
+from eeball.sim.scenarios import Scenario
+from eeball.sim.scene import Ball, Scene
 
-REPO = Path(__file__).resolve().parents[2]
 RENDER = Renderer()
 
 
@@ -151,10 +148,10 @@ def test_ball_pattern_is_truncated_icosahedron():
     p /= np.linalg.norm(p, axis=1, keepdims=True)
     frac = ball_pattern(p).mean()
     assert 0.25 < frac < 0.31          # 12 pentagons cover ~28 % of a football
-    from sim.objects import PENTAGON_CENTRES
+    from eeball.sim.objects import PENTAGON_CENTRES
     assert ball_pattern(PENTAGON_CENTRES).all()
         # hexagon centres (the icosahedron's face centres) are white
-    from sim.objects import _icosahedron
+    from eeball.sim.objects import _icosahedron
     v = _icosahedron()
     faces = [(i, j, k) for i in range(12) for j in range(i + 1, 12) for k in range(j + 1, 12)
              if min(v[i] @ v[j], v[j] @ v[k], v[i] @ v[k]) > 0.4]
@@ -227,7 +224,7 @@ def test_determinism_per_seed():
 
 
 def test_files_prefix_and_format(tmp_path):
-    import simulate
+    from eeball.sim import simulate
     short, long_ = tmp_path / "a", tmp_path / "b"
     assert simulate.main(["--seed", "7", "--frames", "2", "--out", str(short), "--quiet",
                           "--cameras", "bottom"]) == 0
@@ -321,27 +318,18 @@ def test_lost_and_found_scenario():
     assert Scenario("rolling", seed=2, rate=10.0).scene_at(30).ball.x == moved[1].x
 
 
-def _spl(tmp_path, monkeypatch):
-    from common import lcmtypes
+def _spl():
+    from eeball.bus import lcmtypes
     try:
         return lcmtypes.spl()
-    except RuntimeError:
-        gen = REPO / ".venv" / "bin" / "lcm-gen"
-        if not gen.exists():
-            pytest.skip("no generated LCM types and no lcm-gen")
-        out = tmp_path / "lcmtypes"
-        out.mkdir()
-        subprocess.run([str(gen), "--python", "--ppath", str(out)] +
-                       sorted(str(p) for p in (REPO / "messages").glob("*.lcm")), check=True)
-        (out / "spl" / "__init__.py").touch()
-        monkeypatch.setenv("EEBALL_BUILD_DIR", str(tmp_path))
-        return lcmtypes.spl()
+    except RuntimeError as e:
+        pytest.skip(str(e))
 
 
-def test_lcm_messages_memq(tmp_path, monkeypatch):
+def test_lcm_messages_memq():
     lcm = pytest.importorskip("lcm")
-    spl = _spl(tmp_path, monkeypatch)
-    import simulate
+    spl = _spl()
+    from eeball.sim import simulate
     f = sim.render_frame_full(5, 0, CAMERA_BOTTOM)
     img, gt = simulate.make_messages(spl, f, CAMERA_BOTTOM, 17, 123456, "random")
     lc = lcm.LCM("memq://")
@@ -360,13 +348,12 @@ def test_lcm_messages_memq(tmp_path, monkeypatch):
     assert g.visibility == f.gt["visibility"] and g.scenario == "random"
 
 
-def test_publish_cli_stops_after_frames(tmp_path, monkeypatch):
-    _spl(tmp_path, monkeypatch)
-    env = dict(os.environ, PYTHONPATH=str(REPO / "scripts"))
-    r = subprocess.run([sys.executable, str(REPO / "scripts" / "simulate.py"), "--publish", "--url",
+def test_publish_cli_stops_after_frames():
+    _spl()
+    r = subprocess.run([sys.executable, "-m", "eeball.sim.simulate", "--publish", "--url",
                         "memq://", "--frames", "3", "--cameras", "bottom", "--pool", "2",
                         "--rate", "60", "--json", "--quiet", "--scenario", "static"],
-                       capture_output=True, text=True, timeout=60, env=env)
+                       capture_output=True, text=True, timeout=60)
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout.strip().splitlines()[-1])
     assert out["ticks"] == 3 and out["messages"] == 3 and out["scenario"] == "static"

@@ -11,12 +11,11 @@ from pathlib import Path
 import numpy as np
 import pytest
 
-ROOT = Path(__file__).resolve().parents[2]
+from eeball import paths
+from eeball.training.build_dataset import locate_extractor
+
+ROOT = paths.root()
 PY = sys.executable
-sys.path.insert(0, str(ROOT / "scripts"))
-from build_dataset import locate_extractor  # noqa: E402
-
-
 
 
 def run(args, **kw):
@@ -34,7 +33,7 @@ def pipeline(tmp_path_factory):
         pytest.skip("extract_candidates is not built (needed for the dataset)")
     tmp_path = tmp_path_factory.mktemp("smoke")
     ds, run_dir, models = tmp_path / "ds", tmp_path / "run", tmp_path / "models"
-    out = json.loads(run(["scripts/build_dataset.py", "--frames", "40", "--seed", "901", "--out", str(ds),
+    out = json.loads(run(["-m", "eeball.training.build_dataset", "--frames", "40", "--seed", "901", "--out", str(ds),
                           "--json", "--quiet", "--workers", "1", "--extractor", str(locate_extractor())]))
     for split in ("train", "calib", "val"):
         assert out["splits"][split]["total"] > 0
@@ -42,7 +41,7 @@ def pipeline(tmp_path_factory):
     man = json.loads((ds / "manifest.json").read_text())
     assert set(man["schema"]) >= {"patches", "label", "center", "bbox", "visibility", "concealed"}
 
-    s = json.loads(run(["scripts/train.py", "--dataset", str(ds), "--out", str(run_dir), "--epochs", "1",
+    s = json.loads(run(["-m", "eeball.training.train", "--dataset", str(ds), "--out", str(run_dir), "--epochs", "1",
                         "--exit-epochs", "1", "--batch", "128", "--export", str(models), "--no-peers", "--quiet",
                         "--json"]))
     return dict(tmp=tmp_path, ds=ds, run=run_dir, models=models, build=out, train=s)
@@ -59,9 +58,9 @@ def test_pipeline_smoke(pipeline):
     assert 0 <= thr["exit_threshold"] <= 1 and 0 <= thr["accept_threshold"] <= 1
     assert thr["calibration"]["recall_cost_points"] <= 0.3 + 1e-9
 
-    from nn import export as E
+    from eeball.nn import export as E
     assert E.read_eenn(models / "ball_stage1.eenn")[1]["exit_threshold"] == pytest.approx(thr["exit_threshold"])
-    r = json.loads(run(["scripts/evaluate.py", "--model", str(models), "--dataset", str(ds), "--backend", "keras",
+    r = json.loads(run(["-m", "eeball.evaluation.evaluate", "--model", str(models), "--dataset", str(ds), "--backend", "keras",
                         "--json", "--plots", str(tmp_path / "plots")]))
     v = r["validation"]
     for k in ("tp", "fp", "tn", "fn", "precision", "recall", "recall_without_exit", "early_exit_rate",
@@ -72,10 +71,10 @@ def test_pipeline_smoke(pipeline):
 
 
 def test_engine_parity_on_the_exported_model(pipeline):
-    import evaluate as EV
+    from eeball.evaluation import evaluate as EV
     if EV.engine_binary(build=False) is None:
         pytest.fail("build/bin/cnn_infer is not built: run ./scripts/setup.sh")
-    from train import dataset as D
+    from eeball.training import dataset as D
     models = pipeline["models"]
     x = D.load_split(pipeline["ds"], "val")["patches"]
     e_cpp, o_cpp, _ = EV.infer_engine(models, x)
@@ -86,18 +85,18 @@ def test_engine_parity_on_the_exported_model(pipeline):
 
 
 def test_mining_then_fine_tuning(pipeline):
-    """mine_patches.py on new frames scored by the exported model, then train.py --init on the grown set."""
-    import evaluate as EV
-    from mine_patches import hardest
-    from train import dataset as D
+    """eeball-mine-patches on new frames scored by the exported model, then eeball-train --init on the grown set."""
+    from eeball.evaluation import evaluate as EV
+    from eeball.training.mine_patches import hardest
+    from eeball.training import dataset as D
     assert list(hardest(np.array([0.1, 0.9, 0.5, 0.7]), 2)) == [1, 3]
     assert list(hardest(np.array([0.2, 0.1]), 5)) == [0, 1]
     tmp, ds, models = pipeline["tmp"], pipeline["ds"], pipeline["models"]
     mined = tmp / "ds_mined"
-    used = subprocess.run([PY, "scripts/mine_patches.py", "--dataset", str(ds), "--model", str(models), "--frames", "4",
+    used = subprocess.run([PY, "-m", "eeball.training.mine_patches", "--dataset", str(ds), "--model", str(models), "--frames", "4",
                            "--seed", "902", "--out", str(mined)], cwd=ROOT, capture_output=True, text=True)
     assert used.returncode != 0 and "already used" in used.stderr  # 902 = the smoke set's validation seed
-    info = json.loads(run(["scripts/mine_patches.py", "--dataset", str(ds), "--model", str(models), "--frames", "16",
+    info = json.loads(run(["-m", "eeball.training.mine_patches", "--dataset", str(ds), "--model", str(models), "--frames", "16",
                            "--seed", "951", "--negatives", "40", "--out", str(mined), "--json", "--quiet",
                            "--workers", "1", "--extractor", str(locate_extractor())]))
     assert info["negatives_kept"] == min(40, info["negatives_scored"]) > 0
@@ -112,7 +111,7 @@ def test_mining_then_fine_tuning(pipeline):
     for split in ("calib", "val"):  # unchanged: thresholds and evaluation see the base set
         assert np.array_equal(D.load_split(mined, split)["patches"], D.load_split(ds, split)["patches"])
 
-    s = json.loads(run(["scripts/train.py", "--dataset", str(mined), "--out", str(tmp / "run_ft"), "--epochs", "1",
+    s = json.loads(run(["-m", "eeball.training.train", "--dataset", str(mined), "--out", str(tmp / "run_ft"), "--epochs", "1",
                         "--exit-epochs", "1", "--batch", "128", "--init", str(pipeline["run"] / "cnn.keras"),
                         "--quiet", "--json"]))
     assert s["train"]["total"] == len(grown["label"]) and s["cnn"]["init"].endswith("cnn.keras")

@@ -1,0 +1,56 @@
+"""Starting and stopping the project's processes from scripts and tests."""
+from __future__ import annotations
+
+import signal
+import subprocess
+import time
+from pathlib import Path
+
+from eeball import paths
+
+
+def binary(name: str) -> Path:
+    path = paths.bin_dir() / name
+    if not path.exists():
+        raise RuntimeError(f"{path} not built: run ./scripts/setup.sh")
+    return path
+
+
+class Process:
+    """A child process that is always stopped (SIGTERM, then SIGKILL) on exit."""
+
+    def __init__(self, args, *, log_path=None, cwd=None):
+        self.args = [str(a) for a in args]
+        cwd = paths.root() if cwd is None else cwd
+        self.log = open(log_path, "wb") if log_path else subprocess.DEVNULL
+        self.proc = subprocess.Popen(self.args, cwd=cwd, stdout=self.log, stderr=subprocess.STDOUT)
+
+    def alive(self) -> bool:
+        return self.proc.poll() is None
+
+    def stop(self, timeout: float = 3.0) -> int:
+        if self.alive():
+            self.proc.send_signal(signal.SIGTERM)
+            try:
+                self.proc.wait(timeout)
+            except subprocess.TimeoutExpired:
+                self.proc.kill()
+                self.proc.wait()
+        if self.log is not subprocess.DEVNULL:
+            self.log.close()
+        return self.proc.returncode
+
+    def __enter__(self):
+        return self
+
+    def __exit__(self, *exc):
+        self.stop()
+
+
+def wait_for(predicate, timeout: float, interval: float = 0.01) -> bool:
+    end = time.monotonic() + timeout
+    while time.monotonic() < end:
+        if predicate():
+            return True
+        time.sleep(interval)
+    return predicate()

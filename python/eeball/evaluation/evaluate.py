@@ -1,0 +1,269 @@
+#!/usr/bin/env python3
+"""Evaluate the shipped (or any) EE-CNN on a patch dataset: the paper's two results tables.
+
+    eeball-evaluate [--model config/models] --dataset DIR [--backend engine|keras] [--json]
+                        [--plots DIR] [--report FILE.md]
+
+--model: a folder with ball_stage1.eenn + ball_stage2.eenn (engine backend; their metadata hold
+the exit and acceptance thresholds) and ball_ee_cnn.keras (keras backend, thresholds read from
+the .eenn files, else thresholds.json). Default backend: the C++ engine (the robot's code) through
+build/bin/cnn_infer (the engine's cnn_infer tool, built by ./scripts/setup.sh).
+Tables for "training" (train + calib splits: all training frames) and "validation" (val split):
+TP, FP, TN, FN, precision, recall for the CNN alone and for the EE-CNN, number and share of early
+exits, centre error (Euclidean, px, on true positives), expected mean time per patch from the
+measured stage times and the exit share. Plots (PNG): precision-recall curve, exit threshold vs
+exit share and recall loss, centre-error histogram.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tempfile
+from pathlib import Path
+
+os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "2")
+
+import numpy as np  # noqa: E402
+
+from eeball import paths  # noqa: E402
+from eeball.training import calibrate as C, dataset as D, metrics as MET  # noqa: E402
+
+
+def engine_binary(build: bool = True) -> Path | None:
+    """build/bin/cnn_infer (batch inference of the C++ engine), or $EEBALL_ENGINE_INFER."""
+    exe = Path(os.environ.get("EEBALL_ENGINE_INFER", paths.bin_dir() / "cnn_infer"))
+    if exe.is_file():
+        return exe
+    if build:
+        sys.exit(f"{exe} not built: run ./scripts/setup.sh, or use --backend keras")
+    return None
+
+
+def thresholds_of(model_dir: Path) -> tuple[float, float]:
+    s1, s2 = model_dir / "ball_stage1.eenn", model_dir / "ball_stage2.eenn"
+    if s1.is_file() and s2.is_file():
+        from eeball.nn import export as E
+        m1, m2 = E.read_eenn(s1)[1], E.read_eenn(s2)[1]
+        return float(m1["exit_threshold"]), float(m2["accept_threshold"])
+    t = json.loads((model_dir / "thresholds.json").read_text())
+    return float(t["exit_threshold"]), float(t["accept_threshold"])
+
+
+def infer_engine(model_dir: Path, patches: np.ndarray, repeat: int = 1, level: str | None = None):
+    """-> (exit_conf [N], out [N, 3], timing dict) from the C++ engine."""
+    exe = engine_binary()
+    with tempfile.TemporaryDirectory() as tmp:
+        pin, pout = Path(tmp) / "p.u8", Path(tmp) / "o.f32"
+        np.ascontiguousarray(patches, np.uint8).tofile(pin)
+        cmd = [str(exe), str(model_dir / "ball_stage1.eenn"), str(model_dir / "ball_stage2.eenn"), str(pin), str(pout),
+               "--repeat", str(repeat)] + (["--level", level] if level else [])
+        r = subprocess.run(cmd, capture_output=True, text=True)
+        if r.returncode != 0:
+            sys.exit(f"cnn_infer failed: {r.stderr.strip()}")
+        o = np.fromfile(pout, np.float32).reshape(-1, 4)
+        return o[:, 0], o[:, 1:4], json.loads(r.stdout.strip().splitlines()[-1])
+
+
+def infer_keras(model_dir_or_file: Path, patches: np.ndarray):
+    import keras
+    from eeball.nn import model as M  # noqa: F401 - registers BallHead
+    p = Path(model_dir_or_file)
+    f = p / "ball_ee_cnn.keras" if p.is_dir() else p
+    ee = keras.models.load_model(f, compile=False)
+    e, out = ee.predict(patches.astype(np.float32), batch_size=4096, verbose=0)
+    return e[:, 0], out
+
+
+def keras_timing(model_dir: Path, n: int = 300) -> dict:
+    """Batch-1 Keras stage times (only used when no engine is available)."""
+    import time
+    import keras
+    from eeball.nn import model as M
+    ee = keras.models.load_model(Path(model_dir) / "ball_ee_cnn.keras", compile=False)
+    s1, s2 = M.split_stages(ee)
+    x = np.zeros((1, 32, 32, 3), np.float32)
+    f = s1(x)[0]
+    for _ in range(20):
+        s1(x), s2(f)
+    t = time.perf_counter()
+    for _ in range(n):
+        s1(x)
+    a = (time.perf_counter() - t) / n * 1e6
+    t = time.perf_counter()
+    for _ in range(n):
+        s2(f)
+    b = (time.perf_counter() - t) / n * 1e6
+    return {"stage1_us": a, "stage2_us": b, "full_us": a + b, "level": "keras eager batch 1"}
+
+
+def evaluate_split(d: dict, exit_conf, out, exit_t, accept, timing) -> dict:
+    label = d["label"].astype(int)
+    res = MET.tables(label, out[:, 0], out[:, 1:3], np.nan_to_num(d["center"]), exit_conf, accept, exit_t)
+    cnn, ee = res["cnn"], res["ee_cnn"]
+    by_source = {}
+    for name, code in (("candidates", D.SOURCE_CANDIDATE), ("jittered", D.SOURCE_JITTER)):
+        m = d["source"] == code
+        if m.any():
+            t = MET.tables(label[m], out[m, 0], out[m, 1:3], np.nan_to_num(d["center"][m]), exit_conf[m], accept,
+                           exit_t)
+            by_source[name] = {"patches": int(m.sum()), "positives": int(label[m].sum()),
+                               "recall": t["ee_cnn"]["recall"], "fp": t["ee_cnn"]["fp"],
+                               "early_exit_rate": t["ee_cnn"]["early_exit_rate"]}
+    by_vis = {}
+    for v in (0.25, 0.5, 0.75, 1.0):
+        m = (label == 1) & np.isclose(d["visibility"], v)
+        if m.any():
+            by_vis[str(v)] = {"positives": int(m.sum()),
+                              "recall": float(((out[m, 0] >= accept) & (exit_conf[m] >= exit_t)).mean())}
+    t1, t2, tf_ = timing.get("stage1_us"), timing.get("stage2_us"), timing.get("full_us")
+    r = {"tp": ee["tp"], "fp": ee["fp"], "tn": ee["tn"], "fn": ee["fn"], "precision": ee["precision"],
+         "recall": ee["recall"], "recall_without_exit": cnn["recall"], "early_exits": ee["early_exits"],
+         "early_exit_rate": ee["early_exit_rate"], "recall_cost_points": ee["recall_cost_points"],
+         "center_error_px_mean": cnn["center_error_px_mean"], "center_error_px_std": cnn["center_error_px_std"],
+         "patches": int(len(label)), "positives": int(label.sum()), "negatives": int((label == 0).sum()),
+         "cnn": cnn, "ee_cnn": ee, "by_source": by_source, "recall_by_visibility": by_vis}
+    if t1 is not None:
+        mean = MET.expected_time(ee["early_exit_rate"], t1, t2)
+        r["time_us"] = {"stage1": t1, "stage2": t2, "full_cnn": tf_, "ee_full": t1 + t2, "expected_mean": mean,
+                        "saving_vs_full_cnn": 1 - mean / tf_ if tf_ else None, "measured_on": timing.get("level")}
+    return r
+
+
+def plots(folder: Path, d: dict, exit_conf, out, exit_t, accept):
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    folder.mkdir(parents=True, exist_ok=True)
+    label = d["label"].astype(int)
+    conf = out[:, 0].astype(np.float64)
+    # precision-recall over the acceptance threshold (CNN alone)
+    order = np.argsort(-conf)
+    tp = np.cumsum(label[order] == 1)
+    fp = np.cumsum(label[order] == 0)
+    prec, rec = tp / np.maximum(1, tp + fp), tp / max(1, label.sum())
+    fig, ax = plt.subplots(figsize=(5, 4))
+    ax.plot(rec, prec)
+    r_acc = ((conf >= accept) & (label == 1)).sum() / max(1, label.sum())
+    p_acc = ((conf >= accept) & (label == 1)).sum() / max(1, (conf >= accept).sum())
+    ax.plot([r_acc], [p_acc], "o", label=f"accept threshold {accept:.4g}")
+    ax.set_xlabel("recall")
+    ax.set_ylabel("precision")
+    ax.set_ylim(min(0.9, float(prec[int(0.99 * len(prec))])), 1.001)
+    ax.set_title("validation: precision-recall (CNN)")
+    ax.legend(loc="lower left")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(folder / "precision_recall.png", dpi=110)
+    plt.close(fig)
+    # exit threshold vs exit share and recall loss
+    ts = np.unique(np.concatenate([np.linspace(0, 1, 201), np.quantile(exit_conf, np.linspace(0, 1, 201))]))
+    share, loss = C.exit_curve(exit_conf, conf, label, accept, ts)
+    fig, ax = plt.subplots(figsize=(5, 4))
+    ax.plot(ts, 100 * share, label="exit share [%]")
+    ax.set_xlabel("exit threshold")
+    ax.set_ylabel("early exits [% of patches]")
+    ax2 = ax.twinx()
+    ax2.plot(ts, loss, "r", label="recall loss [points]")
+    ax2.set_ylabel("recall loss [points]", color="r")
+    ax2.set_ylim(0, max(1.0, min(5.0, float(loss.max()))))
+    ax.axvline(exit_t, color="k", ls="--", lw=0.8)
+    ax.set_title(f"validation: exit threshold {exit_t:.4g}")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(folder / "exit_threshold.png", dpi=110)
+    plt.close(fig)
+    # centre error histogram on true positives
+    tpm = (label == 1) & (conf >= accept)
+    err = np.sqrt(((out[tpm, 1:3] - d["center"][tpm]) ** 2).sum(1))
+    fig, ax = plt.subplots(figsize=(5, 4))
+    ax.hist(err, bins=np.linspace(0, 4, 81))
+    ax.set_xlabel("centre error [px, patch coordinates]")
+    ax.set_ylabel("true positives")
+    ax.set_title(f"validation: {err.mean():.3f} +- {err.std():.3f} px" if len(err) else "validation")
+    fig.tight_layout()
+    fig.savefig(folder / "center_error.png", dpi=110)
+    plt.close(fig)
+    return [str(folder / n) for n in ("precision_recall.png", "exit_threshold.png", "center_error.png")]
+
+
+def pct(x):
+    return f"{100 * x:.2f}%"
+
+
+def markdown(res: dict) -> str:
+    lines = ["Original CNN:", "", "| | TP | FP | TN | FN | P | R |", "|---|---|---|---|---|---|---|"]
+    for split in ("training", "validation"):
+        if split in res:
+            c = res[split]["cnn"]
+            lines.append(f"| {split} | {c['tp']} | {c['fp']} | {c['tn']} | {c['fn']} | {pct(c['precision'])} | "
+                         f"{pct(c['recall'])} |")
+    lines += ["", "EE-CNN (#EE: early exits):", "", "| | TP | FP | TN | FN | P | R | #EE |",
+              "|---|---|---|---|---|---|---|---|"]
+    for split in ("training", "validation"):
+        if split in res:
+            e, c = res[split]["ee_cnn"], res[split]["cnn"]
+            lines.append(f"| {split} | {e['tp']} | {e['fp']} | {e['tn']} | {e['fn']} | {pct(e['precision'])} | "
+                         f"{pct(e['recall'])} ({100 * (e['recall'] - c['recall']):+.2f} pt) | {e['early_exits']} "
+                         f"({pct(e['early_exit_rate'])}) |")
+    lines.append("")
+    for split in ("training", "validation"):
+        if split in res:
+            r = res[split]
+            lines.append(f"- {split}: centre error {r['center_error_px_mean']:.3f} +- {r['center_error_px_std']:.3f} px "
+                         f"(true positives)")
+            if "time_us" in r:
+                t = r["time_us"]
+                lines.append(f"- {split}: stage 1 {t['stage1']:.2f} us, stage 2 {t['stage2']:.2f} us, full CNN "
+                             f"{t['full_cnn']:.2f} us -> expected mean {t['expected_mean']:.2f} us per patch "
+                             f"({-100 * t['saving_vs_full_cnn']:+.1f} % vs. the full CNN; {t['measured_on']})")
+    return "\n".join(lines) + "\n"
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--model", default=str(paths.models_dir()))
+    ap.add_argument("--dataset", required=True)
+    ap.add_argument("--backend", choices=["engine", "keras"], default="engine")
+    ap.add_argument("--splits", default="training,validation")
+    ap.add_argument("--plots", help="folder for the PNG plots (default: none)")
+    ap.add_argument("--report", help="write the markdown tables to this file")
+    ap.add_argument("--repeat", type=int, default=25, help="engine timing passes over 4,000 patches (best kept)")
+    ap.add_argument("--json", action="store_true")
+    a = ap.parse_args(argv)
+    model = Path(a.model)
+    exit_t, accept = thresholds_of(model)
+    splits = {"training": ["train", "calib"], "validation": ["val"]}
+    res = {"model": str(model), "backend": a.backend, "dataset": str(a.dataset), "exit_threshold": exit_t,
+           "accept_threshold": accept}
+    timing = None
+    for name in a.splits.split(","):
+        d = D.concat([D.load_split(a.dataset, s) for s in splits[name]
+                      if list(Path(a.dataset).glob(f"{s}-*.npz"))])
+        if a.backend == "engine":
+            e, out, _ = infer_engine(model, d["patches"])
+            # stage times: best of --repeat passes over 4,000 patches (robust to a shared machine)
+            timing = timing or infer_engine(model, d["patches"][:4000], repeat=a.repeat)[2]
+        else:
+            e, out = infer_keras(model, d["patches"])
+            if timing is None:
+                exe = engine_binary(build=False)
+                timing = infer_engine(model, d["patches"][:4000], repeat=a.repeat)[2] if exe else keras_timing(model)
+        res[name] = evaluate_split(d, e, out, exit_t, accept, timing)
+        res[name]["class_table"] = D.class_table(d)
+        if name == "validation" and a.plots:
+            res["plots"] = plots(Path(a.plots), d, e, out, exit_t, accept)
+    md = markdown(res)
+    if a.report:
+        Path(a.report).write_text(md)
+    if a.json:
+        print(json.dumps(res, default=float))
+    else:
+        print(f"model {model} ({a.backend}), exit threshold {exit_t:.6g}, accept threshold {accept:.6g}")
+        print(md)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,65 @@
+"""Where the project's files are: the repository root (configs, shipped models, data,
+reports) and the CMake build folder (binaries, generated LCM types).
+
+- root: ``$EEBALL_ROOT``; else the checkout this package is installed from (editable
+  install: ``python/eeball`` inside the repository); else the current directory.
+- build dir: ``$EEBALL_BUILD_DIR``; else ``<root>/build``.
+
+Everything is looked up on each call, so the environment variables may change at run time.
+"""
+from __future__ import annotations
+
+import os
+from pathlib import Path
+
+_PACKAGE_ROOT = Path(__file__).resolve().parents[2]   # <repo>/python/eeball/paths.py -> <repo>
+
+
+def _is_checkout(path: Path) -> bool:
+    return (path / "pyproject.toml").is_file() and (path / "python" / "eeball").is_dir()
+
+
+def root() -> Path:
+    """The repository root (or whatever folder ``EEBALL_ROOT`` names)."""
+    env = os.environ.get("EEBALL_ROOT")
+    if env:
+        return Path(env).resolve()
+    if _is_checkout(_PACKAGE_ROOT):
+        return _PACKAGE_ROOT
+    return Path.cwd()
+
+
+def build_dir() -> Path:
+    """The CMake build folder: ``$EEBALL_BUILD_DIR``, default ``<root>/build``."""
+    env = os.environ.get("EEBALL_BUILD_DIR")
+    return Path(env).resolve() if env else root() / "build"
+
+
+def bin_dir() -> Path:
+    """The built process and tool binaries."""
+    return build_dir() / "bin"
+
+
+def config_dir() -> Path:
+    """The default process configs (``perception.modules.toml``, ...)."""
+    return root() / "config"
+
+
+def models_dir() -> Path:
+    """The shipped networks (``config/models``)."""
+    return config_dir() / "models"
+
+
+def data_dir() -> Path:
+    """Datasets and training runs (``data/``, not in git)."""
+    return root() / "data"
+
+
+def reports_dir() -> Path:
+    """Reports of the demo, the benchmarks and replays (``reports/``, not in git)."""
+    return root() / "reports"
+
+
+def netns_script() -> Path:
+    """The wrapper that runs a command in a private network namespace (loopback only)."""
+    return root() / "test" / "integration" / "in_netns.sh"

@@ -1,0 +1,325 @@
+#!/usr/bin/env python3
+"""Scene simulator: NAO camera images with ground truth, as files or as a live LCM stream.
+
+  eeball-simulate --seed S --frames N --out DIR [--start K] [--cameras top,bottom] [--scenario NAME]
+  eeball-simulate --publish [--rate 30] [--cameras top,bottom] [--scenario NAME] [--duration S]
+              [--frames N] [--pool N] [--url URL]
+  eeball-simulate --bench [--frames N] [--json]
+
+See docs/simulator.md for the file format and the effects.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import signal
+import sys
+import time
+from pathlib import Path
+
+import cv2
+
+from eeball import sim
+from eeball.sim import render as R
+from eeball.sim.camera import CAMERA_NAMES
+from eeball.sim.scenarios import SCENARIOS, Scenario
+
+CAMERA_IDS = {"top": 0, "bottom": 1}
+
+
+def parse_cameras(text: str) -> list[int]:
+    cams = []
+    for name in text.split(","):
+        name = name.strip().lower()
+        if name not in CAMERA_IDS:
+            raise SystemExit(f"unknown camera {name!r} (use top, bottom)")
+        cams.append(CAMERA_IDS[name])
+    return cams
+
+
+def progress(total, disable=False, desc=""):
+    try:
+        from tqdm import tqdm
+        return tqdm(total=total, disable=disable or total < 20, desc=desc, unit="frame",
+                    file=sys.stderr)
+    except ImportError:                    # pragma: no cover
+        class _Null:
+            def update(self, n=1):
+                pass
+
+            def close(self):
+                pass
+        return _Null()
+
+
+def render_tick(scenario: Scenario, renderer: R.Renderer, seed: int, tick: int, camera: int):
+    scene = scenario.scene_at(tick)
+    frame = renderer.render(scene, camera, sim.camera_rng(seed, tick, camera))
+    frame.gt["scenario"] = scenario.name
+    return frame
+
+
+# ----------------------------------------------------------------------------- workers
+
+_WORKER = {}
+
+
+def _worker_init(scenario: str, seed: int, rate: float):
+    cv2.setNumThreads(1)
+    R.warm_up()
+    _WORKER["scenario"] = Scenario(scenario, seed, rate=rate)
+    _WORKER["renderer"] = R.Renderer()
+    _WORKER["seed"] = seed
+
+
+def _worker_tick(job):
+    tick, cams = job
+    out = []
+    for c in cams:
+        f = render_tick(_WORKER["scenario"], _WORKER["renderer"], _WORKER["seed"], tick, c)
+        f.ball_alpha = None
+        out.append((c, f))
+    return out
+
+
+def rendered_ticks(scenario: Scenario, seed: int, ticks, cams, workers: int, rate: float):
+    """Yield [(camera, Frame), ...] per tick, in order; with workers > 1 in parallel processes
+    (each renders a contiguous chunk, so the scenario physics only steps forward)."""
+    ticks = list(ticks)
+    if workers <= 1:
+        renderer = R.Renderer()
+        for t in ticks:
+            yield [(c, render_tick(scenario, renderer, seed, t, c)) for c in cams]
+        return
+    import multiprocessing as mp
+    # spawn, not fork: a forked child can deadlock in OpenCV's thread pool of the parent
+    ctx = mp.get_context("spawn")
+    chunk = max(1, min(32, len(ticks) // (4 * workers) or 1))
+    with ctx.Pool(workers, _worker_init, (scenario.name, seed, rate)) as pool:
+        yield from pool.imap(_worker_tick, [(t, cams) for t in ticks], chunksize=chunk)
+
+
+# ----------------------------------------------------------------------------- files
+
+def write_files(args) -> int:
+    out = Path(args.out)
+    (out / "images").mkdir(parents=True, exist_ok=True)
+    cams = parse_cameras(args.cameras)
+    scenario = Scenario(args.scenario or "random", args.seed, rate=sim.FILE_RATE)
+    meta = {"format": sim.FORMAT, "seed": args.seed, "frames": args.frames, "start": args.start,
+            "cameras": [CAMERA_NAMES[c] for c in cams], "scenario": scenario.name,
+            "rate": sim.FILE_RATE, "yuv": "BT.601 full range as OpenCV COLOR_RGB2YUV / COLOR_YUV2RGB (U = 128 + 0.492 (B - Y), "
+            "V = 128 + 0.877 (R - Y)); 4:2:2 chroma = rounded mean of each horizontal pixel pair",
+            "png": "8-bit RGB after the YUYV 4:2:2 round trip",
+            "conventions": "messages/image_t.lcm; pixel (i, j) covers [i, i+1) x [j, j+1)"}
+    (out / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
+    bar = progress(args.frames * len(cams), args.quiet, "render")
+    t0 = time.perf_counter()
+    with open(out / "frames.jsonl", "w") as fj:
+        ticks = range(args.start, args.start + args.frames)
+        for index, frames in zip(ticks, rendered_ticks(scenario, args.seed, ticks, cams, args.workers,
+                                                        sim.FILE_RATE)):
+            for cam, f in frames:
+                name = f"images/{index:06d}_{CAMERA_NAMES[cam]}.png"
+                cv2.imwrite(str(out / name), cv2.cvtColor(f.rgb, cv2.COLOR_RGB2BGR),
+                            [cv2.IMWRITE_PNG_COMPRESSION, 1])
+                rec = {"file": name, "frame_id": index, "utime": sim.file_utime(index)}
+                rec.update(f.fields)
+                rec["ground_truth"] = f.gt
+                rec["effects"] = f.effects
+                fj.write(json.dumps(rec) + "\n")
+                bar.update(1)
+    bar.close()
+    dt = time.perf_counter() - t0
+    summary = {"out": str(out), "frames": args.frames, "images": args.frames * len(cams),
+               "seconds": round(dt, 3)}
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print(f"wrote {summary['images']} images to {out} in {dt:.1f} s")
+    return 0
+
+
+# ----------------------------------------------------------------------------- live
+
+class Stop:
+    def __init__(self):
+        self.flag = False
+        signal.signal(signal.SIGTERM, self._set)
+        signal.signal(signal.SIGINT, self._set)
+
+    def _set(self, *_):
+        self.flag = True
+
+
+def make_messages(spl, frame, camera: int, frame_id: int, utime: int, scenario: str):
+    img = spl.image_t()
+    img.utime = utime
+    img.frame_id = frame_id
+    img.camera = camera
+    f = frame.fields
+    img.width, img.height = f["width"], f["height"]
+    img.row_stride = 2 * f["width"]
+    img.pixel_format = spl.image_t.FORMAT_YUYV
+    img.fx, img.fy, img.cx, img.cy = f["fx"], f["fy"], f["cx"], f["cy"]
+    img.rotation = list(f["rotation"])
+    img.translation = list(f["translation"])
+    img.data = frame.yuyv.tobytes()
+    img.size = len(img.data)
+    g = frame.gt
+    gt = spl.sim_ground_truth_t()
+    gt.utime = utime
+    gt.frame_id = frame_id
+    gt.camera = camera
+    gt.ball_in_scene = bool(g["ball_in_scene"])
+    gt.ball_visible = bool(g["ball_visible"])
+    gt.center_x, gt.center_y = float(g["center"][0]), float(g["center"][1])
+    gt.radius_px = float(g["radius"])
+    gt.bbox = [float(v) for v in g["bbox"]]
+    gt.visibility = float(g["visibility"])
+    gt.concealed = bool(g["concealed"])
+    gt.ball_robot = [float(v) for v in g["ball_robot"]]
+    gt.ball_velocity = [float(v) for v in g["ball_velocity"]]
+    gt.robot_pose = [float(v) for v in g["robot_pose"]]
+    gt.scenario = scenario
+    return img, gt
+
+
+def publish(args) -> int:
+    import lcm
+    from eeball.bus.lcmtypes import DEFAULT_LCM_URL, spl as load_spl
+    spl = load_spl()
+    url = args.url or DEFAULT_LCM_URL
+    if url.startswith("udpm://") and "ttl=0" not in url:
+        raise SystemExit("refusing to publish over udpm without ttl=0")
+    lc = lcm.LCM(url)
+    cams = parse_cameras(args.cameras)
+    scenario = Scenario(args.scenario or "lost_and_found", args.seed, rate=args.rate)
+    renderer = R.Renderer()
+    R.warm_up()
+    stop = Stop()
+    channels = {0: "CAMERA_TOP", 1: "CAMERA_BOTTOM"}
+    pool = []
+    if args.pool:
+        bar = progress(args.pool, args.quiet, "pre-render")
+        for frames in rendered_ticks(scenario, args.seed, range(args.pool), cams, args.workers,
+                                     args.rate):
+            for _, f in frames:          # keep only what is published (~0.77 MB per tick)
+                f.rgb = None
+                f.ball_alpha = None
+            pool.append(frames)
+            bar.update(1)
+            if stop.flag:
+                return 0
+        bar.close()
+    period = 1.0 / args.rate
+    frame_ids = {c: 0 for c in cams}
+    t_start = time.perf_counter()
+    deadline = t_start + args.duration if args.duration else None
+    sent = 0
+    tick = 0
+    late = 0
+    next_t = t_start
+    try:
+        while not stop.flag:
+            if args.frames and tick >= args.frames:
+                break
+            if deadline and time.perf_counter() >= deadline:
+                break
+            frames = pool[tick % len(pool)] if pool else [
+                (c, render_tick(scenario, renderer, args.seed, tick, c)) for c in cams]
+            now = time.perf_counter()
+            if now < next_t:
+                time.sleep(next_t - now)
+            else:
+                late += 1
+            next_t = max(next_t + period, time.perf_counter() - period)
+            for c, fr in frames:
+                utime = int(time.time() * 1e6)
+                img, gt = make_messages(spl, fr, c, frame_ids[c], utime, scenario.name)
+                lc.publish(channels[c], img.encode())
+                lc.publish("SIM_GROUND_TRUTH", gt.encode())
+                frame_ids[c] += 1
+                sent += 1
+            tick += 1
+            if not args.quiet and tick % int(max(args.rate * 5, 1)) == 0:
+                el = time.perf_counter() - t_start
+                print(f"[simulate] {tick} ticks, {tick / el:.1f} Hz, scenario {scenario.name}",
+                      file=sys.stderr, flush=True)
+    except KeyboardInterrupt:
+        pass
+    el = time.perf_counter() - t_start
+    summary = {"ticks": tick, "messages": sent, "seconds": round(el, 3),
+               "rate_hz": round(tick / el, 2) if el > 0 else 0.0, "late_ticks": late,
+               "scenario": scenario.name, "cameras": [CAMERA_NAMES[c] for c in cams], "url": url,
+               "pool": args.pool}
+    if args.json:
+        print(json.dumps(summary))
+    else:
+        print(f"published {tick} ticks ({sent} images) in {el:.1f} s = {summary['rate_hz']} Hz")
+    return 0
+
+
+# ----------------------------------------------------------------------------- bench
+
+def bench(args) -> int:
+    cv2.setNumThreads(1)
+    R.warm_up()
+    n = args.frames or 60
+    renderer = R.Renderer()
+    res = {"frames": n, "threads": 1, "seed": args.seed}
+    for cam in (0, 1):
+        for i in range(3):
+            sim.render_frame_full(args.seed, 10_000 + i, cam, renderer=renderer)
+        t0, c0 = time.perf_counter(), time.process_time()
+        for i in range(n):
+            sim.render_frame_full(args.seed, i, cam, renderer=renderer)
+        wall, cpu = time.perf_counter() - t0, time.process_time() - c0
+        name = CAMERA_NAMES[cam]
+        w, h = R.default_intrinsics(cam).width, R.default_intrinsics(cam).height
+        res[name] = {"width": w, "height": h, "fps_wall": round(n / wall, 2),
+                     "fps_cpu": round(n / cpu, 2), "ms_per_frame_cpu": round(1000 * cpu / n, 2)}
+    if args.json:
+        print(json.dumps(res))
+    else:
+        for name in ("top", "bottom"):
+            r = res[name]
+            print(f"{name:6s} {r['width']}x{r['height']}: {r['fps_cpu']:.1f} frames/s per core "
+                  f"(CPU time, {r['ms_per_frame_cpu']:.1f} ms/frame), {r['fps_wall']:.1f} frames/s wall")
+    return 0
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    mode = ap.add_mutually_exclusive_group()
+    mode.add_argument("--publish", action="store_true", help="publish a live LCM stream")
+    mode.add_argument("--bench", action="store_true", help="measure rendering frames/s (one core)")
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--frames", type=int, default=None, help="frames to write / publish / benchmark")
+    ap.add_argument("--start", "--offset", dest="start", type=int, default=0,
+                    help="index of the first frame written (for parallel dataset building)")
+    ap.add_argument("--out", help="output folder for files")
+    ap.add_argument("--cameras", default="top,bottom", help="comma list of top, bottom")
+    ap.add_argument("--scenario", choices=SCENARIOS, default=None,
+                    help="files: random (default); publish: lost_and_found (default)")
+    ap.add_argument("--rate", type=float, default=30.0, help="publish rate (Hz)")
+    ap.add_argument("--duration", type=float, default=None, help="stop publishing after SECONDS")
+    ap.add_argument("--pool", type=int, default=0,
+                    help="pre-render N ticks and replay them with fresh frame ids/utimes")
+    ap.add_argument("--url", default=None, help="LCM URL (default DEFAULT_LCM_URL, ttl=0)")
+    ap.add_argument("--workers", type=int, default=1,
+                    help="render files / the --pool in N processes (same output as 1)")
+    ap.add_argument("--json", action="store_true", help="print one JSON summary on stdout")
+    ap.add_argument("--quiet", action="store_true", help="no progress output")
+    args = ap.parse_args(argv)
+    if args.bench:
+        return bench(args)
+    if args.publish:
+        return publish(args)
+    if not args.out or args.frames is None:
+        ap.error("file mode needs --out DIR and --frames N (or use --publish / --bench)")
+    return write_files(args)
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,309 @@
+#!/usr/bin/env python3
+"""The demo: the simulator streams both cameras at 30 Hz (a rolling ball that is
+lost and found again) into the perception, localization and behaviour processes;
+a live status line shows what they report; at the end a report folder holds the
+summary (detection precision/recall against ground truth, ball-model error,
+latency, per-module timing), plots and annotated frames.
+
+    eeball-demo [--duration 20] [--scenario lost_and_found] [--record] [--report DIR]
+
+Use ./scripts/demo.sh, which sets up the build and a private network namespace.
+Ctrl-C ends the demo early (the report is still written); every process it
+started is stopped, also on failure.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import statistics
+import sys
+import threading
+import time
+from collections import OrderedDict, defaultdict
+from pathlib import Path
+
+from eeball import paths
+from eeball.bus.lcmtypes import spl
+from eeball.bus.process import Process, binary
+from eeball.evaluation.matching import confusion, percentile
+
+URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608"
+DECISION_COLOURS = {0: (128, 128, 128), 1: (255, 160, 0), 2: (255, 0, 0), 3: (0, 255, 0)}  # RGB
+DECISION_NAMES = {0: "not run", 1: "early exit", 2: "rejected", 3: "accepted"}
+
+
+class Collector:
+    """Subscribes to every channel of the stack and keeps what the report needs."""
+
+    def __init__(self, lc):
+        self.lock = threading.Lock()
+        self.gt = {}                      # (camera, frame_id) -> sim_ground_truth_t
+        self.percepts = {}                # (camera, frame_id) -> (ball_percept_t, receipt µs)
+        self.candidates = {}              # (camera, frame_id) -> ball_candidates_t
+        self.images = OrderedDict()       # (camera, frame_id) -> image_t (recent ones only)
+        self.publish_utime = {}           # (camera, frame_id) -> image utime
+        self.timings = []
+        self.models = []                  # (receipt µs, ball_model_t)
+        self.behaviour = []
+        self.kept = {}                    # key -> (image, candidates, percept) for annotation
+        types = {"SIM_GROUND_TRUTH": spl().sim_ground_truth_t, "BALL_PERCEPT": spl().ball_percept_t,
+                 "BALL_CANDIDATES": spl().ball_candidates_t, "PERCEPTION_TIMING": spl().timing_t,
+                 "BALL_MODEL": spl().ball_model_t, "BEHAVIOUR_STATUS": spl().behaviour_status_t,
+                 "CAMERA_TOP": spl().image_t, "CAMERA_BOTTOM": spl().image_t}
+        self.types = types
+        for ch in types:
+            lc.subscribe(ch, self.on_message)
+
+    def on_message(self, channel, data):
+        now = int(time.time() * 1e6)
+        msg = self.types[channel].decode(data)
+        with self.lock:
+            if channel.startswith("CAMERA_"):
+                key = (msg.camera, msg.frame_id)
+                self.publish_utime[key] = msg.utime
+                self.images[key] = msg
+                while len(self.images) > 90:
+                    self.images.popitem(last=False)
+            elif channel == "SIM_GROUND_TRUTH":
+                self.gt[(msg.camera, msg.frame_id)] = msg
+            elif channel == "BALL_PERCEPT":
+                self.percepts[(msg.camera, msg.frame_id)] = (msg, now)
+            elif channel == "BALL_CANDIDATES":
+                key = (msg.camera, msg.frame_id)
+                self.candidates[key] = msg
+                self.keep_for_annotation(key)
+            elif channel == "PERCEPTION_TIMING":
+                self.timings.append(msg)
+            elif channel == "BALL_MODEL":
+                self.models.append((now, msg))
+            elif channel == "BEHAVIOUR_STATUS":
+                self.behaviour.append(msg)
+
+    def keep_for_annotation(self, key):
+        img, cands = self.images.get(key), self.candidates.get(key)
+        percept = self.percepts.get(key, (None, 0))[0]
+        if img is None or cands is None:
+            return
+        seen = percept is not None and percept.seen
+        label = ("ball" if seen else "noball") + ("_top" if key[0] == 0 else "_bottom")
+        if sum(1 for k in self.kept if k.startswith(label)) < 2 and cands.count > 0:
+            self.kept[f"{label}_{key[1]:05d}"] = (img, cands, percept)
+
+
+def status_line(c: Collector, t0: float) -> str:
+    with c.lock:
+        t = c.timings[-1] if c.timings else None
+        model = c.models[-1][1] if c.models else None
+        beh = c.behaviour[-1] if c.behaviour else None
+        seen = sum(1 for p, _ in c.percepts.values() if p.seen)
+        gt = c.gt.get((0, max((k[1] for k in c.gt if k[0] == 0), default=-1)))
+    parts = [f"{time.monotonic() - t0:5.1f}s"]
+    if t:
+        parts.append(f"frames {t.frames_processed:5d} (dropped {t.frames_dropped}, rejected {t.messages_rejected})")
+        parts.append(f"{t.total_us / 1000:5.2f} ms/frame")
+    parts.append(f"ball seen {seen:4d}")
+    if model is not None:
+        pos = f"({model.position[0]:+.2f},{model.position[1]:+.2f})" if model.valid else "lost" if model.lost else "none"
+        parts.append(f"model {pos}")
+    if gt is not None and gt.ball_in_scene:
+        parts.append(f"truth ({gt.ball_robot[0]:+.2f},{gt.ball_robot[1]:+.2f})")
+    if beh is not None:
+        parts.append(f"behaviour {beh.state_name}")
+    return "  ".join(parts)
+
+
+def model_errors(c: Collector):
+    """Ball-model position error against the ground truth of the top camera frame it refers to."""
+    errors = []
+    for _, m in c.models:
+        if not m.valid or m.frame_id < 0:
+            continue
+        g = c.gt.get((m.camera, m.frame_id))
+        if g is not None and g.ball_in_scene:
+            errors.append(math.hypot(m.position[0] - g.ball_robot[0], m.position[1] - g.ball_robot[1]))
+    return errors
+
+
+def annotate(path: Path, image, cands, percept):
+    import cv2
+    import numpy as np
+    yuyv = np.frombuffer(image.data, np.uint8).reshape(image.height, image.row_stride)[:, : 2 * image.width]
+    yuyv = yuyv.reshape(image.height, image.width, 2)
+    ycrcb = np.empty((image.height, image.width, 3), np.uint8)
+    ycrcb[:, :, 0] = yuyv[:, :, 0]
+    u = yuyv[:, 0::2, 1]
+    v = yuyv[:, 1::2, 1]
+    ycrcb[:, 0::2, 2] = u
+    ycrcb[:, 1::2, 2] = u
+    ycrcb[:, 0::2, 1] = v
+    ycrcb[:, 1::2, 1] = v
+    rgb = cv2.cvtColor(ycrcb, cv2.COLOR_YCrCb2RGB)
+    scale = 2 if image.width <= 320 else 1
+    rgb = cv2.resize(rgb, None, fx=scale, fy=scale, interpolation=cv2.INTER_NEAREST)
+    for cand in cands.candidates:
+        x0, y0, s = cand.box_x * scale, cand.box_y * scale, cand.box_size * scale
+        colour = DECISION_COLOURS.get(cand.decision, (255, 255, 255))
+        cv2.rectangle(rgb, (int(x0), int(y0)), (int(x0 + s), int(y0 + s)), colour, 1)
+    if percept is not None and percept.seen:
+        cv2.circle(rgb, (int(percept.center_x * scale), int(percept.center_y * scale)),
+                   max(2, int(percept.radius_px * scale)), (0, 255, 0), 2)
+    y = 14
+    for d, name in DECISION_NAMES.items():
+        cv2.putText(rgb, name, (6, y), cv2.FONT_HERSHEY_SIMPLEX, 0.45, DECISION_COLOURS[d], 1, cv2.LINE_AA)
+        y += 16
+    cv2.imwrite(str(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
+
+
+def write_report(c: Collector, out: Path, args) -> dict:
+    import matplotlib
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    out.mkdir(parents=True, exist_ok=True)
+    with c.lock:
+        pairs = [(p, c.gt[k]) for k, (p, _) in c.percepts.items() if k in c.gt]
+        latencies = [(recv - c.publish_utime[k]) / 1000 for k, (p, recv) in c.percepts.items() if k in c.publish_utime]
+        timings = list(c.timings)
+        errors = model_errors(c)
+        states = [b.state_name for b in c.behaviour]
+        kept = dict(c.kept)
+        models = list(c.models)
+        gts = sorted(((k[1], g) for k, g in c.gt.items() if k[0] == 0), key=lambda x: x[0])
+    summary = {"duration_s": args.duration, "scenario": args.scenario, "frames_with_truth": len(pairs)}
+    summary["detection"] = confusion(pairs)
+    summary["latency_ms"] = {"median": percentile(latencies, 50), "p99": percentile(latencies, 99),
+                             "max": max(latencies) if latencies else float("nan")}
+    summary["ball_model_error_m"] = {"mean": statistics.fmean(errors) if errors else float("nan"),
+                                     "p90": percentile(errors, 90), "samples": len(errors)}
+    summary["behaviour_states"] = {s: states.count(s) for s in sorted(set(states))}
+    modules = defaultdict(list)
+    per_camera_total = defaultdict(list)
+    for t in timings:
+        if t.frames_processed == 0:
+            continue
+        for name, us in zip(t.module_names, t.module_us):
+            modules[(t.camera, name)].append(us)
+        per_camera_total[t.camera].append(t.total_us)
+    summary["timing_us"] = {f"{'top' if cam == 0 else 'bottom'}/{name}": {"median": statistics.median(v), "max": max(v)}
+                            for (cam, name), v in sorted(modules.items())}
+    if timings:
+        last = timings[-1]
+        summary["frames"] = {"received": last.frames_received, "processed": last.frames_processed,
+                             "dropped": last.frames_dropped, "rejected": last.messages_rejected}
+    (out / "summary.json").write_text(json.dumps(summary, indent=2))
+
+    lines = [f"# Demo report ({args.scenario}, {args.duration:.0f} s)", ""]
+    d = summary["detection"]
+    lines += [f"- frames with ground truth: {len(pairs)}",
+              f"- detection: TP {d['tp']}, FP {d['fp']}, FN {d['fn']}, TN {d['tn']} — precision "
+              f"{100 * d['precision']:.2f} %, recall {100 * d['recall']:.2f} % (balls ≥ 25 % visible, ≥ 3 px)",
+              f"- ball model error: mean {summary['ball_model_error_m']['mean']:.3f} m, "
+              f"p90 {summary['ball_model_error_m']['p90']:.3f} m over {len(errors)} updates",
+              f"- image publish → percept receipt: median {summary['latency_ms']['median']:.2f} ms, "
+              f"p99 {summary['latency_ms']['p99']:.2f} ms, max {summary['latency_ms']['max']:.2f} ms",
+              f"- behaviour states: {summary['behaviour_states']}", "", "| module | median µs | max µs |", "|---|---:|---:|"]
+    lines += [f"| {k} | {v['median']:.0f} | {v['max']} |" for k, v in summary["timing_us"].items()]
+    (out / "summary.md").write_text("\n".join(lines) + "\n")
+
+    if per_camera_total:
+        plt.figure(figsize=(6, 3.5))
+        for cam, v in per_camera_total.items():
+            plt.hist([x / 1000 for x in v], bins=50, alpha=0.6, label="top" if cam == 0 else "bottom")
+        plt.xlabel("perception time per frame (ms)")
+        plt.ylabel("frames")
+        plt.legend()
+        plt.tight_layout()
+        plt.savefig(out / "timing_histogram.png", dpi=100)
+        plt.close()
+    if gts:
+        t0 = gts[0][1].utime
+        plt.figure(figsize=(7, 4))
+        plt.plot([(g.utime - t0) / 1e6 for _, g in gts if g.ball_in_scene],
+                 [g.ball_robot[0] for _, g in gts if g.ball_in_scene], "k-", label="truth x")
+        plt.plot([(g.utime - t0) / 1e6 for _, g in gts if g.ball_in_scene],
+                 [g.ball_robot[1] for _, g in gts if g.ball_in_scene], "k--", label="truth y")
+        mv = [m for _, m in models if m.valid]
+        plt.plot([(m.utime - t0) / 1e6 for m in mv], [m.position[0] for m in mv], "b.", ms=3, label="model x")
+        plt.plot([(m.utime - t0) / 1e6 for m in mv], [m.position[1] for m in mv], "r.", ms=3, label="model y")
+        plt.xlabel("time (s)")
+        plt.ylabel("robot-relative position (m)")
+        plt.legend(loc="best", fontsize=8)
+        plt.tight_layout()
+        plt.savefig(out / "ball_track.png", dpi=100)
+        plt.close()
+    for name, (img, cands, percept) in kept.items():
+        annotate(out / f"frame_{name}.png", img, cands, percept)
+    return summary
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--duration", type=float, default=20.0, help="seconds (default 20)")
+    ap.add_argument("--scenario", default="lost_and_found", help="simulator scenario (see eeball-simulate)")
+    ap.add_argument("--rate", type=float, default=30.0, help="frames per second per camera")
+    ap.add_argument("--record", action="store_true", help="also record everything with lcm-logger (demo.lcmlog)")
+    ap.add_argument("--report", type=Path, default=paths.reports_dir() / "demo")
+    ap.add_argument("--host-network", action="store_true", help="(handled by demo.sh)")
+    args = ap.parse_args(argv)
+
+    import lcm
+    args.report.mkdir(parents=True, exist_ok=True)
+    lc = lcm.LCM(URL)
+    collector = Collector(lc)
+    procs = []
+    stop = threading.Event()
+
+    def pump():
+        while not stop.is_set():
+            lc.handle_timeout(20)
+    pump_thread = threading.Thread(target=pump, daemon=True)
+    pump_thread.start()
+    t0 = time.monotonic()
+    try:
+        if args.record:
+            bin_dir = Path(lcm.__file__).resolve().parents[1] / "bin"
+            procs.append(Process([bin_dir / "lcm-logger", "-q", "-f", "-l", URL, args.report / "demo.lcmlog"],
+                                 log_path=args.report / "logger.log"))
+        for name in ("perception", "localization", "behaviour"):
+            procs.append(Process([binary(name), "--url", URL], log_path=args.report / f"{name}.log"))
+        time.sleep(0.5)
+        for p in procs:
+            if not p.alive():
+                print(f"demo: {Path(p.args[0]).name} exited early; see {args.report}", file=sys.stderr)
+                return 1
+        sim = Process([sys.executable, "-m", "eeball.sim.simulate", "--publish", "--scenario", args.scenario,
+                       "--rate", str(args.rate), "--duration", str(args.duration), "--url", URL, "--quiet"],
+                      log_path=args.report / "simulator.log")
+        procs.append(sim)
+        t0 = time.monotonic()
+        tty, last_print = sys.stdout.isatty(), 0.0
+        while sim.alive():
+            if tty:
+                print("\r" + status_line(collector, t0)[:180].ljust(180), end="", flush=True)
+            elif time.monotonic() - last_print >= 2.0:  # a log, not a terminal: a line every 2 s
+                print(status_line(collector, t0), flush=True)
+                last_print = time.monotonic()
+            time.sleep(0.2)
+            if any(not p.alive() for p in procs if p is not sim):
+                print("\ndemo: a process died; see its log in", args.report, file=sys.stderr)
+                return 1
+        if sim.proc.returncode not in (0, None):
+            print(f"\ndemo: the simulator failed; see {args.report / 'simulator.log'}", file=sys.stderr)
+            return 1
+        time.sleep(0.5)  # let the last percepts arrive
+        print("\r" + status_line(collector, t0)[:180].ljust(180))
+    except KeyboardInterrupt:
+        print("\ndemo: interrupted, writing the report")
+    finally:
+        for p in reversed(procs):
+            p.stop()
+        stop.set()
+        pump_thread.join()
+    summary = write_report(collector, args.report, args)
+    print((args.report / "summary.md").read_text())
+    print(f"report: {args.report}/ (summary.md, summary.json, timing_histogram.png, ball_track.png, frame_*.png)")
+    return 0 if summary.get("frames", {}).get("processed", 0) > 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,151 @@
+#!/usr/bin/env python3
+"""End-to-end benchmark of the running stack (issue 7).
+
+Starts perception and localization inside a private network namespace, publishes
+simulator frames with ground truth at the given rate (a pre-rendered pool of a
+rolling-ball scenario, replayed with fresh frame ids and timestamps), and reports:
+frames sent and accounted for (processed, dropped, rejected by reason), percept
+precision and recall against ground truth, latency from image publish to percept
+receipt, perception CPU time per frame, and the ball-model error.
+
+    eeball-e2e-bench [--frames N] [--rate HZ] [--pool TICKS] [--json]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import statistics
+import sys
+import threading
+import time
+from pathlib import Path
+
+from eeball.bus.netns import ensure_private_network
+
+URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608"
+
+
+class GT:
+    """The ground-truth dict of the pool, shaped like sim_ground_truth_t for eeball.evaluation.matching."""
+
+    def __init__(self, d: dict):
+        self.ball_visible = bool(d.get("ball_visible"))
+        self.ball_in_scene = bool(d.get("ball_in_scene"))
+        self.center_x, self.center_y = d.get("center", (math.nan, math.nan))
+        self.radius_px = float(d.get("radius", 0.0))
+        self.visibility = float(d.get("visibility", 0.0))
+        self.ball_robot = d.get("ball_robot", (math.nan, math.nan))
+
+
+def main(argv=None) -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--frames", type=int, default=10_000, help="frames to send (both cameras together)")
+    ap.add_argument("--rate", type=float, default=60.0, help="frames per second, both cameras together")
+    ap.add_argument("--pool", type=int, default=150, help="scenario ticks rendered ahead (2 frames each)")
+    ap.add_argument("--scenario", default="rolling")
+    ap.add_argument("--json", action="store_true")
+    args = ap.parse_args(argv)
+    ensure_private_network("eeball.tools.e2e_bench", argv)
+
+    import lcm
+    from eeball import paths
+    from eeball.bus import procstat
+    from eeball.bus.framepool import scenario_pool
+    from eeball.bus.lcmtypes import spl
+    from eeball.bus.process import Process, binary
+    from eeball.evaluation.matching import confusion, percentile
+
+    pool = scenario_pool(args.scenario, args.pool, seed=777, progress=not args.json)
+    lc = lcm.LCM(URL)
+    lock = threading.Lock()
+    percepts, timings, models = {}, [], []
+
+    def on_percept(ch, data):
+        p = spl().ball_percept_t.decode(data)
+        with lock:
+            percepts[(p.camera, p.frame_id)] = (p, time.monotonic())
+
+    def on_timing(ch, data):
+        with lock:
+            timings.append(spl().timing_t.decode(data))
+
+    def on_model(ch, data):
+        with lock:
+            models.append(spl().ball_model_t.decode(data))
+
+    lc.subscribe("BALL_PERCEPT", on_percept)
+    lc.subscribe("PERCEPTION_TIMING", on_timing)
+    lc.subscribe("BALL_MODEL", on_model)
+    stop = threading.Event()
+    pump = threading.Thread(target=lambda: [lc.handle_timeout(10) for _ in iter(stop.is_set, True)], daemon=True)
+    report = paths.reports_dir() / "e2e"
+    report.mkdir(parents=True, exist_ok=True)
+    perception = Process([binary("perception"), "--url", URL], log_path=report / "perception.log")
+    localization = Process([binary("localization"), "--url", URL], log_path=report / "localization.log")
+    sent_at, truth = {}, {}
+    try:
+        pump.start()
+        time.sleep(1.0)
+        cpu0 = procstat.cpu_seconds(perception.proc.pid)
+        period = 1.0 / args.rate
+        ids = {0: 0, 1: 0}
+        t0 = time.monotonic()
+        for i in range(args.frames):
+            f = pool[i % len(pool)]
+            ids[f.camera] += 1
+            key = (f.camera, ids[f.camera])
+            truth[key] = GT(f.ground_truth)
+            data = f.message(ids[f.camera], int(time.time() * 1e6))
+            sent_at[key] = time.monotonic()
+            lc.publish("CAMERA_TOP" if f.camera == 0 else "CAMERA_BOTTOM", data)
+            delay = t0 + (i + 1) * period - time.monotonic()
+            if delay > 0:
+                time.sleep(delay)
+        time.sleep(1.0)
+        cpu = procstat.cpu_seconds(perception.proc.pid) - cpu0
+    finally:
+        perception.stop()
+        localization.stop()
+        stop.set()
+    with lock:
+        last = timings[-1] if timings else None
+        pairs = [(p, truth[k]) for k, (p, _) in percepts.items() if k in truth]
+        latencies = [(t - sent_at[k]) * 1000 for k, (p, t) in percepts.items() if k in sent_at]
+        top_us = [t.total_us for t in timings if t.camera == 0 and t.frames_processed > 0]
+        errors = []
+        for m in models:
+            g = truth.get((m.camera, m.frame_id))
+            if m.valid and g is not None and g.ball_in_scene:
+                errors.append(math.hypot(m.position[0] - g.ball_robot[0], m.position[1] - g.ball_robot[1]))
+    c = confusion(pairs)
+    processed = last.frames_processed if last else 0
+    result = {
+        "frames_sent": args.frames,
+        "rate_hz": args.rate,
+        "frames_received": last.frames_received if last else 0,
+        "frames_processed": processed,
+        "frames_dropped": last.frames_dropped if last else 0,
+        "frames_rejected": last.messages_rejected if last else 0,
+        "reject_reasons": {k: v for k, v in zip(last.reject_reasons, last.reject_counts) if v} if last else {},
+        "frames_unaccounted": args.frames - ((processed + last.frames_dropped + last.messages_rejected) if last else 0),
+        "percepts_received": len(percepts),
+        "precision": c["precision"], "recall": c["recall"], "tp": c["tp"], "fp": c["fp"], "fn": c["fn"], "tn": c["tn"],
+        "latency_ms_median": percentile(latencies, 50), "latency_ms_p99": percentile(latencies, 99),
+        "latency_ms_max": max(latencies) if latencies else math.nan,
+        "perception_cpu_ms_per_frame": 1000 * cpu / processed if processed else math.nan,
+        "perception_top_frame_ms_median": statistics.median(top_us) / 1000 if top_us else math.nan,
+        "perception_top_frame_ms_p99": percentile(top_us, 99) / 1000 if top_us else math.nan,
+        "ball_model_error_m_mean": statistics.fmean(errors) if errors else math.nan,
+        "ball_model_updates_scored": len(errors),
+    }
+    if args.json:
+        print(json.dumps(result))
+    else:
+        for k, v in result.items():
+            print(f"{k:32s} {v:.4g}" if isinstance(v, float) else f"{k:32s} {v}")
+    return 0 if result["frames_unaccounted"] == 0 and processed > 0 else 1
+
+
+if __name__ == "__main__":
+    sys.exit(main())

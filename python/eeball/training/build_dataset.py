@@ -1,0 +1,313 @@
+#!/usr/bin/env python3
+"""Build the ball patch dataset (issue 5, docs/training.md).
+
+    eeball-build-dataset --frames N --seed S --out DIR [--json] [--workers K]
+    eeball-build-dataset --coco ANNOTATIONS.json [--images DIR] --split val --out DIR
+
+Simulator mode: renders N camera frames (scene i gives frames 2i (top) and 2i+1 (bottom)),
+70 % of them from seed S (training frames) and 30 % from seed S+1 (validation frames), runs the
+project's C++ candidate generator (extract_candidates: the robot's modules) on them and labels
+every patch from the ground truth. Positives are added by jittered ball-centred candidates whose
+offsets and scale errors are drawn from those of the real positive candidates of the training
+frames (bootstrap + small Gaussian noise), cut by a bit-exact replica of the C++ patch extractor,
+until the ball share reaches --ball-share. 15 % of the training scenes (scene index % 20 < 3) form the
+calibration split (early stopping, thresholds); validation is only read by eeball-evaluate.
+
+COCO mode: a folder of labelled real frames (COCO boxes, category "ball", camera pose per image
+entry, see docs/candidates.md) goes through the same candidate generator into one split.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import math
+import os
+import shutil
+import subprocess
+import sys
+import time
+from multiprocessing import Pool
+from pathlib import Path
+
+import numpy as np
+
+from eeball import paths
+from eeball.training import dataset as D
+
+CALIB_MOD, CALIB_LT = 20, 3  # calibration split: scene index % 20 < 3 (15 % of the training scenes)
+DEFAULT_POOL = None  # filled from real candidates; fallback in jitter_pool()
+
+
+def locate_extractor(explicit: str | None = None) -> Path | None:
+    """The extract_candidates binary: explicit, $EEBALL_EXTRACT_CANDIDATES, then the build folders."""
+    cands = [explicit] if explicit else []
+    cands += [os.environ.get("EEBALL_EXTRACT_CANDIDATES")]
+    cands += [str(paths.bin_dir() / "extract_candidates")]
+    cands += [str(paths.root() / b / "bin" / "extract_candidates") for b in ("build", "build-train", "build-cand")]
+    for c in cands:
+        if c and Path(c).is_file() and os.access(c, os.X_OK):
+            return Path(c)
+    return None
+
+
+def find_extractor(explicit: str | None) -> Path:
+    exe = locate_extractor(explicit)
+    if exe is not None:
+        return exe
+    sys.exit("extract_candidates not found: build it (ninja -C build-train extract_candidates) or pass "
+             "--extractor")
+
+
+# ----------------------------------------------------------------------------- rendering
+def _render(args):
+    seed, frame, folder = args
+    import cv2
+    from eeball import sim
+    rgb, fields, gt = sim.render_frame(seed, frame // 2, frame % 2)
+    name = f"images/s{seed}_{frame:06d}.png"
+    cv2.imwrite(str(Path(folder) / name), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR),
+                [cv2.IMWRITE_PNG_COMPRESSION, 1])
+    return json.dumps({"file": name, "frame_id": frame, "utime": 0, **fields, "ground_truth": gt})
+
+
+def render_frames(seed: int, n: int, folder: Path, pool, quiet: bool):
+    from tqdm import tqdm
+    (folder / "images").mkdir(parents=True, exist_ok=True)
+    jobs = [(seed, f, str(folder)) for f in range(n)]
+    lines = list(tqdm(pool.imap(_render, jobs, chunksize=8), total=n, desc=f"render seed {seed}",
+                      disable=quiet, file=sys.stderr, mininterval=2))
+    (folder / "frames.jsonl").write_text("\n".join(lines) + "\n")
+
+
+def run_extractor(exe: Path, args: list[str], out: Path) -> dict:
+    cmd = [str(exe), *args, "--out", str(out), "--json"]
+    r = subprocess.run(cmd, capture_output=True, text=True)
+    if r.returncode != 0:
+        sys.exit(f"extract_candidates failed ({r.returncode}): {r.stderr.strip()}")
+    return json.loads(r.stdout.strip().splitlines()[-1])
+
+
+# ----------------------------------------------------------------------------- labelling
+def read_candidates(cand_dir: Path):
+    frames = [json.loads(l) for l in (cand_dir / "candidates.jsonl").read_text().splitlines() if l.strip()]
+    patches = np.fromfile(cand_dir / "patches.u8", np.uint8).reshape(-1, 32, 32, 3)
+    return frames, patches
+
+
+def real_errors(frames, ball_of) -> np.ndarray:
+    """(dx/r, dy/r, radius_cand/r) of every real positive candidate."""
+    out = []
+    for fr in frames:
+        ball = ball_of(fr)
+        if ball is None:
+            continue
+        for c in fr["candidates"]:
+            x0, y0, s = c["box"]
+            if D.label_patch(ball, x0, y0, s)["label"]:
+                r = ball["radius"]
+                out.append(((c["x"] - ball["center"][0]) / r, (c["y"] - ball["center"][1]) / r, c["radius"] / r))
+    return np.asarray(out, np.float64).reshape(-1, 3)
+
+
+def jitter_pool(errors: np.ndarray) -> np.ndarray:
+    if len(errors) >= 20:
+        return errors
+    rng = np.random.default_rng(0)  # fallback for tiny sets: typical spread of real candidates
+    return np.stack([rng.normal(0.05, 0.15, 200), rng.normal(0.05, 0.15, 200),
+                     np.exp(rng.normal(0.01, 0.02, 200))], 1)
+
+
+def jitterable(ball, width, height) -> bool:
+    return (ball is not None and ball["visible"] and ball["visibility"] > 0 and ball["radius"] >= 1.5
+            and 0 <= ball["center"][0] < width and 0 <= ball["center"][1] < height)
+
+
+def _label_frame(args):
+    (fr, cand_patches, ball, n_jitter, pool, rng_seed, seed, image_file) = args
+    rows = []
+    for c in fr["candidates"]:
+        x0, y0, s = c["box"]
+        lab = D.label_patch(ball, x0, y0, s)
+        rows.append(D.row(cand_patches[c["patch"] - fr["patch_offset"]], lab, (x0, y0, s), D.SOURCE_CANDIDATE,
+                          fr["frame_id"], seed, fr["camera"], len(rows)))
+    if n_jitter > 0:
+        import cv2
+        rgb = D.robot_ycrcb(cv2.imread(image_file, cv2.IMREAD_COLOR))  # what the robot's YUYV holds
+        rng = np.random.default_rng(rng_seed)
+        r = ball["radius"]
+        made, tries = 0, 0
+        while made < n_jitter and tries < 4 * n_jitter:
+            tries += 1
+            dx, dy, sc = pool[rng.integers(len(pool))]
+            dx, dy = dx + rng.normal(0, 0.05), dy + rng.normal(0, 0.05)
+            sc = sc * math.exp(rng.normal(0, 0.03))
+            cx, cy = ball["center"][0] + dx * r, ball["center"][1] + dy * r
+            x0, y0, s = D.box_for(cx, cy, sc * r)
+            lab = D.label_patch(ball, x0, y0, s)
+            if not lab["label"]:
+                continue
+            rows.append(D.row(D.extract_box(rgb, x0, y0, s), lab, (x0, y0, s), D.SOURCE_JITTER, fr["frame_id"],
+                              seed, fr["camera"], -1))
+            made += 1
+    return D.rows_to_arrays(rows)
+
+
+def label_set(frames, patches, ball_of, pool, ball_share, seed, image_root: Path, workers, quiet, desc,
+              rng_seed):
+    """Label all candidates and add jittered positives to reach ball_share."""
+    from tqdm import tqdm
+    neg = pos = 0
+    ok = []
+    for fr in frames:
+        ball = ball_of(fr)
+        for c in fr["candidates"]:
+            x0, y0, s = c["box"]
+            if D.label_patch(ball, x0, y0, s)["label"]:
+                pos += 1
+            else:
+                neg += 1
+        ok.append(jitterable(ball, fr["width"], fr["height"]))
+    need = max(0.0, ball_share / (1 - ball_share) * neg - pos) if ball_share > 0 else 0.0
+    per = need / max(1, sum(ok))
+    rng = np.random.default_rng(rng_seed)
+    jobs = []
+    for fr, j in zip(frames, ok):
+        k = int(per) + int(rng.random() < per - int(per)) if j else 0
+        off = fr["patch_offset"]
+        n = len(fr["candidates"])
+        f = fr["file"]  # the extractor's path (absolute: folders are passed resolved)
+        jobs.append((fr, patches[off:off + n] if n else patches[:0], ball_of(fr), k, pool,
+                     int(rng.integers(1 << 31)), seed, f))
+    with Pool(workers) as p:
+        parts = list(tqdm(p.imap(_label_frame, jobs, chunksize=16), total=len(jobs), desc=desc, disable=quiet,
+                          file=sys.stderr, mininterval=2))
+    return D.concat(parts), {"real_positive": pos, "real_negative": neg, "jitter_frames": int(sum(ok)),
+                             "jitter_per_ball_frame": per}
+
+
+def sim_ball(fr):
+    return D.ball_from_sim_gt(fr.get("ground_truth") or {})
+
+
+def coco_ball(fr):
+    return D.ball_from_coco((fr.get("ground_truth") or {}).get("annotations", []))
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--frames", type=int, help="camera frames in all (70 %% training, 30 %% validation)")
+    ap.add_argument("--seed", type=int, default=1, help="training seed S; validation uses S+1")
+    ap.add_argument("--out", required=True)
+    ap.add_argument("--ball-share", type=float, default=0.44, help="ball share of each split after jittering")
+    ap.add_argument("--train-fraction", type=float, default=0.7)
+    ap.add_argument("--val-frames", type=int, help="validation frames (default: the rest of --frames)")
+    ap.add_argument("--only-val", action="store_true",
+                    help="(re)build only the val split of an existing DIR (seed S+1, --val-frames frames); the "
+                         "jitter pool from DIR/jitter_pool.npy, else from the validation frames' own candidates")
+    ap.add_argument("--coco", help="COCO annotation file of real frames (instead of the simulator)")
+    ap.add_argument("--images", help="image folder of --coco (default: its folder)")
+    ap.add_argument("--split", default="val", choices=["train", "calib", "val"], help="split of --coco data")
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--extractor", help="extract_candidates binary (default: build/bin, build-train/bin, ...)")
+    ap.add_argument("--keep-frames", action="store_true", help="keep the rendered frames under OUT/frames")
+    ap.add_argument("--json", action="store_true")
+    ap.add_argument("--quiet", action="store_true")
+    a = ap.parse_args(argv)
+    out = Path(a.out).resolve()
+    out.mkdir(parents=True, exist_ok=True)
+    for old in out.glob("val-*.npz" if a.only_val else "*.npz"):
+        old.unlink()
+    exe = find_extractor(a.extractor)
+    t0 = time.time()
+    manifest = {"format": D.FORMAT, "schema": {k: {"dtype": np.dtype(v[0]).name, "shape": list(v[1]),
+                                                  "meaning": v[2]} for k, v in D.SCHEMA.items()},
+                "extractor": str(exe), "ball_share_target": a.ball_share, "splits": {}, "shards": {}}
+    pool_workers = Pool(a.workers)
+    if a.coco:
+        coco = Path(a.coco).resolve()
+        img_dir = (Path(a.images) if a.images else coco.parent).resolve()
+        summ = run_extractor(exe, ["--coco", str(coco), "--images", str(img_dir)], out / "cand_coco")
+        frames, patches = read_candidates(out / "cand_coco")
+        pool = jitter_pool(real_errors(frames, coco_ball))
+        d, info = label_set(frames, patches, coco_ball, pool, a.ball_share, -1, img_dir, a.workers, a.quiet,
+                            "label coco", 7)
+        manifest["splits"][a.split] = {**D.class_table(d), **info, "frames": len(frames), "source": str(coco),
+                                       "candidates_per_frame": summ.get("candidates_per_frame_mean")}
+        manifest["shards"][a.split] = D.save_split(out, a.split, d)
+        if not a.keep_frames:
+            shutil.rmtree(out / "cand_coco", ignore_errors=True)
+    else:
+        if not a.frames and not (a.only_val and a.val_frames):
+            sys.exit("give --frames N (or --coco, or --only-val --val-frames M)")
+        n_train = int(round((a.frames or 0) * a.train_fraction))
+        n_train += n_train % 2  # whole scenes (top + bottom)
+        n_val = a.val_frames or a.frames - n_train
+        if a.only_val:
+            old = json.loads((out / "manifest.json").read_text())
+            manifest = {**old, "splits": {k: v for k, v in old["splits"].items() if k != "val"},
+                        "shards": {k: v for k, v in old["shards"].items() if k != "val"}}
+        sets = {}
+        todo = [(a.seed + 1, n_val, "val")] if a.only_val else [(a.seed, n_train, "train"), (a.seed + 1, n_val, "val")]
+        for seed, n, name in todo:
+            fdir = out / "frames" / f"seed{seed}"
+            render_frames(seed, n, fdir, pool_workers, a.quiet)
+            summ = run_extractor(exe, ["--sim", str(fdir)], fdir / "cand")
+            frames, patches = read_candidates(fdir / "cand")
+            sets[name] = (seed, n, fdir, frames, patches, summ)
+        if a.only_val and (out / "jitter_pool.npy").is_file():
+            pool, pool_from = np.load(out / "jitter_pool.npy"), "real positive candidates of the training frames"
+        elif a.only_val:
+            pool, pool_from = jitter_pool(real_errors(sets["val"][3], sim_ball)), \
+                "real positive candidates of the validation frames (--only-val without jitter_pool.npy)"
+        else:
+            pool, pool_from = jitter_pool(real_errors(sets["train"][3], sim_ball)), \
+                "real positive candidates of the training frames"
+            np.save(out / "jitter_pool.npy", pool)
+        manifest["jitter_pool" if not a.only_val else "jitter_pool_val"] = {"from": pool_from,
+                                   "size": int(len(pool)),
+                                   "dx_over_r_mean_std": [float(pool[:, 0].mean()), float(pool[:, 0].std())],
+                                   "dy_over_r_mean_std": [float(pool[:, 1].mean()), float(pool[:, 1].std())],
+                                   "scale_mean_std": [float(pool[:, 2].mean()), float(pool[:, 2].std())],
+                                   "noise": "offset +N(0, 0.05) r, scale *exp(N(0, 0.03))"}
+        for name, (seed, n, fdir, frames, patches, summ) in sets.items():
+            share = a.ball_share if name == "train" else a.ball_share - 0.01
+            d, info = label_set(frames, patches, sim_ball, pool, share, seed, fdir, a.workers, a.quiet,
+                                f"label {name}", seed * 7 + 3)
+            common = {"seed": seed, "frames": n, "candidates_per_frame_mean": summ.get("candidates_per_frame_mean"),
+                      "candidates_per_frame_std": summ.get("candidates_per_frame_std"),
+                      "candidates_per_frame_max": summ.get("candidates_per_frame_max")}
+            if name == "train":
+                calib = (d["frame"] // 2) % CALIB_MOD < CALIB_LT
+                parts = {"train": D.take(d, ~calib), "calib": D.take(d, calib)}
+                manifest["training_frames"] = {**D.class_table(d), **info, **common,
+                                               "calib_rule": f"scene index % {CALIB_MOD} < {CALIB_LT}"}
+            else:
+                parts = {"val": d}
+                manifest["validation_frames"] = {**D.class_table(d), **info, **common}
+            for split, dd in parts.items():
+                manifest["splits"][split] = {**D.class_table(dd), "seed": seed,
+                                             "frames": int(len(np.unique(dd["frame"])))}
+                manifest["shards"][split] = D.save_split(out, split, dd)
+        if not a.keep_frames:
+            for _, _, fdir, _, _, _ in sets.values():
+                shutil.rmtree(fdir, ignore_errors=True)
+            if (out / "frames").is_dir() and not any((out / "frames").iterdir()):
+                (out / "frames").rmdir()
+    pool_workers.close()
+    key = "val_build" if a.only_val else "build"
+    manifest[key + "_seconds"] = time.time() - t0
+    manifest[key + "_command"] = " ".join(["eeball-build-dataset", *(sys.argv[1:] if argv is None else argv)])
+    manifest.setdefault("build_seconds", manifest[key + "_seconds"])
+    (out / "manifest.json").write_text(json.dumps(manifest, indent=2))
+    if a.json:
+        print(json.dumps({k: manifest[k] for k in ("splits", "build_seconds") if k in manifest}
+                         | {k: manifest[k] for k in ("training_frames", "validation_frames") if k in manifest}))
+    else:
+        print(f"dataset in {out} ({manifest[key + '_seconds']:.0f} s)")
+        for s, t in manifest["splits"].items():
+            print(f"  {s:6s} ball {t['ball']:7d} ({100 * t['ball_share']:.2f} %)  no ball {t['no_ball']:7d} "
+                  f"({100 * t['no_ball_share']:.2f} %)  total {t['total']:7d}  (jittered {t['jittered']})")
+
+
+if __name__ == "__main__":
+    main()

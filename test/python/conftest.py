@@ -1,7 +1,0 @@
-"""pytest setup: scripts/ on sys.path (for `import sim`, `import common`)."""
-import sys
-from pathlib import Path
-
-SCRIPTS = Path(__file__).resolve().parents[2] / "scripts"
-if str(SCRIPTS) not in sys.path:
-    sys.path.insert(0, str(SCRIPTS))
