@@ -3,4 +3,4 @@
 # the percepts are identical to the recorded ones: ./scripts/replay.sh LOG [--json]
 set -euo pipefail
 cd "$(dirname "$0")/.."
-exec .venv/bin/python scripts/replay.py "$@"
+exec .venv/bin/eeball-replay "$@"

@@ -2,7 +2,7 @@
 # Every test of the project: set-up (idempotent: packages, .venv, build), the
 # ctest suite (C++ tests and the Python LCM integration tests, those using udpm
 # inside their own network namespace), the same ctest suite built with
-# ASan + UBSan, pytest for the Python scripts, and a short run of every fuzzer.
+# ASan + UBSan, pytest for the Python package (test/python), and a short run of every fuzzer.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
