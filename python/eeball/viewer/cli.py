@@ -49,7 +49,7 @@ def build_parser() -> argparse.ArgumentParser:
     ap.add_argument("--spawn", action="store_true", help="start the native rerun viewer (needs a display)")
     ap.add_argument("--connect", metavar="URL", help="stream to a running viewer (rerun+http://HOST:9876/proxy)")
     ap.add_argument("--jpeg-quality", type=int, default=80, metavar="Q",
-                    help="camera images as JPEG of this quality, 0: raw RGB (about 10x larger) (default 80)")
+                    help="camera images as JPEG of this quality, 0: raw RGB (about 16x larger) (default 80)")
     ap.add_argument("--image-every", type=int, default=1, metavar="N",
                     help="log every N-th image of each camera (overlays are logged for every frame)")
     ap.add_argument("--robot-pose", type=parse_pose, default=(0.0, 0.0, 0.0), metavar="X,Y,THETA",

@@ -17,13 +17,10 @@ MAX_SIDE = 8192
 def yuyv_to_rgb(yuyv: np.ndarray) -> np.ndarray:
     """(H, 2W) uint8 YUYV -> (H, W, 3) uint8 RGB."""
     h, w2 = yuyv.shape
-    q = yuyv.reshape(h, w2 // 4, 4)
-    ycrcb = np.empty((h, w2 // 4, 2, 3), np.uint8)
-    ycrcb[:, :, 0, 0] = q[:, :, 0]
-    ycrcb[:, :, 1, 0] = q[:, :, 2]
-    ycrcb[:, :, :, 1] = q[:, :, 3, None]   # Cr = V
-    ycrcb[:, :, :, 2] = q[:, :, 1, None]   # Cb = U
-    return cv2.cvtColor(ycrcb.reshape(h, w2 // 2, 3), cv2.COLOR_YCrCb2RGB)
+    y = np.ascontiguousarray(yuyv[:, 0::2])
+    uv = cv2.resize(np.ascontiguousarray(yuyv.reshape(h, w2 // 4, 4)[:, :, 1::2]), (w2 // 2, h),
+                    interpolation=cv2.INTER_NEAREST)                 # each pair's (U, V) repeated
+    return cv2.cvtColor(cv2.merge([y, uv[:, :, 1], uv[:, :, 0]]), cv2.COLOR_YCrCb2RGB)   # Y, Cr, Cb
 
 
 def _rows(msg, bpp: int) -> np.ndarray | None:
