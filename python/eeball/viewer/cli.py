@@ -98,9 +98,10 @@ def main(argv=None) -> int:
     if args.serve:
         server = rr.GrpcServerSink(args.bind, args.grpc_port)
         sinks.append(server)
-        rr.serve_web_viewer(web_port=args.web_port, open_browser=False, connect_to=server.uri)
-        notes.append(f"serving: open {web_url(args.web_port, server.uri)} in a browser "
-                     f"(or `rerun --connect {server.uri}`)")
+        uri = server.uri.replace("0.0.0.0", "localhost")   # from elsewhere: this machine's address instead
+        rr.serve_web_viewer(web_port=args.web_port, open_browser=False, connect_to=uri)
+        notes.append(f"serving: open {web_url(args.web_port, uri)} in a browser, from another machine with "
+                     f"its address instead of localhost (or `rerun --connect {uri}`)")
     if args.spawn:
         rr.spawn(connect=False, default_blueprint=bp)
         sinks.append(rr.GrpcSink())
