@@ -3,6 +3,8 @@ reports) and the CMake build folder (binaries, generated LCM types).
 
 - root: ``$EEBALL_ROOT``; else the checkout this package is installed from (editable
   install: ``python/eeball`` inside the repository); else the current directory.
+- data root (``config/``: process configs and shipped models): ``$EEBALL_DATA_DIR``, as for
+  the C++ processes; else the root.
 - build dir: ``$EEBALL_BUILD_DIR``; else ``<root>/build``.
 
 Everything is looked up on each call, so the environment variables may change at run time.
@@ -40,19 +42,21 @@ def bin_dir() -> Path:
     return build_dir() / "bin"
 
 
+def data_root() -> Path:
+    """The folder holding ``config/``: ``$EEBALL_DATA_DIR`` (the C++ processes read the same
+    variable), else the root."""
+    env = os.environ.get("EEBALL_DATA_DIR")
+    return Path(env).resolve() if env else root()
+
+
 def config_dir() -> Path:
     """The default process configs (``perception.modules.toml``, ...)."""
-    return root() / "config"
+    return data_root() / "config"
 
 
 def models_dir() -> Path:
     """The shipped networks (``config/models``)."""
     return config_dir() / "models"
-
-
-def data_dir() -> Path:
-    """Datasets and training runs (``data/``, not in git)."""
-    return root() / "data"
 
 
 def reports_dir() -> Path:
