@@ -20,15 +20,15 @@
 
 namespace
 {
-framework::ModuleManager& manager()
+eeball::framework::ModuleManager& manager()
 {
-  static std::unique_ptr<framework::ModuleManager> mm = [] {
-    const toml::table config = framework::parseConfigText(
+  static std::unique_ptr<eeball::framework::ModuleManager> mm = [] {
+    const toml::table config = eeball::framework::parseConfigText(
         "[providers]\nFieldColor = \"FieldColorProvider\"\nScanLines = \"ScanLinesProvider\"\n"
         "FieldBoundary = \"FieldBoundaryProvider\"\nBallCandidates = \"BallCandidateProvider\"\n"
         "BallPatches = \"BallPatchProvider\"\n",
         "candidates_fuzz.toml");
-    return std::make_unique<framework::ModuleManager>("candidates_fuzz.toml", config,
+    return std::make_unique<eeball::framework::ModuleManager>("candidates_fuzz.toml", config,
                                                       std::set<std::string>{"Image", "CameraInfo", "CameraMatrix", "BallPrediction"});
   }();
   return *mm;
@@ -49,8 +49,8 @@ template<typename T> T take(const uint8_t*& p, size_t& n)
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
 {
-  framework::ModuleManager& mm = manager();
-  framework::Blackboard& bb = mm.blackboard();
+  eeball::framework::ModuleManager& mm = manager();
+  eeball::framework::Blackboard& bb = mm.blackboard();
   const uint8_t* p = data;
   size_t n = size;
   const int width = 2 * (1 + take<uint8_t>(p, n) % 160);   // 2..320, even

@@ -14,14 +14,14 @@
 
 namespace
 {
-framework::ModuleManager& manager()
+eeball::framework::ModuleManager& manager()
 {
-  static std::unique_ptr<framework::ModuleManager> mm = [] {
+  static std::unique_ptr<eeball::framework::ModuleManager> mm = [] {
     const std::string path = "/tmp/eeball_fuzz_receiver.toml";
     std::ofstream(path) << "[providers]\nImageStatus = \"ImageReceiver\"\nImage = \"ImageReceiver\"\n"
                            "CameraInfo = \"ImageReceiver\"\nCameraMatrix = \"ImageReceiver\"\n"
                            "[parameters.ImageReceiver]\nmaxWidth = 1280\nmaxHeight = 960\nreorderWindow = 0\n";
-    return std::make_unique<framework::ModuleManager>(path, std::set<std::string>{"IncomingImage"});
+    return std::make_unique<eeball::framework::ModuleManager>(path, std::set<std::string>{"IncomingImage"});
   }();
   return *mm;
 }
@@ -29,7 +29,7 @@ framework::ModuleManager& manager()
 
 extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
 {
-  framework::ModuleManager& mm = manager();
+  eeball::framework::ModuleManager& mm = manager();
   IncomingImage& in = mm.blackboard().get<IncomingImage>("IncomingImage");
   in = IncomingImage{data, size, (size & 1) ? CameraId::bottom : CameraId::top, 0};
   mm.runFrame();

@@ -2,7 +2,7 @@
 // whole loader (parsing, shape checks, BatchNorm folding, packing). The first
 // input byte picks the stage to replace and whether to repair the CRC, so the
 // fuzzer also reaches the structure behind the checksum. Errors must be
-// cnn::ModelError, never crashes or undefined behaviour.
+// eeball::cnn::ModelError, never crashes or undefined behaviour.
 #include <cstdint>
 #include <cstring>
 #include <fstream>
@@ -30,7 +30,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   std::vector<uint8_t> bytes(data + 1, data + size);
   if(repairCrc && bytes.size() >= 4)
   {
-    const uint32_t crc = cnn::crc32(bytes.data(), bytes.size() - 4);
+    const uint32_t crc = eeball::cnn::crc32(bytes.data(), bytes.size() - 4);
     std::memcpy(bytes.data() + bytes.size() - 4, &crc, 4);  // little-endian host, little-endian format
   }
   const std::string fuzzPath = "/tmp/eeball_fuzz_model.eenn";
@@ -39,14 +39,14 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   const std::string s2 = replaceStage2 ? fuzzPath : kModels + "ball_stage2.eenn";
   try
   {
-    cnn::BallNetwork net = cnn::BallNetwork::load(s1, s2, cnn::Level::scalar);
+    eeball::cnn::BallNetwork net = eeball::cnn::BallNetwork::load(s1, s2, eeball::cnn::Level::scalar);
     static uint8_t patch[32 * 32 * 3];
-    cnn::Scratch scratch;
-    cnn::Result r;
+    eeball::cnn::Scratch scratch;
+    eeball::cnn::Result r;
     float exitConfidence = 0;
     net.detect(patch, scratch, r, &exitConfidence);
   }
-  catch(const cnn::ModelError&)
+  catch(const eeball::cnn::ModelError&)
   {
   }
   return 0;

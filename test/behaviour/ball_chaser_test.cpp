@@ -14,7 +14,7 @@ using State = BehaviourStatus::State;
 
 struct Chaser
 {
-  framework::ModuleManager mm{std::string(EEBALL_SOURCE_DIR) + "/config/behaviour.modules.toml", {"BehaviourInput"}};
+  eeball::framework::ModuleManager mm{std::string(EEBALL_SOURCE_DIR) + "/config/behaviour.modules.toml", {"BehaviourInput"}};
   const BehaviourStatus& status = mm.blackboard().get<BehaviourStatus>("BehaviourStatus");
 
   State step(int64_t t, bool valid, Eigen::Vector2d pos = Eigen::Vector2d::Zero(),

@@ -43,13 +43,13 @@ int main(int argc, char** argv)
     std::fprintf(stderr, "usage: %s <stage1> <stage2>\n", argv[0]);
     return 2;
   }
-  const auto net = cnn::BallNetwork::load(argv[1], argv[2]);
-  CHECK(net.level() == cnn::bestAvailableLevel());
-  CHECK(cnn::levelSupported(cnn::Level::scalar));
-  CHECK(std::string(cnn::levelName(cnn::Level::sse42)) == "sse42");
-  cnn::Level parsed;
-  CHECK(cnn::levelFromName("avx2", parsed) && parsed == cnn::Level::avx2);
-  CHECK(!cnn::levelFromName("neon", parsed));
+  const auto net = eeball::cnn::BallNetwork::load(argv[1], argv[2]);
+  CHECK(net.level() == eeball::cnn::bestAvailableLevel());
+  CHECK(eeball::cnn::levelSupported(eeball::cnn::Level::scalar));
+  CHECK(std::string(eeball::cnn::levelName(eeball::cnn::Level::sse42)) == "sse42");
+  eeball::cnn::Level parsed;
+  CHECK(eeball::cnn::levelFromName("avx2", parsed) && parsed == eeball::cnn::Level::avx2);
+  CHECK(!eeball::cnn::levelFromName("neon", parsed));
   CHECK(net.exitThreshold() > 0.f && net.exitThreshold() < 1.f);
   CHECK(net.acceptThreshold() > 0.f && net.acceptThreshold() < 1.f);
   CHECK(std::fabs(net.leakyAlpha() - 0.1f) < 1e-6f);
@@ -59,40 +59,40 @@ int main(int argc, char** argv)
   for(auto& v : patches)
     v = std::uint8_t(rng());
 
-  std::vector<cnn::Level> levels;
-  for(cnn::Level l : {cnn::Level::scalar, cnn::Level::sse42, cnn::Level::avx2})
-    if(cnn::levelSupported(l))
+  std::vector<eeball::cnn::Level> levels;
+  for(eeball::cnn::Level l : {eeball::cnn::Level::scalar, eeball::cnn::Level::sse42, eeball::cnn::Level::avx2})
+    if(eeball::cnn::levelSupported(l))
       levels.push_back(l);
     else
       CHECK(!testing_support::thrownMessage([&] { net.withLevel(l); }).empty());
   std::printf("levels here:");
   for(auto l : levels)
-    std::printf(" %s", cnn::levelName(l));
+    std::printf(" %s", eeball::cnn::levelName(l));
   std::printf("\n");
 
   // every level agrees with the scalar reference on random patches
-  const auto ref = net.withLevel(cnn::Level::scalar);
-  cnn::Scratch rs;
+  const auto ref = net.withLevel(eeball::cnn::Level::scalar);
+  eeball::cnn::Scratch rs;
   for(auto l : levels)
   {
     const auto n = net.withLevel(l);
     CHECK(n.level() == l);
-    cnn::Scratch s;
+    eeball::cnn::Scratch s;
     float worst = 0;
     for(int i = 0; i < 64; ++i)
     {
       const std::uint8_t* p = &patches[std::size_t(i) * 3072];
-      const cnn::Result a = n.full(p, s), b = ref.full(p, rs);
+      const eeball::cnn::Result a = n.full(p, s), b = ref.full(p, rs);
       const float e1 = n.stage1(p, s), e2 = ref.stage1(p, rs);
-      const cnn::Result c = n.stage2(s);
+      const eeball::cnn::Result c = n.stage2(s);
       worst = std::max({worst, std::fabs(a.confidence - b.confidence), std::fabs(a.x - b.x), std::fabs(a.y - b.y),
                         std::fabs(e1 - e2), std::fabs(c.x - b.x), std::fabs(c.y - b.y)});
     }
-    std::printf("%s vs scalar: max |diff| %.2e\n", cnn::levelName(l), worst);
+    std::printf("%s vs scalar: max |diff| %.2e\n", eeball::cnn::levelName(l), worst);
     CHECK(worst < 1e-4f);
 
     // no heap allocation per inference
-    cnn::Result r;
+    eeball::cnn::Result r;
     const long before = allocations.load();
     for(int i = 0; i < 200; ++i)
     {
@@ -105,7 +105,7 @@ int main(int argc, char** argv)
     CHECK(allocations.load() == before);
 
     // misuse
-    cnn::Scratch fresh;
+    eeball::cnn::Scratch fresh;
     CHECK(testing_support::thrownMessage([&] { n.stage2(fresh); }).find("no stage1") != std::string::npos);
     for(auto other : levels)
       if(other != l)
@@ -116,16 +116,16 @@ int main(int argc, char** argv)
     // features round trip (copyFeatures / setFeatures)
     std::vector<float> f(2048), g(2048);
     n.stage1(patches.data(), s);
-    const cnn::Result direct = n.stage2(s);
+    const eeball::cnn::Result direct = n.stage2(s);
     n.copyFeatures(s, f.data());
-    cnn::Scratch t;
+    eeball::cnn::Scratch t;
     n.setFeatures(f.data(), t);
     n.copyFeatures(t, g.data());
     CHECK(f == g);
-    const cnn::Result viaCopy = n.stage2(t);
+    const eeball::cnn::Result viaCopy = n.stage2(t);
     // the SIMD levels keep sep1's pre-activation features: setFeatures stores a preimage of the copied
     // activations, exact up to rounding, so stage 2 agrees to float precision (bit-exact on scalar)
-    const float tol = l == cnn::Level::scalar ? 0.f : 1e-5f;
+    const float tol = l == eeball::cnn::Level::scalar ? 0.f : 1e-5f;
     CHECK(std::fabs(direct.confidence - viaCopy.confidence) <= tol && std::fabs(direct.x - viaCopy.x) <= 16 * tol &&
           std::fabs(direct.y - viaCopy.y) <= 16 * tol);
     // detect() = stage1 + threshold + stage2
@@ -137,7 +137,7 @@ int main(int argc, char** argv)
   // one shared network, a scratch per thread: same results as single-threaded
   std::vector<float> expect(64);
   {
-    cnn::Scratch s;
+    eeball::cnn::Scratch s;
     for(int i = 0; i < 64; ++i)
       expect[i] = net.full(&patches[std::size_t(i) * 3072], s).x;
   }
@@ -145,7 +145,7 @@ int main(int argc, char** argv)
   std::vector<std::thread> threads;
   for(int t = 0; t < 4; ++t)
     threads.emplace_back([&, t] {
-      cnn::Scratch s;
+      eeball::cnn::Scratch s;
       for(int rep = 0; rep < 50; ++rep)
         for(int i = 0; i < 64; ++i)
           if(net.full(&patches[std::size_t((i + t) % 64) * 3072], s).x != expect[(i + t) % 64])

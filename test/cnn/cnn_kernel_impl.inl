@@ -61,8 +61,8 @@ void testDepthwise(Rng& r)
       for(int l = 0; l < 4; ++l)
         for(int tap = 0; tap < 9; ++tap)
           Wt[tap * ND + (q * DM + m) * 4 + l] = Wk[(tap * CIN + 4 * q + l) * DM + m];
-  cnn::kernels::depthwise<V, HI, CIN, CS, DM>(Bf, Wt, C);
-  cnn::ref::depthwise3x3s2(A, HI, HI, CIN, DM, Wk, D);
+  eeball::cnn::kernels::depthwise<V, HI, CIN, CS, DM>(Bf, Wt, C);
+  eeball::cnn::ref::depthwise3x3s2(A, HI, HI, CIN, DM, Wk, D);
   for(int p = 0; p < HO * HO; ++p)
     for(int q = 0; q < CIN / 4; ++q)
       for(int m = 0; m < DM; ++m)
@@ -95,8 +95,8 @@ void pointwiseReference(int npix, int cin, int inStride, int cout, float alpha)
   for(int p = 0; p < npix; ++p)
     for(int c = 0; c < cin; ++c)
       Bf[p * cin + c] = A[p * inStride + c];
-  cnn::ref::pointwise(Bf, npix, cin, Wk, Bias, cout, D);
-  cnn::ref::leakyRelu(D, npix * cout, alpha);
+  eeball::cnn::ref::pointwise(Bf, npix, cin, Wk, Bias, cout, D);
+  eeball::cnn::ref::leakyRelu(D, npix * cout, alpha);
 }
 
 template <class V, int NPIX, int PW, int CIN, int IN_STRIDE, int COUT, int WS, int OUT_STRIDE, int OUT_ROWPIX>
@@ -107,7 +107,7 @@ void testPointwise(Rng& r)
   alignas(64) float bias[256] = {};
   constexpr int rows = (NPIX + PW - 1) / PW + 1, outSize = rows * OUT_ROWPIX * OUT_STRIDE;
   pointwiseCase(r, NPIX, CIN, IN_STRIDE, COUT, WS, bias, outSize);
-  cnn::kernels::pointwise<V, NPIX, PW, CIN, IN_STRIDE, COUT, WS, OUT_STRIDE, OUT_ROWPIX>(A, Wt, bias, alpha, C);
+  eeball::cnn::kernels::pointwise<V, NPIX, PW, CIN, IN_STRIDE, COUT, WS, OUT_STRIDE, OUT_ROWPIX>(A, Wt, bias, alpha, C);
   pointwiseReference(NPIX, CIN, IN_STRIDE, COUT, alpha);
   for(int p = 0; p < NPIX; ++p)
   {
@@ -146,7 +146,7 @@ void testPointwiseHalfTail(Rng& r)
         tailW[i][2 * o + l] = Wk[(2 * i + l) * COUT + 8 * NVF + o];
     tailB[2 * o] = Bias[8 * NVF + o];
   }
-  cnn::kernels::pointwiseHalfTail<NPIX, PW, CIN, IN_STRIDE, NVF, WS, OUT_STRIDE, OUT_ROWPIX>(A, Wt, bias, &tailW[0][0],
+  eeball::cnn::kernels::pointwiseHalfTail<NPIX, PW, CIN, IN_STRIDE, NVF, WS, OUT_STRIDE, OUT_ROWPIX>(A, Wt, bias, &tailW[0][0],
                                                                                            tailB, alpha, C);
   pointwiseReference(NPIX, CIN, IN_STRIDE, COUT, alpha);
   int touched = 0;
@@ -174,7 +174,7 @@ void testPointwiseHalfTail(Rng& r)
 template <class V>
 void testInputLayers(Rng& r)
 {
-  using namespace cnn::detail;
+  using namespace eeball::cnn::detail;
   static Buffers b; // zero-initialised pads
   static std::uint8_t patch[3072];
   for(int i = 0; i < 3072; ++i)
@@ -184,15 +184,15 @@ void testInputLayers(Rng& r)
   for(int tap = 0; tap < 9; ++tap)
     for(int c = 0; c < 3; ++c)
       l1dw[c][tap] = Wk[tap * 3 + c];
-  cnn::kernels::convertInput<V>(patch, b.x);
+  eeball::cnn::kernels::convertInput<V>(patch, b.x);
   for(int rr = 0; rr < 32; ++rr) // the planar, column-parity split layout itself
     for(int col = 0; col < 32; ++col)
       for(int c = 0; c < 3; ++c)
         expectNear(b.x[rr * kXRowStride + c * kXPlane + (col % 2 ? kXPlaneO : kXPlaneE) + col / 2],
                    float(patch[(rr * 32 + col) * 3 + c]), "convertInput", rr * 32 + col, 0.0);
-  cnn::kernels::depthwiseInput<V>(b.x, &l1dw[0][0], b.t1);
-  cnn::ref::toFloat(patch, 3072, A);
-  cnn::ref::depthwise3x3s2(A, 32, 32, 3, 1, Wk, D);
+  eeball::cnn::kernels::depthwiseInput<V>(b.x, &l1dw[0][0], b.t1);
+  eeball::cnn::ref::toFloat(patch, 3072, A);
+  eeball::cnn::ref::depthwise3x3s2(A, 32, 32, 3, 1, Wk, D);
   for(int p = 0; p < 256; ++p)
     for(int c = 0; c < 3; ++c)
       expectNear(b.t1[((p / 16) * 3 + c) * 16 + p % 16], D[p * 3 + c], "convertInput+depthwiseInput", p);
@@ -209,16 +209,16 @@ void testInputLayers(Rng& r)
     for(int o = 0; o < 8; ++o)
       wb[24 + o][l] = bias[o];
   }
-  cnn::kernels::pointwiseInputPlanar<V>(b.t1, &wb[0][0], b.f);
+  eeball::cnn::kernels::pointwiseInputPlanar<V>(b.t1, &wb[0][0], b.f);
   for(int p = 0; p < 256; ++p)
     for(int c = 0; c < 3; ++c)
       Bf[p * 3 + c] = b.t1[((p / 16) * 3 + c) * 16 + p % 16];
-  cnn::ref::pointwise(Bf, 256, 3, &w[0][0], bias, 8, D);
+  eeball::cnn::ref::pointwise(Bf, 256, 3, &w[0][0], bias, 8, D);
   for(int y = 0; y < 16; ++y)
     for(int x = 0; x < 16; ++x)
       for(int c = 0; c < 8; ++c)
         expectNear(b.f[featureOffset(V::W, y, x, c)], D[(y * 16 + x) * 8 + c], "pointwiseInputPlanar", y * 16 + x);
-  cnn::ref::leakyRelu(D, 2048, alpha); // D: the features after the activation the kernels defer
+  eeball::cnn::ref::leakyRelu(D, 2048, alpha); // D: the features after the activation the kernels defer
   // exit head on the planar features
   fill(Wk, 512, r);
   const float eb = r.next(-1.f, 1.f);
@@ -239,10 +239,10 @@ void testInputLayers(Rng& r)
             ewp[((y * 4 + xb) * 4 + c / 2) * 4 + (c % 2) * 2 + l] = Wk[(y * 8 + xb * 2 + l) * 8 + c];
       }
     }
-  const float logit = cnn::kernels::exitLogitPlanar<V>(b.f, ewp, alpha, eb);
-  cnn::ref::maxPool2x2(D, 16, 16, 8, C);
+  const float logit = eeball::cnn::kernels::exitLogitPlanar<V>(b.f, ewp, alpha, eb);
+  eeball::cnn::ref::maxPool2x2(D, 16, 16, 8, C);
   float refLogit;
-  cnn::ref::dense(C, 512, Wk, &eb, 1, &refLogit);
+  eeball::cnn::ref::dense(C, 512, Wk, &eb, 1, &refLogit);
   expectNear(logit, refLogit, "exitLogitPlanar", 0, 1e-4);
   // conv1 on planar features -> NHWC [17][17][4]
   alignas(64) float c1w[8][4], c1b[4];
@@ -257,9 +257,9 @@ void testInputLayers(Rng& r)
     for(int k = 0; k < 4; ++k)
       wb[32 + k][l] = c1b[k];
   }
-  cnn::kernels::conv1Planar<V>(b.f, &wb[0][0], alpha, b.g);
-  cnn::ref::pointwise(D, 256, 8, &c1w[0][0], c1b, 4, C);
-  cnn::ref::leakyRelu(C, 1024, alpha);
+  eeball::cnn::kernels::conv1Planar<V>(b.f, &wb[0][0], alpha, b.g);
+  eeball::cnn::ref::pointwise(D, 256, 8, &c1w[0][0], c1b, 4, C);
+  eeball::cnn::ref::leakyRelu(C, 1024, alpha);
   for(int y = 0; y < 17; ++y)
     for(int x = 0; x < 17; ++x)
       for(int c = 0; c < 4; ++c)
@@ -277,8 +277,8 @@ void testDense(Rng& r)
   for(int i = 0; i < 64; ++i)
     for(int j = 0; j < 3; ++j)
       w[i][j] = Wk[i * 3 + j];
-  cnn::kernels::denseHead<V4>(A, &w[0][0], b, out);
-  cnn::ref::dense(A, 64, Wk, Bias, 3, D);
+  eeball::cnn::kernels::denseHead<V4>(A, &w[0][0], b, out);
+  eeball::cnn::ref::dense(A, 64, Wk, Bias, 3, D);
   for(int j = 0; j < 3; ++j)
     expectNear(out[j], D[j], "denseHead", j);
 }

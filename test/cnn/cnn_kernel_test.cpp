@@ -22,23 +22,23 @@ int main(int argc, char** argv)
   }
   const std::string level = argv[1];
   const unsigned long long seed = argc > 2 ? std::strtoull(argv[2], nullptr, 10) : 0x9E3779B97F4A7C15ull;
-  cnn::Level l;
-  if(!cnn::levelFromName(level, l) || l == cnn::Level::scalar)
+  eeball::cnn::Level l;
+  if(!eeball::cnn::levelFromName(level, l) || l == eeball::cnn::Level::scalar)
   {
     std::fprintf(stderr, "unknown SIMD level %s\n", level.c_str());
     return 2;
   }
-  if(!cnn::levelSupported(l))
+  if(!eeball::cnn::levelSupported(l))
   {
     std::printf("level %s not compiled or not supported by this CPU: skipped\n", level.c_str());
     return 77;
   }
 #ifdef EEBALL_CNN_HAVE_SSE42
-  if(l == cnn::Level::sse42)
+  if(l == eeball::cnn::Level::sse42)
     return cnnKernelTestSse42(seed);
 #endif
 #ifdef EEBALL_CNN_HAVE_AVX2
-  if(l == cnn::Level::avx2)
+  if(l == eeball::cnn::Level::avx2)
     return cnnKernelTestAvx2(seed);
 #endif
   return 77;

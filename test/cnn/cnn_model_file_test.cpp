@@ -32,9 +32,9 @@ std::string loadError(const std::string& a, const std::string& b)
 {
   try
   {
-    cnn::BallNetwork::load(a, b);
+    eeball::cnn::BallNetwork::load(a, b);
   }
-  catch(const cnn::ModelError& e)
+  catch(const eeball::cnn::ModelError& e)
   {
     return e.what();
   }
@@ -90,69 +90,69 @@ int main(int argc, char** argv)
   expectError(loadError(s2, s1), s2, "expected stage 1");
 
   // structural mismatches: edit the parsed model and re-serialise with a valid CRC
-  const cnn::RawModel m1 = cnn::parseModel(s1, b1), m2 = cnn::parseModel(s2, b2);
+  const eeball::cnn::RawModel m1 = eeball::cnn::parseModel(s1, b1), m2 = eeball::cnn::parseModel(s2, b2);
   {
     auto m = m1;
     m.tensors["sep1/pointwise"].shape = {1, 1, 3, 4};
     m.tensors["sep1/pointwise"].data.resize(12);
-    const auto p = write("shape.eenn", cnn::serializeModel(m));
+    const auto p = write("shape.eenn", eeball::cnn::serializeModel(m));
     expectError(loadError(p, s2), p + ": tensor 'sep1/pointwise' has shape [1,1,3,4], expected [1,1,3,8]", "");
   }
   {
     auto m = m2;
     m.tensors["sep3/depthwise"].shape = {3, 3, 8, 2};
     m.tensors["sep3/depthwise"].data.resize(144);
-    const auto p = write("shape2.eenn", cnn::serializeModel(m));
+    const auto p = write("shape2.eenn", eeball::cnn::serializeModel(m));
     expectError(loadError(s1, p), "tensor 'sep3/depthwise' has shape [3,3,8,2], expected [3,3,8,4]", p);
   }
   {
     auto m = m2;
     m.tensors.erase("conv3/bn/moving_variance");
-    const auto p = write("missing_tensor.eenn", cnn::serializeModel(m));
+    const auto p = write("missing_tensor.eenn", eeball::cnn::serializeModel(m));
     expectError(loadError(s1, p), p, "tensor 'conv3/bn/moving_variance' is missing");
   }
   {
     auto m = m1;
     m.tensors["extra"] = {{2}, {1.f, 2.f}};
-    const auto p = write("extra.eenn", cnn::serializeModel(m));
+    const auto p = write("extra.eenn", eeball::cnn::serializeModel(m));
     expectError(loadError(p, s2), p, "unexpected tensor 'extra'");
   }
   {
     auto m = m1;
     m.meta.erase("exit_threshold");
-    const auto p = write("meta.eenn", cnn::serializeModel(m));
+    const auto p = write("meta.eenn", eeball::cnn::serializeModel(m));
     expectError(loadError(p, s2), p, "metadata 'exit_threshold' is missing");
   }
   {
     auto m = m2;
     m.meta["leaky_alpha"] = 0.3f;
-    const auto p = write("alpha.eenn", cnn::serializeModel(m));
+    const auto p = write("alpha.eenn", eeball::cnn::serializeModel(m));
     expectError(loadError(s1, p), p, "leaky_alpha differs");
   }
   {
     auto m = m2;
     m.tensors["sep2/bn/moving_variance"].data[3] = -1.f;
-    const auto p = write("var.eenn", cnn::serializeModel(m));
+    const auto p = write("var.eenn", eeball::cnn::serializeModel(m));
     expectError(loadError(s1, p), p, "not positive");
   }
   {
     auto m = m1;
     m.tensors["exit/kernel"].data[7] = std::nanf("");
-    const auto p = write("nan.eenn", cnn::serializeModel(m));
+    const auto p = write("nan.eenn", eeball::cnn::serializeModel(m));
     expectError(loadError(p, s2), p, "non-finite");
   }
   // round trip of the serialiser, and extra bytes before the CRC
   {
-    const auto p = write("roundtrip.eenn", cnn::serializeModel(m1));
+    const auto p = write("roundtrip.eenn", eeball::cnn::serializeModel(m1));
     CHECK(loadError(p, s2).empty());
-    auto b = cnn::serializeModel(m1);
+    auto b = eeball::cnn::serializeModel(m1);
     b.insert(b.end() - 4, 3, 0);
-    const std::uint32_t crc = cnn::crc32(b.data(), b.size() - 4);
+    const std::uint32_t crc = eeball::cnn::crc32(b.data(), b.size() - 4);
     std::memcpy(b.data() + b.size() - 4, &crc, 4);
     expectError(loadError(write("trailing.eenn", b), s2), "trailing.eenn", "unexpected bytes");
   }
   // CRC32 check value of "123456789"
   const char* check = "123456789";
-  CHECK(cnn::crc32(reinterpret_cast<const std::uint8_t*>(check), 9) == 0xCBF43926u);
+  CHECK(eeball::cnn::crc32(reinterpret_cast<const std::uint8_t*>(check), 9) == 0xCBF43926u);
   return testing_support::finish("cnn_model_file_test");
 }

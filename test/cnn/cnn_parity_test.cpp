@@ -37,23 +37,23 @@ int main(int argc, char** argv)
     std::fprintf(stderr, "usage: %s <level> <stage1> <stage2> <test_vectors>\n", argv[0]);
     return 2;
   }
-  cnn::Level level;
-  if(!cnn::levelFromName(argv[1], level))
+  eeball::cnn::Level level;
+  if(!eeball::cnn::levelFromName(argv[1], level))
   {
     std::fprintf(stderr, "unknown level %s\n", argv[1]);
     return 2;
   }
-  if(!cnn::levelSupported(level))
+  if(!eeball::cnn::levelSupported(level))
   {
-    std::printf("level %s not supported here (compiled: %d): skipped\n", argv[1], int(cnn::levelCompiled(level)));
+    std::printf("level %s not supported here (compiled: %d): skipped\n", argv[1], int(eeball::cnn::levelCompiled(level)));
     return 77;
   }
-  const auto net = cnn::BallNetwork::load(argv[2], argv[3], level);
-  const auto tv = cnn::TestVectors::read(argv[4]);
+  const auto net = eeball::cnn::BallNetwork::load(argv[2], argv[3], level);
+  const auto tv = eeball::cnn::TestVectors::read(argv[4]);
   CHECK(tv.count >= 1000);
   CHECK(std::fabs(net.exitThreshold() - tv.exitThreshold) < 1e-7);
   CHECK(std::fabs(net.acceptThreshold() - tv.acceptThreshold) < 1e-7);
-  cnn::Scratch scratch, other;
+  eeball::cnn::Scratch scratch, other;
   std::vector<float> feat(2048);
   const int ns = int(tv.sampledIndex.size());
   int exits = 0, accepts = 0, decisionMismatch = 0;
@@ -70,13 +70,13 @@ int main(int argc, char** argv)
       for(int k = 0; k < 2048; ++k)
         near(feat[k], tv.fullFeatures[std::size_t(i) * 2048 + k], "stage1 features (all)", i, k);
     // stage 2 on the engine's own features (no copy)
-    const cnn::Result r2 = net.stage2(scratch);
+    const eeball::cnn::Result r2 = net.stage2(scratch);
     const float* k2 = &tv.stage2[std::size_t(i) * 3];
     near(r2.confidence, k2[0], "stage2 confidence", i);
     near(r2.x, k2[1], "stage2 x", i);
     near(r2.y, k2[2], "stage2 y", i);
     // full pass
-    const cnn::Result rf = net.full(tv.patch(i), other);
+    const eeball::cnn::Result rf = net.full(tv.patch(i), other);
     const float* kf = &tv.full[std::size_t(i) * 3];
     near(rf.confidence, kf[0], "full confidence", i);
     near(rf.x, kf[1], "full x", i);
@@ -84,7 +84,7 @@ int main(int argc, char** argv)
     // decisions
     const bool kerasExit = tv.exitConfidence[i] < tv.exitThreshold;
     const bool kerasAccept = !kerasExit && k2[0] >= tv.acceptThreshold;
-    cnn::Result rd;
+    eeball::cnn::Result rd;
     const bool passed = net.detect(tv.patch(i), scratch, rd);
     const bool accept = passed && net.accepts(rd.confidence);
     exits += !passed;
@@ -101,7 +101,7 @@ int main(int argc, char** argv)
   for(int i = 0; i < tv.fullFeatureCount; ++i)
   {
     net.setFeatures(&tv.fullFeatures[std::size_t(i) * 2048], scratch);
-    const cnn::Result r = net.stage2(scratch);
+    const eeball::cnn::Result r = net.stage2(scratch);
     near(r.confidence, tv.stage2[i * 3], "stage2(keras features) confidence", i);
     near(r.x, tv.stage2[i * 3 + 1], "stage2(keras features) x", i);
     near(r.y, tv.stage2[i * 3 + 2], "stage2(keras features) y", i);

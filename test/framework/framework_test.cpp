@@ -76,7 +76,7 @@ RepA = "ProviderA"
 
 void testOrder()
 {
-  framework::ModuleManager mm(writeConfig("order", kChain));
+  eeball::framework::ModuleManager mm(writeConfig("order", kChain));
   const auto order = mm.order();
   CHECK(order.size() == 4);
   CHECK((order == std::vector<std::string>{"ProviderA", "ProviderB", "ProviderC", "ProviderD"}));
@@ -97,45 +97,45 @@ void testOrder()
 void testCycle()
 {
   const std::string path = writeConfig("cycle", "[providers]\nRepX = \"CycleX\"\nRepY = \"CycleY\"\n");
-  CHECK_THROWS_WITH(framework::ModuleManager mm(path), "cycle.toml", "cycle in the module graph", "CycleX -> CycleY -> CycleX");
+  CHECK_THROWS_WITH(eeball::framework::ModuleManager mm(path), "cycle.toml", "cycle in the module graph", "CycleX -> CycleY -> CycleX");
 }
 
 void testMissingProvider()
 {
   const std::string path = writeConfig("missing", "[providers]\nRepB = \"ProviderB\"\n");
-  CHECK_THROWS_WITH(framework::ModuleManager mm(path), "missing.toml", "RepA is required by ProviderB but has no provider");
+  CHECK_THROWS_WITH(eeball::framework::ModuleManager mm(path), "missing.toml", "RepA is required by ProviderB but has no provider");
 }
 
 void testUnknownModule()
 {
   const std::string path = writeConfig("unknown_module", "# comment\n[providers]\nRepA = \"ProviderZ\"\n");
-  CHECK_THROWS_WITH(framework::ModuleManager mm(path), "unknown_module.toml:3:", "unknown module 'ProviderZ'", "ProviderA");
+  CHECK_THROWS_WITH(eeball::framework::ModuleManager mm(path), "unknown_module.toml:3:", "unknown module 'ProviderZ'", "ProviderA");
 }
 
 void testUnknownRepresentation()
 {
   const std::string path = writeConfig("unknown_rep", "[providers]\nRepQ = \"ProviderA\"\n");
-  CHECK_THROWS_WITH(framework::ModuleManager mm(path), "unknown_rep.toml:2:", "unknown representation 'RepQ'");
+  CHECK_THROWS_WITH(eeball::framework::ModuleManager mm(path), "unknown_rep.toml:2:", "unknown representation 'RepQ'");
   const std::string wrong = writeConfig("wrong_provider", "[providers]\nRepB = \"ProviderA\"\n");
-  CHECK_THROWS_WITH(framework::ModuleManager mm(wrong), "wrong_provider.toml:2:", "module 'ProviderA' does not provide RepB");
+  CHECK_THROWS_WITH(eeball::framework::ModuleManager mm(wrong), "wrong_provider.toml:2:", "module 'ProviderA' does not provide RepB");
 }
 
 void testDuplicateProvider()
 {
   // TOML forbids a key twice in one table: the second provider for RepA is a syntax error with its line.
   const std::string path = writeConfig("duplicate", "[providers]\nRepA = \"ProviderA\"\nRepA = \"ProviderA\"\n");
-  CHECK_THROWS_WITH(framework::ModuleManager mm(path), "duplicate.toml:3:", "syntax error");
+  CHECK_THROWS_WITH(eeball::framework::ModuleManager mm(path), "duplicate.toml:3:", "syntax error");
 }
 
 void testParameters()
 {
   {
-    framework::ModuleManager mm(writeConfig("defaults", "[providers]\nRepA = \"ProviderA\"\n"));
+    eeball::framework::ModuleManager mm(writeConfig("defaults", "[providers]\nRepA = \"ProviderA\"\n"));
     mm.runFrame();
     CHECK(mm.blackboard().get<RepA>("RepA").value == 3);
   }
   {
-    framework::ModuleManager mm(writeConfig("override", "[providers]\nRepA = \"ProviderA\"\n"
+    eeball::framework::ModuleManager mm(writeConfig("override", "[providers]\nRepA = \"ProviderA\"\n"
                                                         "[parameters.ProviderA]\ngain = 7\nscale = 1\nlabel = \"x\"\n"));
     mm.runFrame();
     CHECK(mm.blackboard().get<RepA>("RepA").value == 7);
@@ -144,36 +144,36 @@ void testParameters()
   auto bad = [](const std::string& name, const std::string& params) {
     return writeConfig(name, "[providers]\nRepA = \"ProviderA\"\n[parameters.ProviderA]\n" + params);
   };
-  CHECK_THROWS_WITH(framework::ModuleManager mm(bad("p_range", "gain = 11\n")), "p_range.toml:4:", "ProviderA.gain must be in [1, 10], got 11");
-  CHECK_THROWS_WITH(framework::ModuleManager mm(bad("p_type", "gain = \"three\"\n")), "p_type.toml:4:", "ProviderA.gain must be an integer");
-  CHECK_THROWS_WITH(framework::ModuleManager mm(bad("p_real", "scale = 1.5\n")), "p_real.toml:4:", "ProviderA.scale must be in [0, 1], got 1.5");
-  CHECK_THROWS_WITH(framework::ModuleManager mm(bad("p_bool", "enabled = 1\n")), "p_bool.toml:4:", "must be true or false");
-  CHECK_THROWS_WITH(framework::ModuleManager mm(bad("p_unknown", "gian = 3\n")), "p_unknown.toml:4:", "unknown parameter 'gian' of module ProviderA", "gain");
-  CHECK_THROWS_WITH(framework::ModuleManager mm(bad("p_syntax", "gain = = 3\n")), "p_syntax.toml:4:", "syntax error");
-  CHECK_THROWS_WITH(framework::ModuleManager mm(writeConfig("p_module", "[providers]\nRepA = \"ProviderA\"\n[parameters.Nobody]\nx = 1\n")),
+  CHECK_THROWS_WITH(eeball::framework::ModuleManager mm(bad("p_range", "gain = 11\n")), "p_range.toml:4:", "ProviderA.gain must be in [1, 10], got 11");
+  CHECK_THROWS_WITH(eeball::framework::ModuleManager mm(bad("p_type", "gain = \"three\"\n")), "p_type.toml:4:", "ProviderA.gain must be an integer");
+  CHECK_THROWS_WITH(eeball::framework::ModuleManager mm(bad("p_real", "scale = 1.5\n")), "p_real.toml:4:", "ProviderA.scale must be in [0, 1], got 1.5");
+  CHECK_THROWS_WITH(eeball::framework::ModuleManager mm(bad("p_bool", "enabled = 1\n")), "p_bool.toml:4:", "must be true or false");
+  CHECK_THROWS_WITH(eeball::framework::ModuleManager mm(bad("p_unknown", "gian = 3\n")), "p_unknown.toml:4:", "unknown parameter 'gian' of module ProviderA", "gain");
+  CHECK_THROWS_WITH(eeball::framework::ModuleManager mm(bad("p_syntax", "gain = = 3\n")), "p_syntax.toml:4:", "syntax error");
+  CHECK_THROWS_WITH(eeball::framework::ModuleManager mm(writeConfig("p_module", "[providers]\nRepA = \"ProviderA\"\n[parameters.Nobody]\nx = 1\n")),
                     "p_module.toml:", "[parameters.Nobody]: unknown module");
-  CHECK_THROWS_WITH(framework::ModuleManager mm("/nonexistent/dir/none.toml"), "/nonexistent/dir/none.toml", "cannot open");
+  CHECK_THROWS_WITH(eeball::framework::ModuleManager mm("/nonexistent/dir/none.toml"), "/nonexistent/dir/none.toml", "cannot open");
   // Non-ASCII is fine in comments and strings, an error elsewhere (toml++ 3.3 has undefined behaviour there).
   {
-    framework::ModuleManager mm(writeConfig("utf8_ok", "# Zeit in µs\n[providers]\nRepA = \"ProviderA\"\n"
+    eeball::framework::ModuleManager mm(writeConfig("utf8_ok", "# Zeit in µs\n[providers]\nRepA = \"ProviderA\"\n"
                                                        "[parameters.ProviderA]\nlabel = \"Ballgröße\" # ok\n"));
     CHECK(mm.describe().find("Ballgröße") != std::string::npos);
   }
-  CHECK_THROWS_WITH(framework::ModuleManager mm(writeConfig("utf8_bad", "[providers]\nRepA = \"ProviderA\"\n\xc6\x98\n")),
+  CHECK_THROWS_WITH(eeball::framework::ModuleManager mm(writeConfig("utf8_bad", "[providers]\nRepA = \"ProviderA\"\n\xc6\x98\n")),
                     "utf8_bad.toml:3:1:", "non-ASCII character outside a comment or string");
-  CHECK_THROWS_WITH(framework::ModuleManager mm(writeConfig("no_providers", "[parameters]\n")), "no_providers.toml", "missing table [providers]");
+  CHECK_THROWS_WITH(eeball::framework::ModuleManager mm(writeConfig("no_providers", "[parameters]\n")), "no_providers.toml", "missing table [providers]");
 }
 
 void testExternal()
 {
   const std::string path = writeConfig("external", "[providers]\nRepX = \"FromExternal\"\n");
-  CHECK_THROWS_WITH(framework::ModuleManager mm(path), "ExtInput is required by FromExternal but has no provider");
-  framework::ModuleManager mm(path, {"ExtInput"});
+  CHECK_THROWS_WITH(eeball::framework::ModuleManager mm(path), "ExtInput is required by FromExternal but has no provider");
+  eeball::framework::ModuleManager mm(path, {"ExtInput"});
   mm.blackboard().get<ExtInput>("ExtInput").value = 41;
   mm.runFrame();
   CHECK(mm.blackboard().get<RepX>("RepX").value == 42);
   // Two managers are independent blackboards (one per camera in the perception process).
-  framework::ModuleManager other(path, {"ExtInput"});
+  eeball::framework::ModuleManager other(path, {"ExtInput"});
   other.runFrame();
   CHECK(other.blackboard().get<RepX>("RepX").value == 1);
   CHECK(mm.blackboard().get<RepX>("RepX").value == 42);

@@ -20,7 +20,7 @@ namespace
 {
 struct Receiver
 {
-  framework::ModuleManager mm;
+  eeball::framework::ModuleManager mm;
   Receiver() : mm(config(), {"IncomingImage"}) {}
   static std::string config()
   {

@@ -13,7 +13,7 @@ namespace
 {
 struct Filter
 {
-  framework::ModuleManager mm{std::string(EEBALL_SOURCE_DIR) + "/config/localization.modules.toml", {"BallPerceptInput"}};
+  eeball::framework::ModuleManager mm{std::string(EEBALL_SOURCE_DIR) + "/config/localization.modules.toml", {"BallPerceptInput"}};
   const BallModel& model = mm.blackboard().get<BallModel>("BallModel");
 
   void percept(int64_t t, Eigen::Vector2d pos, bool seen = true)

@@ -1,6 +1,6 @@
 // EarlyExitBallDetector through the ModuleManager, on hand-built BallCandidates
 // and BallPatches holding real patches from config/models/test_vectors.bin.
-// The patches are classified with cnn::BallNetwork directly first (exit-rejected,
+// The patches are classified with eeball::cnn::BallNetwork directly first (exit-rejected,
 // stage-2-rejected, accepted), so the expectations follow whatever weights are
 // shipped instead of hard-coded numbers.
 #include <algorithm>
@@ -39,26 +39,26 @@ constexpr float kMargin = 1e-3f;      // keep picked patches away from the thres
 // ---------------------------------------------------------------------------
 struct Direct
 {
-  cnn::Result r;         ///< stage 2 after stage 1 (what the detector uses with the exit on), even if the exit rejects
-  cnn::Result full;      ///< the full CNN (what it uses with useEarlyExit = false)
+  eeball::cnn::Result r;         ///< stage 2 after stage 1 (what the detector uses with the exit on), even if the exit rejects
+  eeball::cnn::Result full;      ///< the full CNN (what it uses with useEarlyExit = false)
   float exit = 0.f;      ///< exit confidence
   bool passedExit = false;
 };
 
 struct Data
 {
-  Data(cnn::BallNetwork n, cnn::TestVectors t) : net(std::move(n)), tv(std::move(t)) {}
-  cnn::BallNetwork net;
-  cnn::TestVectors tv;
+  Data(eeball::cnn::BallNetwork n, eeball::cnn::TestVectors t) : net(std::move(n)), tv(std::move(t)) {}
+  eeball::cnn::BallNetwork net;
+  eeball::cnn::TestVectors tv;
   std::vector<int> exitRejected;    ///< exit rejects; stage 2 and full would reject too
   std::vector<int> stage2Rejected;  ///< passes the exit, stage 2 (and full) rejects
   std::vector<int> accepted;        ///< passes the exit, stage 2 (and full) accepts, confidence < 1
   bool ok = false;
 };
 
-Direct classify(const cnn::BallNetwork& net, const std::uint8_t* patch)
+Direct classify(const eeball::cnn::BallNetwork& net, const std::uint8_t* patch)
 {
-  cnn::Scratch s;
+  eeball::cnn::Scratch s;
   Direct d;
   d.passedExit = net.detect(patch, s, d.r, &d.exit);
   if(!d.passedExit)
@@ -70,8 +70,8 @@ Direct classify(const cnn::BallNetwork& net, const std::uint8_t* patch)
 const Data& data()
 {
   static std::unique_ptr<Data> d = [] {
-    auto p = std::make_unique<Data>(cnn::BallNetwork::load(kModels + "ball_stage1.eenn", kModels + "ball_stage2.eenn"),
-                                    cnn::TestVectors::read(kModels + "test_vectors.bin"));
+    auto p = std::make_unique<Data>(eeball::cnn::BallNetwork::load(kModels + "ball_stage1.eenn", kModels + "ball_stage2.eenn"),
+                                    eeball::cnn::TestVectors::read(kModels + "test_vectors.bin"));
     const float ex = p->net.exitThreshold(), acc = p->net.acceptThreshold();
     int saturated = 0;  // confidence rounds to 1.0f: acceptThreshold = 1.0 would still accept these
     for(int i = 0; i < p->tv.count; ++i)
@@ -166,7 +166,7 @@ public:
   }
   void run(const Frame& f)
   {
-    framework::Blackboard& bb = mm_.blackboard();
+    eeball::framework::Blackboard& bb = mm_.blackboard();
     bb.get<Image>("Image") = f.image;
     bb.get<CameraInfo>("CameraInfo") = f.info;
     bb.get<CameraMatrix>("CameraMatrix") = f.matrix;
@@ -181,7 +181,7 @@ public:
   }
 
 private:
-  framework::ModuleManager mm_;
+  eeball::framework::ModuleManager mm_;
 };
 
 bool notRun(const BallCandidateDecision& d)
@@ -189,7 +189,7 @@ bool notRun(const BallCandidateDecision& d)
   return d.decision == Decision::notRun && d.exitConfidence == -1.f && d.confidence == -1.f;
 }
 
-Eigen::Vector2f imagePosition(const BallPatch& p, const cnn::Result& r)
+Eigen::Vector2f imagePosition(const BallPatch& p, const eeball::cnn::Result& r)
 {
   return {p.toImageX(r.x), p.toImageY(r.y)};
 }
@@ -203,7 +203,7 @@ eeball::geometry::CameraModel camera(const Frame& f)
 
 /// Where the network puts the ball of candidate i must be below (or above) the horizon,
 /// or the case tests nothing.
-bool networkBallBelowHorizon(const Frame& f, int i, const cnn::Result& r)
+bool networkBallBelowHorizon(const Frame& f, int i, const eeball::cnn::Result& r)
 {
   const Eigen::Vector2f p = imagePosition(f.patches.patches[i], r);
   return camera(f).imageToPlane(p.x(), p.y(), kBallRadius).has_value();
@@ -219,7 +219,7 @@ Frame mainFrame()
 }
 
 /// The percept of a frame whose candidate i is accepted with the direct result r.
-void checkAccepted(Detector& det, const Frame& f, int i, const cnn::Result& r, double positionTol)
+void checkAccepted(Detector& det, const Frame& f, int i, const eeball::cnn::Result& r, double positionTol)
 {
   const BallPercept& p = det.percept();
   CHECK(p.seen);
@@ -465,7 +465,7 @@ void aboveHorizon()
     // percept's confidence is that ball's, even when the one above the horizon scored higher
     const bool firstHigher = c0.r.confidence > c1.r.confidence;
     const int high = firstHigher ? d.accepted[0] : d.accepted[1], low = firstHigher ? d.accepted[1] : d.accepted[0];
-    const cnn::Result highR = firstHigher ? c0.r : c1.r, lowR = firstHigher ? c1.r : c0.r;
+    const eeball::cnn::Result highR = firstHigher ? c0.r : c1.r, lowR = firstHigher ? c1.r : c0.r;
     CHECK(c0.r.confidence != c1.r.confidence);
     Frame f;
     f.add(high, 300.f, kAboveRow);

@@ -56,15 +56,15 @@ template<class P> std::map<std::string, std::string> values(P p)
 
 void compare(const char* module, const std::map<std::string, std::string>& expected)
 {
-  const framework::ModuleInfo* info = framework::ModuleRegistry::instance().find(module);
+  const eeball::framework::ModuleInfo* info = eeball::framework::ModuleRegistry::instance().find(module);
   CHECK(info != nullptr);
   if(!info)
     return;
-  framework::Blackboard bb;
-  framework::Blackboard::Scope scope(bb);
+  eeball::framework::Blackboard bb;
+  eeball::framework::Blackboard::Scope scope(bb);
   auto m = info->create();
   CHECK(info->parameters.size() == expected.size());
-  for(const framework::ParameterInfo& pi : info->parameters)
+  for(const eeball::framework::ParameterInfo& pi : info->parameters)
   {
     auto it = expected.find(pi.name);
     if(it == expected.end())
@@ -98,12 +98,12 @@ void sameResults()
   const Image img = synthetic::render(s, ci, cm);
 
   toml::table config = toml::parse(std::string(kGraph) + "[parameters.BallCandidateProvider]\nmaxCandidates = 1\n");
-  framework::ModuleManager limited("modules_test", config, {"Image", "CameraInfo", "CameraMatrix", "BallPrediction"});
-  framework::ModuleManager manager("modules_test", toml::parse(kGraph),
+  eeball::framework::ModuleManager limited("modules_test", config, {"Image", "CameraInfo", "CameraMatrix", "BallPrediction"});
+  eeball::framework::ModuleManager manager("modules_test", toml::parse(kGraph),
                                    {"Image", "CameraInfo", "CameraMatrix", "BallPrediction"});
-  for(framework::ModuleManager* mm : {&manager, &limited})
+  for(eeball::framework::ModuleManager* mm : {&manager, &limited})
   {
-    framework::Blackboard& bb = mm->blackboard();
+    eeball::framework::Blackboard& bb = mm->blackboard();
     bb.get<Image>("Image") = img;
     bb.get<CameraInfo>("CameraInfo") = ci;
     bb.get<CameraMatrix>("CameraMatrix") = cm;
@@ -134,9 +134,9 @@ void configFile()
 {
   // config/perception/candidates.toml: loads, and holds exactly the code defaults
   const std::string path = std::string(EEBALL_SOURCE_DIR) + "/config/perception/candidates.toml";
-  framework::ModuleManager mm(path, {"Image", "CameraInfo", "CameraMatrix", "BallPrediction"});
+  eeball::framework::ModuleManager mm(path, {"Image", "CameraInfo", "CameraMatrix", "BallPrediction"});
   CHECK(mm.order().size() == 5);
-  const toml::table file = framework::parseConfigFile(path);
+  const toml::table file = eeball::framework::parseConfigFile(path);
   const toml::table* params = file["parameters"].as_table();
   CHECK(params != nullptr);
   const std::map<std::string, std::map<std::string, std::string>> expected = {

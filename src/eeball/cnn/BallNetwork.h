@@ -1,12 +1,12 @@
 #pragma once
 // Early-exit ball CNN inference engine (the paper's network, see docs/cnn.md).
 //
-//   auto net = cnn::BallNetwork::load("config/models/ball_stage1.eenn",
-//                                     "config/models/ball_stage2.eenn");   // throws cnn::ModelError
-//   cnn::Scratch scratch;                       // one per caller/thread, reused
+//   auto net = eeball::cnn::BallNetwork::load("config/models/ball_stage1.eenn",
+//                                     "config/models/ball_stage2.eenn");   // throws eeball::cnn::ModelError
+//   eeball::cnn::Scratch scratch;                       // one per caller/thread, reused
 //   float exitConf = net.stage1(patch, scratch); // patch: 32x32 RGB uint8, HWC row-major
 //   if(!net.exitRejects(exitConf)) {
-//     cnn::Result r = net.stage2(scratch);     // uses the features stage1 left in scratch
+//     eeball::cnn::Result r = net.stage2(scratch);     // uses the features stage1 left in scratch
 //     if(net.accepts(r.confidence)) ...         // r.x, r.y: ball centre in patch pixels
 //   }
 //
@@ -17,7 +17,7 @@
 #include <stdexcept>
 #include <string>
 
-namespace cnn
+namespace eeball::cnn
 {
 /// A missing, truncated, corrupt or mismatched model file; what() names the file and the problem.
 class ModelError : public std::runtime_error
@@ -119,4 +119,4 @@ private:
   std::shared_ptr<const PackedWeights> packed_;
   Level level_ = Level::scalar;
 };
-} // namespace cnn
+} // namespace eeball::cnn

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace cnn
+namespace eeball::cnn
 {
 struct RawTensor
 {
@@ -35,4 +35,4 @@ RawModel parseModel(const std::string& path, const std::vector<std::uint8_t>& by
 /// Serialises (used by tests to make corrupt/mismatched files).
 std::vector<std::uint8_t> serializeModel(const RawModel& model);
 std::string shapeString(const std::vector<std::uint32_t>& shape);
-} // namespace cnn
+} // namespace eeball::cnn

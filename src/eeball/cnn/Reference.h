@@ -4,7 +4,7 @@
 #include <cstdint>
 #include <vector>
 
-namespace cnn
+namespace eeball::cnn
 {
 /// Weights after folding BatchNorm (and the 1/255 input scale into sep1's depthwise), Keras order.
 /// dw: [3][3][C][dm] (output channel c*dm+m), pw/kernel: [Cin][Cout], dense: [in][out].
@@ -49,4 +49,4 @@ void stage2(const FoldedWeights& w, const float* features, float* out3);
 /// Full CNN (no exit head); the features (NHWC) are left in `features`.
 void full(const FoldedWeights& w, const std::uint8_t* patch, float* features, float* out3);
 } // namespace ref
-} // namespace cnn
+} // namespace eeball::cnn

@@ -5,7 +5,7 @@
 #include <string>
 #include <vector>
 
-namespace cnn
+namespace eeball::cnn
 {
 struct TestVectors
 {
@@ -21,7 +21,7 @@ struct TestVectors
   std::vector<float> fullFeatures;          ///< [fullFeatureCount][2048]
 
   const std::uint8_t* patch(int i) const { return patches.data() + std::size_t(i) * 3072; }
-  /// Throws cnn::ModelError naming the file for a missing/truncated/corrupt file.
+  /// Throws eeball::cnn::ModelError naming the file for a missing/truncated/corrupt file.
   static TestVectors read(const std::string& path);
 };
-} // namespace cnn
+} // namespace eeball::cnn

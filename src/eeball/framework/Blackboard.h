@@ -7,7 +7,7 @@
 #include <typeindex>
 #include <unordered_map>
 
-namespace framework
+namespace eeball::framework
 {
 class Blackboard
 {
@@ -60,4 +60,4 @@ private:
   std::unordered_map<std::type_index, Entry> entries_;
   static inline thread_local Blackboard* current_ = nullptr;
 };
-} // namespace framework
+} // namespace eeball::framework

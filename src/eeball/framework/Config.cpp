@@ -5,7 +5,7 @@
 #include <fstream>
 #include <sstream>
 
-namespace framework
+namespace eeball::framework
 {
 std::string where(const std::string& file, const toml::source_region& region)
 {
@@ -122,4 +122,4 @@ toml::table parseConfigText(std::string_view text, const std::string& path)
     throw ConfigError(where(path, e.source()) + ": syntax error: " + std::string(e.description()));
   }
 }
-} // namespace framework
+} // namespace eeball::framework

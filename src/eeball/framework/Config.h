@@ -9,7 +9,7 @@
 
 #include <toml++/toml.h>
 
-namespace framework
+namespace eeball::framework
 {
 class ConfigError : public std::runtime_error
 {
@@ -80,4 +80,4 @@ T configValue(const std::string& file, const toml::node& node, const std::string
     return static_cast<T>(d);
   }
 }
-} // namespace framework
+} // namespace eeball::framework

@@ -25,7 +25,7 @@
 
 #include "eeball/framework/Blackboard.h"
 
-namespace framework
+namespace eeball::framework
 {
 class Module
 {
@@ -145,7 +145,7 @@ template<typename M> struct ModuleRegistration
     ModuleRegistry::instance().add(std::move(info));
   }
 };
-} // namespace framework
+} // namespace eeball::framework
 
 // ---------------------------------------------------------------------------
 // Macro machinery: a FOR_EACH over the entries of MODULE(...). Each entry's
@@ -163,8 +163,8 @@ template<typename M> struct ModuleRegistration
 
 // members of the base class
 #define FW_MEMBER(entry) FW_MEMBER_##entry
-#define FW_MEMBER_REQUIRES(Rep) const Rep& the##Rep = ::framework::Blackboard::current().get<Rep>(#Rep);
-#define FW_MEMBER_USES(Rep) const Rep& the##Rep = ::framework::Blackboard::current().get<Rep>(#Rep);
+#define FW_MEMBER_REQUIRES(Rep) const Rep& the##Rep = ::eeball::framework::Blackboard::current().get<Rep>(#Rep);
+#define FW_MEMBER_USES(Rep) const Rep& the##Rep = ::eeball::framework::Blackboard::current().get<Rep>(#Rep);
 #define FW_MEMBER_PROVIDES(Rep) virtual void update(Rep& the##Rep) = 0;
 #define FW_MEMBER_PARAMETER(type, name, def, ...) type name = def;
 
@@ -174,22 +174,22 @@ template<typename M> struct ModuleRegistration
 #define FW_INFO_USES(Rep) info.uses.push_back(#Rep);
 #define FW_INFO_PROVIDES(Rep)                                                        \
   info.provides.push_back(#Rep);                                                     \
-  info.updaters.push_back([](::framework::Module& m, ::framework::Blackboard& bb) {  \
+  info.updaters.push_back([](::eeball::framework::Module& m, ::eeball::framework::Blackboard& bb) {  \
     static_cast<Self&>(m).update(bb.get<Rep>(#Rep));                                 \
   });
 #define FW_INFO_PARAMETER(type, name, def, ...)                                      \
-  info.parameters.push_back(::framework::makeParameter<type>(                       \
-      #name, #type, #def, [](::framework::Module& m) -> type& { return static_cast<Self&>(m).name; } \
+  info.parameters.push_back(::eeball::framework::makeParameter<type>(                       \
+      #name, #type, #def, [](::eeball::framework::Module& m) -> type& { return static_cast<Self&>(m).name; } \
       __VA_OPT__(, __VA_ARGS__)));
 
 #define MODULE(Name, ...)                                              \
-  class Name##Base : public ::framework::Module                        \
+  class Name##Base : public ::eeball::framework::Module                        \
   {                                                                    \
     using Self = Name##Base;                                           \
   public:                                                              \
-    static ::framework::ModuleInfo moduleInfo()                        \
+    static ::eeball::framework::ModuleInfo moduleInfo()                        \
     {                                                                  \
-      ::framework::ModuleInfo info;                                    \
+      ::eeball::framework::ModuleInfo info;                                    \
       info.name = #Name;                                               \
       FW_FOR_EACH(FW_INFO, __VA_ARGS__)                                \
       return info;                                                     \
@@ -199,4 +199,4 @@ template<typename M> struct ModuleRegistration
   }
 
 #define MAKE_MODULE(Name) \
-  static ::framework::ModuleRegistration<Name> Name##Registration_;
+  static ::eeball::framework::ModuleRegistration<Name> Name##Registration_;

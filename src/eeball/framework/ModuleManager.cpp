@@ -6,7 +6,7 @@
 
 #include "eeball/framework/Stopwatch.h"
 
-namespace framework
+namespace eeball::framework
 {
 namespace
 {
@@ -261,4 +261,4 @@ std::string ModuleManager::describe() const
   }
   return s.str();
 }
-} // namespace framework
+} // namespace eeball::framework

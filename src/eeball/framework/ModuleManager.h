@@ -26,7 +26,7 @@
 #include "eeball/framework/Module.h"
 #include "eeball/representations/FrameTiming.h"
 
-namespace framework
+namespace eeball::framework
 {
 class ModuleManager
 {
@@ -65,4 +65,4 @@ private:
   std::set<std::string> provided_;
   FrameTiming* timing_ = nullptr;
 };
-} // namespace framework
+} // namespace eeball::framework

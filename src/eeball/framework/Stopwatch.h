@@ -3,7 +3,7 @@
 #include <chrono>
 #include <cstdint>
 
-namespace framework
+namespace eeball::framework
 {
 inline int64_t steadyMicros()
 {
@@ -30,4 +30,4 @@ public:
 private:
   std::chrono::steady_clock::time_point start_;
 };
-} // namespace framework
+} // namespace eeball::framework

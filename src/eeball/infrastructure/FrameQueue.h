@@ -14,7 +14,7 @@
 
 #include "eeball/representations/CameraInfo.h"
 
-namespace infrastructure
+namespace eeball::infrastructure
 {
 struct RawFrame
 {
@@ -88,4 +88,4 @@ private:
   int64_t dropped_ = 0;
   std::size_t largest_ = 0;
 };
-} // namespace infrastructure
+} // namespace eeball::infrastructure

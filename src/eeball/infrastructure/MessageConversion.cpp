@@ -2,7 +2,7 @@
 
 #include <algorithm>
 
-namespace infrastructure
+namespace eeball::infrastructure
 {
 spl::ball_percept_t toMessage(const BallPercept& p)
 {
@@ -134,4 +134,4 @@ spl::ball_candidates_t toMessage(const BallPercept& frame, const BallCandidates&
   m.count = static_cast<int16_t>(n);
   return m;
 }
-} // namespace infrastructure
+} // namespace eeball::infrastructure

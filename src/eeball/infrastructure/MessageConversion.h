@@ -11,7 +11,7 @@
 #include "spl/ball_percept_t.hpp"
 #include "spl/behaviour_status_t.hpp"
 
-namespace infrastructure
+namespace eeball::infrastructure
 {
 spl::ball_percept_t toMessage(const BallPercept& p);
 BallPercept fromMessage(const spl::ball_percept_t& m);
@@ -27,4 +27,4 @@ template<typename T> bool decodeFixed(const void* data, std::size_t size, T& out
 {
   return size <= (1u << 20) && out.decode(data, 0, static_cast<int>(size)) == static_cast<int>(size);
 }
-} // namespace infrastructure
+} // namespace eeball::infrastructure

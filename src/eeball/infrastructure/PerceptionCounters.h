@@ -5,7 +5,7 @@
 
 #include "eeball/representations/ImageStatus.h"
 
-namespace infrastructure
+namespace eeball::infrastructure
 {
 struct PerceptionCounters
 {
@@ -24,4 +24,4 @@ struct PerceptionCounters
     return n;
   }
 };
-} // namespace infrastructure
+} // namespace eeball::infrastructure

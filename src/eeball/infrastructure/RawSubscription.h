@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace infrastructure
+namespace eeball::infrastructure
 {
 class RawSubscriptions
 {
@@ -51,4 +51,4 @@ private:
   lcm::LCM& lcm_;
   std::vector<std::unique_ptr<Sub>> subs_;
 };
-} // namespace infrastructure
+} // namespace eeball::infrastructure

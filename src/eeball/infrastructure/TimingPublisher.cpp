@@ -4,13 +4,13 @@
 
 #include "eeball/framework/Stopwatch.h"
 
-namespace infrastructure
+namespace eeball::infrastructure
 {
 spl::timing_t makeTiming(const std::string& process, int64_t frameId, CameraId camera, const FrameTiming& timing,
                          const PerceptionCounters& counters, const FrameWork& work)
 {
   spl::timing_t t;
-  t.utime = framework::wallMicros();
+  t.utime = eeball::framework::wallMicros();
   t.frame_id = frameId;
   t.camera = static_cast<int8_t>(camera);
   t.process = process;
@@ -38,4 +38,4 @@ spl::timing_t makeTiming(const std::string& process, int64_t frameId, CameraId c
   t.full_runs = static_cast<int16_t>(work.fullRuns);
   return t;
 }
-} // namespace infrastructure
+} // namespace eeball::infrastructure

@@ -9,7 +9,7 @@
 #include "eeball/representations/FrameTiming.h"
 #include "spl/timing_t.hpp"
 
-namespace infrastructure
+namespace eeball::infrastructure
 {
 struct FrameWork  ///< detector work of one frame
 {
@@ -20,4 +20,4 @@ struct FrameWork  ///< detector work of one frame
 
 spl::timing_t makeTiming(const std::string& process, int64_t frameId, CameraId camera, const FrameTiming& timing,
                          const PerceptionCounters& counters, const FrameWork& work);
-} // namespace infrastructure
+} // namespace eeball::infrastructure

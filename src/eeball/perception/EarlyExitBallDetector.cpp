@@ -7,28 +7,28 @@
 #include "eeball/framework/DataPaths.h"
 #include "eeball/perception/geometry/CameraGeometry.h"
 
-std::shared_ptr<const cnn::BallNetwork> EarlyExitBallDetector::sharedNetwork(const std::string& stage1,
+std::shared_ptr<const eeball::cnn::BallNetwork> EarlyExitBallDetector::sharedNetwork(const std::string& stage1,
                                                                               const std::string& stage2,
                                                                               const std::string& levelName)
 {
-  cnn::Level lv = cnn::bestAvailableLevel();
+  eeball::cnn::Level lv = eeball::cnn::bestAvailableLevel();
   if(levelName != "auto")
   {
-    if(!cnn::levelFromName(levelName, lv))
+    if(!eeball::cnn::levelFromName(levelName, lv))
       throw std::invalid_argument("EarlyExitBallDetector.level: unknown level '" + levelName +
                                   "' (expected auto, scalar, sse42 or avx2)");
-    if(!cnn::levelSupported(lv))
+    if(!eeball::cnn::levelSupported(lv))
       throw std::invalid_argument("EarlyExitBallDetector.level: '" + levelName +
                                   "' is not available in this build on this CPU (best: " +
-                                  cnn::levelName(cnn::bestAvailableLevel()) + ")");
+                                  eeball::cnn::levelName(eeball::cnn::bestAvailableLevel()) + ")");
   }
   static std::mutex mutex;
-  static std::map<std::string, std::shared_ptr<const cnn::BallNetwork>> cache;
-  const std::string key = stage1 + "|" + stage2 + "|" + cnn::levelName(lv);
+  static std::map<std::string, std::shared_ptr<const eeball::cnn::BallNetwork>> cache;
+  const std::string key = stage1 + "|" + stage2 + "|" + eeball::cnn::levelName(lv);
   std::lock_guard<std::mutex> lock(mutex);
   auto& slot = cache[key];
   if(!slot)
-    slot = std::make_shared<const cnn::BallNetwork>(cnn::BallNetwork::load(stage1, stage2, lv));
+    slot = std::make_shared<const eeball::cnn::BallNetwork>(eeball::cnn::BallNetwork::load(stage1, stage2, lv));
   return slot;
 }
 
@@ -65,7 +65,7 @@ void EarlyExitBallDetector::update(BallPercept& percept)
     const BallPatch& patch = patches[i];
     BallCandidateDecision& d = decisions_.decisions[i];
     ++percept.candidatesTried;
-    cnn::Result r;
+    eeball::cnn::Result r;
     if(useEarlyExit)
     {
       d.exitConfidence = network_->stage1(patch.data(), scratch_);

@@ -38,15 +38,15 @@ class EarlyExitBallDetector : public EarlyExitBallDetectorBase
 {
 public:
   /// Loads (once per process) and shares the networks between module instances.
-  static std::shared_ptr<const cnn::BallNetwork> sharedNetwork(const std::string& stage1, const std::string& stage2,
+  static std::shared_ptr<const eeball::cnn::BallNetwork> sharedNetwork(const std::string& stage1, const std::string& stage2,
                                                                const std::string& level);
 private:
   void init() override;
   void update(BallPercept& percept) override;
   void update(BallCandidateDecisions& decisions) override;
 
-  std::shared_ptr<const cnn::BallNetwork> network_;
-  cnn::Scratch scratch_;  ///< per module instance, i.e. per camera
+  std::shared_ptr<const eeball::cnn::BallNetwork> network_;
+  eeball::cnn::Scratch scratch_;  ///< per module instance, i.e. per camera
   float accept_ = 0.5f;
   float exit_ = 0.5f;
   BallCandidateDecisions decisions_;  ///< filled during update(BallPercept&), handed over after

@@ -8,27 +8,27 @@
 #include "eeball/processes/ProcessConfig.h"
 #include "eeball/processes/ProcessMain.h"
 
-namespace processes
+namespace eeball::processes
 {
 int FilterProcess::run(int argc, char** argv, const FilterProcessSpec& spec)
 {
   const Options options = parseOptions(argc, argv, spec.name, spec.defaultConfig);
   const char* name = spec.name.c_str();
-  std::unique_ptr<framework::ModuleManager> modules;
+  std::unique_ptr<eeball::framework::ModuleManager> modules;
   std::string url, inChannel, outChannel;
   int idleMs = spec.idleDefault;
   try
   {
-    const toml::table config = framework::parseConfigFile(options.config);
+    const toml::table config = eeball::framework::parseConfigFile(options.config);
     ProcessSection process(options.config, config);
     url = process.get<std::string>("lcm_url", "udpm://239.255.76.67:7667?ttl=0");
     inChannel = process.get<std::string>(spec.inputKey, spec.inputDefault);
     outChannel = process.get<std::string>(spec.outputKey, spec.outputDefault);
     idleMs = process.get<int>(spec.idleKey, spec.idleDefault, true, 5, 60000);
     process.rejectUnknownKeys();
-    modules = std::make_unique<framework::ModuleManager>(options.config, config, std::set<std::string>{spec.external});
+    modules = std::make_unique<eeball::framework::ModuleManager>(options.config, config, std::set<std::string>{spec.external});
     if(!modules->hasProvider(spec.result))
-      throw framework::ConfigError(options.config + ": [providers] must choose a provider for " + spec.result);
+      throw eeball::framework::ConfigError(options.config + ": [providers] must choose a provider for " + spec.result);
     bind(*modules);
   }
   catch(const std::exception& e)
@@ -50,16 +50,16 @@ int FilterProcess::run(int argc, char** argv, const FilterProcessSpec& spec)
     std::fprintf(stderr, "%s: cannot open LCM at %s\n", name, url.c_str());
     return 3;
   }
-  int64_t lastRunWall = framework::wallMicros();
+  int64_t lastRunWall = eeball::framework::wallMicros();
   int64_t undecodable = 0;
   auto runAndPublish = [&] {
     modules->runFrame();
     publish(lcm, outChannel);
-    lastRunWall = framework::wallMicros();
+    lastRunWall = eeball::framework::wallMicros();
   };
-  infrastructure::RawSubscriptions subscriptions(lcm);
+  eeball::infrastructure::RawSubscriptions subscriptions(lcm);
   const bool subscribed = subscriptions.subscribe(inChannel, [&](const uint8_t* data, std::size_t size, const char*) {
-    if(onMessage(data, size, framework::wallMicros()))
+    if(onMessage(data, size, eeball::framework::wallMicros()))
       runAndPublish();
     else if(++undecodable % 100 == 1)
       std::fprintf(stderr, "%s: %lld undecodable messages on %s\n", name, static_cast<long long>(undecodable),
@@ -82,7 +82,7 @@ int FilterProcess::run(int argc, char** argv, const FilterProcessSpec& spec)
       std::fprintf(stderr, "%s: LCM receive failed\n", name);
       return 3;
     }
-    const int64_t wall = framework::wallMicros();
+    const int64_t wall = eeball::framework::wallMicros();
     if(wall - lastRunWall >= int64_t(idleMs) * 1000)
     {
       onIdle(wall);
@@ -92,4 +92,4 @@ int FilterProcess::run(int argc, char** argv, const FilterProcessSpec& spec)
   std::fprintf(stderr, "%s: stopped\n", name);
   return 0;
 }
-} // namespace processes
+} // namespace eeball::processes

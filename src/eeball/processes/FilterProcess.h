@@ -10,7 +10,7 @@
 
 #include "eeball/framework/ModuleManager.h"
 
-namespace processes
+namespace eeball::processes
 {
 struct FilterProcessSpec
 {
@@ -33,7 +33,7 @@ public:
 
 protected:
   /// Called once the graph is built: take the representations the process reads and writes.
-  virtual void bind(framework::ModuleManager& modules) = 0;
+  virtual void bind(eeball::framework::ModuleManager& modules) = 0;
   /// Decodes a message into the input representation; false for an undecodable one (it is counted).
   virtual bool onMessage(const uint8_t* data, std::size_t size, int64_t wallNow) = 0;
   /// Fills the input representation for a run without a message.
@@ -41,4 +41,4 @@ protected:
   /// Publishes the graph's result.
   virtual void publish(lcm::LCM& lcm, const std::string& channel) = 0;
 };
-} // namespace processes
+} // namespace eeball::processes

@@ -6,7 +6,7 @@
 
 #include "eeball/framework/Config.h"
 
-namespace processes
+namespace eeball::processes
 {
 class ProcessSection
 {
@@ -15,13 +15,13 @@ public:
   {
     table_ = config["process"].as_table();
     if(!table_)
-      throw framework::ConfigError(file + ": missing table [process]");
+      throw eeball::framework::ConfigError(file + ": missing table [process]");
   }
   template<typename T> T get(const std::string& key, T fallback, bool hasRange = false, double lo = 0, double hi = 0)
   {
     known_.insert(key);
     if(const toml::node* n = table_->get(key))
-      return framework::configValue<T>(file_, *n, "process." + key, hasRange, lo, hi);
+      return eeball::framework::configValue<T>(file_, *n, "process." + key, hasRange, lo, hi);
     return fallback;
   }
   /// Call after every get(): a key nobody asked for is a typo.
@@ -29,7 +29,7 @@ public:
   {
     for(const auto& [key, node] : *table_)
       if(!known_.count(std::string(key.str())))
-        throw framework::ConfigError(framework::where(file_, node) + ": unknown setting process." +
+        throw eeball::framework::ConfigError(eeball::framework::where(file_, node) + ": unknown setting process." +
                                      std::string(key.str()));
   }
 private:
@@ -37,4 +37,4 @@ private:
   const toml::table* table_ = nullptr;
   std::set<std::string> known_;
 };
-} // namespace processes
+} // namespace eeball::processes

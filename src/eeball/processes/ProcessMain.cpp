@@ -2,7 +2,7 @@
 
 #include "eeball/framework/DataPaths.h"
 
-namespace processes
+namespace eeball::processes
 {
 namespace
 {
@@ -82,4 +82,4 @@ void installStopHandlers()
 
 bool stopRequested() { return stopFlag; }
 void requestStop() { stopFlag = true; }
-} // namespace processes
+} // namespace eeball::processes

@@ -14,7 +14,7 @@
 
 #include "eeball/framework/ModuleManager.h"
 
-namespace processes
+namespace eeball::processes
 {
 struct Options
 {
@@ -32,4 +32,4 @@ Options parseOptions(int argc, char** argv, const std::string& process, const st
 void installStopHandlers();
 bool stopRequested();
 void requestStop();
-} // namespace processes
+} // namespace eeball::processes

@@ -11,25 +11,25 @@
 
 namespace
 {
-class Behaviour : public processes::FilterProcess
+class Behaviour : public eeball::processes::FilterProcess
 {
   BehaviourInput* input_ = nullptr;
   const BehaviourStatus* status_ = nullptr;
   int64_t lastModelUtime_ = 0;  ///< the model clock
   int64_t lastModelWall_ = 0;
 
-  void bind(framework::ModuleManager& modules) override
+  void bind(eeball::framework::ModuleManager& modules) override
   {
     input_ = &modules.blackboard().get<BehaviourInput>("BehaviourInput");
     status_ = &modules.blackboard().get<BehaviourStatus>("BehaviourStatus");
-    lastModelUtime_ = lastModelWall_ = framework::wallMicros();
+    lastModelUtime_ = lastModelWall_ = eeball::framework::wallMicros();
   }
   bool onMessage(const uint8_t* data, std::size_t size, int64_t wallNow) override
   {
     spl::ball_model_t m;
-    if(!infrastructure::decodeFixed(data, size, m))
+    if(!eeball::infrastructure::decodeFixed(data, size, m))
       return false;
-    input_->ballModel = infrastructure::fromMessage(m);
+    input_->ballModel = eeball::infrastructure::fromMessage(m);
     input_->now = lastModelUtime_ = input_->ballModel.utime;
     lastModelWall_ = wallNow;
     return true;
@@ -42,7 +42,7 @@ class Behaviour : public processes::FilterProcess
   }
   void publish(lcm::LCM& lcm, const std::string& channel) override
   {
-    const spl::behaviour_status_t msg = infrastructure::toMessage(*status_);
+    const spl::behaviour_status_t msg = eeball::infrastructure::toMessage(*status_);
     lcm.publish(channel, &msg);
   }
 };

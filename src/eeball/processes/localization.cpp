@@ -11,25 +11,25 @@
 
 namespace
 {
-class Localization : public processes::FilterProcess
+class Localization : public eeball::processes::FilterProcess
 {
   BallPerceptInput* input_ = nullptr;
   const BallModel* model_ = nullptr;
   int64_t lastPerceptUtime_ = 0;  ///< the percept clock (image capture time)
   int64_t lastPerceptWall_ = 0;   ///< wall clock when it arrived
 
-  void bind(framework::ModuleManager& modules) override
+  void bind(eeball::framework::ModuleManager& modules) override
   {
     input_ = &modules.blackboard().get<BallPerceptInput>("BallPerceptInput");
     model_ = &modules.blackboard().get<BallModel>("BallModel");
-    lastPerceptUtime_ = lastPerceptWall_ = framework::wallMicros();
+    lastPerceptUtime_ = lastPerceptWall_ = eeball::framework::wallMicros();
   }
   bool onMessage(const uint8_t* data, std::size_t size, int64_t wallNow) override
   {
     spl::ball_percept_t m;
-    if(!infrastructure::decodeFixed(data, size, m))
+    if(!eeball::infrastructure::decodeFixed(data, size, m))
       return false;
-    input_->percept = infrastructure::fromMessage(m);
+    input_->percept = eeball::infrastructure::fromMessage(m);
     input_->hasPercept = true;
     input_->now = input_->percept.utime;
     lastPerceptUtime_ = std::max(lastPerceptUtime_, input_->percept.utime);
@@ -44,7 +44,7 @@ class Localization : public processes::FilterProcess
   }
   void publish(lcm::LCM& lcm, const std::string& channel) override
   {
-    const spl::ball_model_t msg = infrastructure::toMessage(*model_);
+    const spl::ball_model_t msg = eeball::infrastructure::toMessage(*model_);
     lcm.publish(channel, &msg);
   }
 };

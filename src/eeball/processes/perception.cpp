@@ -40,7 +40,7 @@ namespace
 /// One camera's module graph on its own blackboard.
 struct CameraPipeline
 {
-  std::unique_ptr<framework::ModuleManager> modules;
+  std::unique_ptr<eeball::framework::ModuleManager> modules;
   IncomingImage* incoming = nullptr;
   const ImageStatus* status = nullptr;
   const BallPercept* percept = nullptr;           ///< when the graph detects balls
@@ -53,7 +53,7 @@ struct CameraPipeline
 
 int main(int argc, char** argv)
 {
-  const processes::Options options = processes::parseOptions(argc, argv, "perception", "config/perception.modules.toml",
+  const eeball::processes::Options options = eeball::processes::parseOptions(argc, argv, "perception", "config/perception.modules.toml",
                                                              {"--max-frames"});
   const long long maxFrames = options.extra.count("--max-frames") ? std::atoll(options.extra.at("--max-frames").c_str()) : -1;
 
@@ -64,8 +64,8 @@ int main(int argc, char** argv)
   CameraPipeline pipelines[2];
   try
   {
-    const toml::table config = framework::parseConfigFile(options.config);
-    processes::ProcessSection process(options.config, config);
+    const toml::table config = eeball::framework::parseConfigFile(options.config);
+    eeball::processes::ProcessSection process(options.config, config);
     url = process.get<std::string>("lcm_url", "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608");
     queueCapacity = process.get<int>("queue_capacity", 4, true, 1, 1000);
     channelTop = process.get<std::string>("channel_top", "CAMERA_TOP");
@@ -77,11 +77,11 @@ int main(int argc, char** argv)
     process.rejectUnknownKeys();
     for(CameraPipeline& p : pipelines)
     {
-      p.modules = std::make_unique<framework::ModuleManager>(options.config, config, std::set<std::string>{"IncomingImage"});
+      p.modules = std::make_unique<eeball::framework::ModuleManager>(options.config, config, std::set<std::string>{"IncomingImage"});
       p.incoming = &p.modules->blackboard().get<IncomingImage>("IncomingImage");
       if(!p.modules->hasProvider("ImageStatus") || !p.modules->hasProvider("Image"))
-        throw framework::ConfigError(options.config + ": [providers] must choose providers for ImageStatus and Image (ImageReceiver)");
-      framework::Blackboard& bb = p.modules->blackboard();
+        throw eeball::framework::ConfigError(options.config + ": [providers] must choose providers for ImageStatus and Image (ImageReceiver)");
+      eeball::framework::Blackboard& bb = p.modules->blackboard();
       p.status = &bb.get<ImageStatus>("ImageStatus");
       if(p.modules->hasProvider("BallPercept"))
         p.percept = &bb.get<BallPercept>("BallPercept");
@@ -107,7 +107,7 @@ int main(int argc, char** argv)
     return 0;
   }
 
-  processes::installStopHandlers();
+  eeball::processes::installStopHandlers();
   // Frame-sized buffers (LCM reassembles every fragmented message into a fresh one) always come from
   // mmap and go back on free: a fixed threshold stops glibc from moving them onto the heap, where
   // fragmentation makes resident memory drift.
@@ -120,14 +120,14 @@ int main(int argc, char** argv)
     std::fprintf(stderr, "perception: cannot open LCM at %s\n", url.c_str());
     return 3;
   }
-  infrastructure::FrameQueue queue(static_cast<std::size_t>(queueCapacity));
-  infrastructure::PerceptionCounters counters;
+  eeball::infrastructure::FrameQueue queue(static_cast<std::size_t>(queueCapacity));
+  eeball::infrastructure::PerceptionCounters counters;
   std::atomic<int64_t> received{0};
-  infrastructure::RawSubscriptions subscriptions(lcm);
+  eeball::infrastructure::RawSubscriptions subscriptions(lcm);
   for(const auto& [channel, camera] : {std::pair{channelTop, CameraId::top}, std::pair{channelBottom, CameraId::bottom}})
     if(!subscriptions.subscribe(channel, [&queue, &received, cam = camera](const uint8_t* data, std::size_t size, const char*) {
          ++received;
-         queue.push(cam, framework::wallMicros(), data, size);
+         queue.push(cam, eeball::framework::wallMicros(), data, size);
        }))
     {
       std::fprintf(stderr, "perception: cannot subscribe to %s\n", channel.c_str());
@@ -135,17 +135,17 @@ int main(int argc, char** argv)
     }
 
   std::thread receiver([&] {
-    while(!processes::stopRequested())
-      if(lcm.handleTimeout(50) < 0 && !processes::stopRequested() && errno != EINTR)
+    while(!eeball::processes::stopRequested())
+      if(lcm.handleTimeout(50) < 0 && !eeball::processes::stopRequested() && errno != EINTR)
       {
         std::fprintf(stderr, "perception: LCM receive failed\n");
-        processes::requestStop();
+        eeball::processes::requestStop();
       }
   });
   std::fprintf(stderr, "perception: listening on %s (%s, %s)\n", url.c_str(), channelTop.c_str(), channelBottom.c_str());
 
-  infrastructure::RawFrame frame;
-  while(!processes::stopRequested())
+  eeball::infrastructure::RawFrame frame;
+  while(!eeball::processes::stopRequested())
   {
     if(!queue.pop(frame, std::chrono::milliseconds(50)))
       continue;
@@ -164,7 +164,7 @@ int main(int argc, char** argv)
     }
     counters.framesReceived = received;
     counters.framesDropped = queue.dropped();
-    infrastructure::FrameWork work;
+    eeball::infrastructure::FrameWork work;
     if(ran)
     {
       if(p.status->accepted)
@@ -173,13 +173,13 @@ int main(int argc, char** argv)
         counters.frameIdJumps += p.status->frameIdJump ? 1 : 0;
         if(p.percept)  // one percept per processed frame, seen or not
         {
-          const spl::ball_percept_t percept = infrastructure::toMessage(*p.percept);
+          const spl::ball_percept_t percept = eeball::infrastructure::toMessage(*p.percept);
           lcm.publish(perceptChannel, &percept);
           work = {p.percept->candidates, p.percept->earlyExits, p.percept->candidatesTried - p.percept->earlyExits};
           if(publishCandidates && p.candidates)
           {
             const spl::ball_candidates_t debug =
-                infrastructure::toMessage(*p.percept, *p.candidates, *p.patches, *p.decisions);
+                eeball::infrastructure::toMessage(*p.percept, *p.candidates, *p.patches, *p.decisions);
             lcm.publish(candidatesChannel, &debug);
           }
         }
@@ -187,11 +187,11 @@ int main(int argc, char** argv)
       else
         ++counters.rejected[static_cast<std::size_t>(p.status->reason)];
     }
-    const spl::timing_t timing = infrastructure::makeTiming("perception", p.status->frameId, frame.camera,
+    const spl::timing_t timing = eeball::infrastructure::makeTiming("perception", p.status->frameId, frame.camera,
                                                             p.modules->timing(), counters, work);
     lcm.publish(timingChannel, &timing);
     if(maxFrames >= 0 && counters.framesProcessed >= maxFrames)
-      processes::requestStop();
+      eeball::processes::requestStop();
   }
   receiver.join();
   std::fprintf(stderr, "perception: stopped after %lld frames processed, %lld rejected, %lld dropped\n",

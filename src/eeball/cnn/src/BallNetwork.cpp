@@ -9,7 +9,7 @@
 #include "eeball/cnn/ModelFile.h"
 #include "eeball/cnn/Reference.h"
 
-namespace cnn
+namespace eeball::cnn
 {
 struct PackedWeights : detail::Packed
 {
@@ -366,8 +366,8 @@ Result BallNetwork::stage2(Scratch& scratch) const
 {
   if(scratch.featuresLevel != int(level_))
     throw std::logic_error(scratch.featuresLevel < 0
-                               ? "cnn::BallNetwork::stage2: no stage1() features in this scratch"
-                               : "cnn::BallNetwork::stage2: the features in this scratch come from another level");
+                               ? "eeball::cnn::BallNetwork::stage2: no stage1() features in this scratch"
+                               : "eeball::cnn::BallNetwork::stage2: the features in this scratch come from another level");
   detail::Buffers& b = scratch.buffers();
   if(const auto* fns = levelFns(level_))
     fns->stage2(*packed_, b, b.out);
@@ -452,4 +452,4 @@ void BallNetwork::setFeatures(const float* nhwc, Scratch& scratch) const
         b.f[detail::featureOffset(w, y, x, c)] = v < 0.f && alpha > 0.f ? v / alpha : v;
       }
 }
-} // namespace cnn
+} // namespace eeball::cnn

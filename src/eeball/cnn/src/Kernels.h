@@ -12,7 +12,7 @@
 #define EEB_INLINE inline __attribute__((always_inline))
 #define EEB_UNROLL _Pragma("GCC unroll 16")
 
-namespace cnn::kernels
+namespace eeball::cnn::kernels
 {
 // ---------------------------------------------------------------- vector types
 /// 4-wide SSE (no FMA: Silvermont has none).
@@ -666,4 +666,4 @@ EEB_INLINE void stage2(const detail::Packed& P, detail::Buffers& B, float* out4)
   pointwise<V, 4, 2, 32, 32, 16, 16, 16, 2>(B.n, &P.c4w[0][0], P.c4b, P.alpha, B.p);
   denseHead<V4>(B.p, &P.dw[0][0], P.db, out4);
 }
-} // namespace cnn::kernels
+} // namespace eeball::cnn::kernels

@@ -11,7 +11,7 @@
 // c = 4q + l and multiplier m (Keras: c*DM + m); the pointwise weight rows are permuted to match.
 #include <cstdint>
 
-namespace cnn::detail
+namespace eeball::cnn::detail
 {
 // Input as float, planar and split by column parity: 33 rows (row 32 zero) x 3 channel planes x
 // [E: 24 (even cols 0,2..30, then zeros: E[16] is the right 'same' padding) | O: 16 (odd cols)].
@@ -83,4 +83,4 @@ constexpr int featureOffset(int w, int y, int x, int c)
       lane = l;
   return ((y * (16 / w) + x / w) * 8 + c) * w + lane;
 }
-} // namespace cnn::detail
+} // namespace eeball::cnn::detail

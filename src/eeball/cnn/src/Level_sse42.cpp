@@ -2,7 +2,7 @@
 #include "Kernels.h"
 #include "Levels.h"
 
-namespace cnn::detail
+namespace eeball::cnn::detail
 {
 namespace
 {
@@ -11,4 +11,4 @@ float stage1Impl(const Packed& p, const std::uint8_t* patch, Buffers& b) { retur
 void stage2Impl(const Packed& p, Buffers& b, float* out4) { kernels::stage2<kernels::VSse, kernels::VSse>(p, b, out4); }
 } // namespace
 const LevelFns kSse42 = {featuresImpl, stage1Impl, stage2Impl};
-} // namespace cnn::detail
+} // namespace eeball::cnn::detail

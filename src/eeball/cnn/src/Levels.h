@@ -4,7 +4,7 @@
 
 #include "Layout.h"
 
-namespace cnn::detail
+namespace eeball::cnn::detail
 {
 struct LevelFns
 {
@@ -18,4 +18,4 @@ extern const LevelFns kSse42;
 #ifdef EEBALL_CNN_HAVE_AVX2
 extern const LevelFns kAvx2;
 #endif
-} // namespace cnn::detail
+} // namespace eeball::cnn::detail

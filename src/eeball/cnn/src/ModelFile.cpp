@@ -6,7 +6,7 @@
 
 #include "eeball/cnn/BallNetwork.h"
 
-namespace cnn
+namespace eeball::cnn
 {
 namespace
 {
@@ -212,4 +212,4 @@ std::vector<std::uint8_t> serializeModel(const RawModel& model)
   u32(crc32(b.data(), b.size()));
   return b;
 }
-} // namespace cnn
+} // namespace eeball::cnn

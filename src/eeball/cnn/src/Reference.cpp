@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace cnn::ref
+namespace eeball::cnn::ref
 {
 int samePadBefore(int in, int kernel, int stride)
 {
@@ -134,4 +134,4 @@ void full(const FoldedWeights& w, const std::uint8_t* patch, float* features, fl
   sepBlock(x, 32, 3, 1, w.s1dw, w.s1pw, w.s1b, w.alpha, tmp, features);
   stage2(w, features, out3);
 }
-} // namespace cnn::ref
+} // namespace eeball::cnn::ref

@@ -6,7 +6,7 @@
 #include "eeball/cnn/BallNetwork.h"
 #include "eeball/cnn/ModelFile.h"
 
-namespace cnn
+namespace eeball::cnn
 {
 TestVectors TestVectors::read(const std::string& path)
 {
@@ -56,4 +56,4 @@ TestVectors TestVectors::read(const std::string& path)
     throw ModelError(path + ": unexpected trailing bytes in test vectors");
   return t;
 }
-} // namespace cnn
+} // namespace eeball::cnn

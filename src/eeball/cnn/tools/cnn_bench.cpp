@@ -87,8 +87,8 @@ int main(int argc, char** argv)
   }
   try
   {
-    const auto base = cnn::BallNetwork::load(s1, s2);
-    const auto vec = cnn::TestVectors::read(tv);
+    const auto base = eeball::cnn::BallNetwork::load(s1, s2);
+    const auto vec = eeball::cnn::TestVectors::read(tv);
     const int np = vec.count;
     // timer overhead
     std::vector<double> ov(n);
@@ -99,14 +99,14 @@ int main(int argc, char** argv)
       ov[i] = std::chrono::duration<double, std::micro>(b - a).count();
     }
     std::printf("{\"measurements\": %d, \"patches\": %d, \"timer_overhead_us_median\": %.4f, \"best\": \"%s\", \"levels\": {",
-                n, np, stats(ov).median, cnn::levelName(cnn::bestAvailableLevel()));
+                n, np, stats(ov).median, eeball::cnn::levelName(eeball::cnn::bestAvailableLevel()));
     bool first = true;
-    for(cnn::Level l : {cnn::Level::scalar, cnn::Level::sse42, cnn::Level::avx2})
+    for(eeball::cnn::Level l : {eeball::cnn::Level::scalar, eeball::cnn::Level::sse42, eeball::cnn::Level::avx2})
     {
-      if(!cnn::levelSupported(l) || (levels != "all" && levels.find(cnn::levelName(l)) == std::string::npos))
+      if(!eeball::cnn::levelSupported(l) || (levels != "all" && levels.find(eeball::cnn::levelName(l)) == std::string::npos))
         continue;
       const auto net = base.withLevel(l);
-      cnn::Scratch scratch;
+      eeball::cnn::Scratch scratch;
       const Stats full = timeCalls(n, np, [&](int i) { sink = net.full(vec.patch(i), scratch).x; });
       const Stats st1 = timeCalls(n, np, [&](int i) { sink = net.stage1(vec.patch(i), scratch); });
       // stage 2 on the features of each patch: stage1 outside the timed region
@@ -124,7 +124,7 @@ int main(int argc, char** argv)
       int exits = 0;
       for(int i = 0; i < np; ++i)
         exits += net.exitRejects(net.stage1(vec.patch(i), scratch));
-      cnn::Result r;
+      eeball::cnn::Result r;
       const Stats ee = timeCalls(n, np, [&](int i) { sink = float(net.detect(vec.patch(i), scratch, r)); });
       const Stats eeFull = timeCalls(n, np, [&](int i) {
         sink = net.stage1(vec.patch(i), scratch);
@@ -154,7 +154,7 @@ int main(int argc, char** argv)
       };
       const Stats eePass = passes([&](int i) { sink = float(net.detect(vec.patch(i), scratch, r)); });
       const Stats fullPass = passes([&](int i) { sink = net.full(vec.patch(i), scratch).x; });
-      std::printf("%s\"%s\": {", first ? "" : ", ", cnn::levelName(l));
+      std::printf("%s\"%s\": {", first ? "" : ", ", eeball::cnn::levelName(l));
       print("ee_pass_mean", eePass, true);
       print("full_pass_mean", fullPass, true);
       print("full", full, true);

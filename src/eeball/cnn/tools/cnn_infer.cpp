@@ -24,7 +24,7 @@ int main(int argc, char** argv)
     return 2;
   }
   int repeat = 1;
-  cnn::Level level = cnn::bestAvailableLevel();
+  eeball::cnn::Level level = eeball::cnn::bestAvailableLevel();
   for(int i = 5; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -32,7 +32,7 @@ int main(int argc, char** argv)
       repeat = std::max(1, std::stoi(argv[++i]));
     else if(a == "--level" && i + 1 < argc)
     {
-      if(!cnn::levelFromName(argv[++i], level))
+      if(!eeball::cnn::levelFromName(argv[++i], level))
       {
         std::cerr << "engine_infer: unknown level\n";
         return 2;
@@ -46,7 +46,7 @@ int main(int argc, char** argv)
   }
   try
   {
-    cnn::BallNetwork net = cnn::BallNetwork::load(argv[1], argv[2], level);
+    eeball::cnn::BallNetwork net = eeball::cnn::BallNetwork::load(argv[1], argv[2], level);
     std::ifstream in(argv[3], std::ios::binary);
     std::vector<std::uint8_t> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const size_t side = 32 * 32 * 3;
@@ -54,7 +54,7 @@ int main(int argc, char** argv)
       throw std::runtime_error("patch file size is not a multiple of 3072");
     const size_t n = data.size() / side;
     std::vector<float> out(n * 4);
-    cnn::Scratch scratch;
+    eeball::cnn::Scratch scratch;
     using clk = std::chrono::steady_clock;
     double best1 = 1e300, best2 = 1e300, bestFull = 1e300;
     volatile float sink = 0.f;
@@ -66,7 +66,7 @@ int main(int argc, char** argv)
         auto a = clk::now();
         const float e = net.stage1(&data[i * side], scratch);
         auto b = clk::now();
-        const cnn::Result r = net.stage2(scratch);
+        const eeball::cnn::Result r = net.stage2(scratch);
         auto c = clk::now();
         t1 += std::chrono::duration<double, std::micro>(b - a).count();
         t2 += std::chrono::duration<double, std::micro>(c - b).count();
@@ -92,7 +92,7 @@ int main(int argc, char** argv)
       throw std::runtime_error("cannot write output");
     std::printf("{\"n\": %zu, \"level\": \"%s\", \"exit_threshold\": %.9g, \"accept_threshold\": %.9g, "
                 "\"stage1_us\": %.4f, \"stage2_us\": %.4f, \"full_us\": %.4f, \"repeat\": %d}\n",
-                n, cnn::levelName(net.level()), net.exitThreshold(), net.acceptThreshold(), n ? best1 : 0.0,
+                n, eeball::cnn::levelName(net.level()), net.exitThreshold(), net.acceptThreshold(), n ? best1 : 0.0,
                 n ? best2 : 0.0, n ? bestFull : 0.0, repeat);
   }
   catch(const std::exception& e)

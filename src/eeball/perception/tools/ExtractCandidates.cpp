@@ -270,7 +270,7 @@ int main(int argc, char** argv)
     std::string configName = "extract_candidates (built-in graph)";
     if(!configFile.empty())
     {
-      toml::table file = framework::parseConfigFile(configFile);
+      toml::table file = eeball::framework::parseConfigFile(configFile);
       toml::table params;
       if(const toml::table* p = file["parameters"].as_table())
         for(auto& m : kModules)
@@ -279,8 +279,8 @@ int main(int argc, char** argv)
       config.insert("parameters", params);
       configName = configFile;
     }
-    framework::ModuleManager manager(configName, config, {"Image", "CameraInfo", "CameraMatrix", "BallPrediction"});
-    framework::Blackboard& bb = manager.blackboard();
+    eeball::framework::ModuleManager manager(configName, config, {"Image", "CameraInfo", "CameraMatrix", "BallPrediction"});
+    eeball::framework::Blackboard& bb = manager.blackboard();
     Image& image = bb.get<Image>("Image");
     CameraInfo& info = bb.get<CameraInfo>("CameraInfo");
     CameraMatrix& matrix = bb.get<CameraMatrix>("CameraMatrix");
