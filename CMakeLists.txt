@@ -43,6 +43,11 @@ set(EEBALL_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/eeball)
 # ---------------------------------------------------------------------------
 find_package(lcm 1.5.3 REQUIRED CONFIG)
 include(${LCM_USE_FILE})
+# installed programs keep finding liblcm where they were linked against it (the LCM wheel in .venv,
+# which CMake's INSTALL_RPATH_USE_LINK_PATH skips because it lies inside the source tree)
+get_target_property(EEBALL_LCM_LIBRARY lcm LOCATION)
+get_filename_component(EEBALL_LCM_LIBDIR ${EEBALL_LCM_LIBRARY} DIRECTORY)
+set(CMAKE_INSTALL_RPATH ${EEBALL_LCM_LIBDIR})
 find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)

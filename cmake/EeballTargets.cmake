@@ -28,7 +28,8 @@ function(eeball_module_library name)
   target_link_libraries(eeball_${name}_modules PUBLIC eeball_framework ${A_LINKS})
   eeball_export(eeball_${name}_modules ${name}_modules)
   add_library(eeball_${name} INTERFACE)
-  target_link_libraries(eeball_${name} INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,eeball_${name}_modules>")
+  # the namespaced name, so that the exported genex names the imported target
+  target_link_libraries(eeball_${name} INTERFACE "$<LINK_LIBRARY:WHOLE_ARCHIVE,eeball::${name}_modules>")
   eeball_export(eeball_${name} ${name})
 endfunction()
 

@@ -3,3 +3,10 @@
 foreach(d framework infrastructure messages perception cnn modeling behaviour integration)
   add_subdirectory(${d})
 endforeach()
+
+# A build without the AVX2 level (the NAO's, cmake/nao-v6.cmake) must not contain AVX anywhere.
+find_program(EEBALL_OBJDUMP objdump REQUIRED)
+if(NOT EEBALL_CNN_MAX_LEVEL STREQUAL "avx2")
+  add_test(NAME build.no_avx COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_no_avx_binaries.sh ${EEBALL_OBJDUMP}
+                                     ${CMAKE_BINARY_DIR})
+endif()

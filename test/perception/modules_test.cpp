@@ -1,5 +1,5 @@
-// The framework modules: registered, parameter defaults equal to the plain
-// classes' defaults, a config overrides them, and a frame through the
+// The framework modules: registered, their parameters exactly the params structs' fields
+// (defaults and ranges), a config overrides them, and a frame through the
 // ModuleManager gives the same candidates and patches as CandidatePipeline.
 #include <cmath>
 #include <cstring>
@@ -30,11 +30,20 @@ BallCandidates = "BallCandidateProvider"
 BallPatches = "BallPatchProvider"
 )";
 
-struct ValueText
+/// What LOADS_PARAMETERS must have registered for one field of a params struct.
+struct Expected
 {
-  std::map<std::string, std::string>& out;
-  template<class T, class... Range> void operator()(const char* n, T& v, Range...)
+  std::string value;
+  bool hasRange = false;
+  double lo = 0, hi = 0;
+};
+
+struct Collect
+{
+  std::map<std::string, Expected>& out;
+  template<class T, class... Range> void operator()(const char* n, T& v, Range... range)
   {
+    Expected e;
     std::ostringstream s;
     if constexpr(std::is_same_v<T, bool>)
       s << (v ? "true" : "false");
@@ -42,19 +51,27 @@ struct ValueText
       s << std::to_string(v);
     else
       s << v;
-    out[n] = s.str();
+    e.value = s.str();
+    if constexpr(sizeof...(Range) == 2)
+    {
+      const double r[] = {static_cast<double>(range)...};
+      e.hasRange = true;
+      e.lo = r[0];
+      e.hi = r[1];
+    }
+    out[n] = e;
   }
 };
 
-/// name -> value text of a params struct, formatted like ParameterInfo::show
-template<class P> std::map<std::string, std::string> values(P p)
+template<class P> std::map<std::string, Expected> fields(P p)
 {
-  std::map<std::string, std::string> out;
-  p.visit(ValueText{out});
+  std::map<std::string, Expected> out;
+  p.visit(Collect{out});
   return out;
 }
 
-void compare(const char* module, const std::map<std::string, std::string>& expected)
+/// The module's parameters are exactly the struct's fields, with its defaults and ranges.
+void compare(const char* module, const std::map<std::string, Expected>& expected)
 {
   const eeball::framework::ModuleInfo* info = eeball::framework::ModuleRegistry::instance().find(module);
   CHECK(info != nullptr);
@@ -63,29 +80,45 @@ void compare(const char* module, const std::map<std::string, std::string>& expec
   eeball::framework::Blackboard bb;
   eeball::framework::Blackboard::Scope scope(bb);
   auto m = info->create();
+  CHECK(!expected.empty());
   CHECK(info->parameters.size() == expected.size());
   for(const eeball::framework::ParameterInfo& pi : info->parameters)
   {
     auto it = expected.find(pi.name);
     if(it == expected.end())
     {
-      testing_support::fail(__FILE__, __LINE__, std::string(module) + "." + pi.name + " missing in the plain params");
+      testing_support::fail(__FILE__, __LINE__, std::string(module) + "." + pi.name + " is not a field of its struct");
       continue;
     }
     ++testing_support::checks();
-    if(pi.show(*m) != it->second)
+    if(pi.show(*m) != it->second.value || pi.defaultText != it->second.value)
       testing_support::fail(__FILE__, __LINE__, std::string(module) + "." + pi.name + ": module default " +
-                            pi.show(*m) + " != class default " + it->second);
+                            pi.show(*m) + " (declared " + pi.defaultText + ") != struct default " + it->second.value);
+    if(it->second.hasRange)
+      CHECK(pi.hasRange && pi.lo == it->second.lo && pi.hi == it->second.hi);
   }
 }
 
 void defaults()
 {
-  compare("FieldColorProvider", values(FieldColorParams{}));
-  compare("ScanLinesProvider", values(ScanLineParams{}));
-  compare("FieldBoundaryProvider", values(FieldBoundaryParams{}));
-  compare("BallCandidateProvider", values(BallCandidateParams{}));
-  compare("BallPatchProvider", values(PatchParams{}));
+  compare("FieldColorProvider", fields(FieldColorParams{}));
+  compare("ScanLinesProvider", fields(ScanLineParams{}));
+  compare("FieldBoundaryProvider", fields(FieldBoundaryParams{}));
+  compare("BallCandidateProvider", fields(BallCandidateParams{}));
+  compare("BallPatchProvider", fields(PatchParams{}));
+  // the struct's range is enforced when a config sets the field
+  bool rejected = false;
+  try
+  {
+    eeball::framework::ModuleManager mm(
+        "modules_test", toml::parse(std::string(kGraph) + "[parameters.BallCandidateProvider]\nmaxCandidates = 500\n"),
+        {"Image", "CameraInfo", "CameraMatrix", "BallPrediction"});
+  }
+  catch(const std::exception& e)
+  {
+    rejected = std::string(e.what()).find("maxCandidates") != std::string::npos;
+  }
+  CHECK(rejected);
 }
 
 void sameResults()
@@ -132,47 +165,13 @@ void sameResults()
 }
 void configFile()
 {
-  // config/perception/candidates.toml: loads, and holds exactly the code defaults
+  // config/perception/candidates.toml (extract_candidates' graph): loads, five modules, and sets no
+  // parameter (the defaults live in the params structs only)
   const std::string path = std::string(EEBALL_SOURCE_DIR) + "/config/perception/candidates.toml";
   eeball::framework::ModuleManager mm(path, {"Image", "CameraInfo", "CameraMatrix", "BallPrediction"});
   CHECK(mm.order().size() == 5);
   const toml::table file = eeball::framework::parseConfigFile(path);
-  const toml::table* params = file["parameters"].as_table();
-  CHECK(params != nullptr);
-  const std::map<std::string, std::map<std::string, std::string>> expected = {
-    {"FieldColorProvider", values(FieldColorParams{})},
-    {"ScanLinesProvider", values(ScanLineParams{})},
-    {"FieldBoundaryProvider", values(FieldBoundaryParams{})},
-    {"BallCandidateProvider", values(BallCandidateParams{})},
-    {"BallPatchProvider", values(PatchParams{})}};
-  for(const auto& [module, defaults] : expected)
-  {
-    const toml::table* own = params ? (*params)[module].as_table() : nullptr;
-    CHECK(own != nullptr);
-    if(!own)
-      continue;
-    CHECK(own->size() == defaults.size());
-    for(const auto& [name, text] : defaults)
-    {
-      const toml::node* node = own->get(name);
-      ++testing_support::checks();
-      if(!node)
-      {
-        testing_support::fail(__FILE__, __LINE__, module + "." + name + " missing in " + path);
-        continue;
-      }
-      std::ostringstream v;
-      if(auto b = node->value_exact<bool>())
-        v << (*b ? "true" : "false");
-      else if(auto i = node->value_exact<int64_t>())
-        v << *i;
-      else if(auto d = node->value_exact<double>())
-        v << static_cast<float>(*d);
-      if(v.str() != text)
-        testing_support::fail(__FILE__, __LINE__, module + "." + name + ": " + path + " has " + v.str() +
-                              ", the code default is " + text);
-    }
-  }
+  CHECK(!file.contains("parameters"));
 }
 }  // namespace
 

@@ -36,7 +36,7 @@ enum class Level
 
 const char* levelName(Level level);                 ///< "scalar", "sse42", "avx2"
 bool levelFromName(const std::string& name, Level& level);
-bool levelCompiled(Level level);                    ///< built into this binary (CMake EEBALL_SIMD_LEVEL)
+bool levelCompiled(Level level);                    ///< built into this binary (CMake EEBALL_CNN_MAX_LEVEL)
 bool levelSupported(Level level);                   ///< compiled and the CPU can run it
 Level bestAvailableLevel();                         ///< highest supported level
 

@@ -6,7 +6,9 @@
 //     USES(BallModel),              // read whatever value it has (previous frame); no ordering edge
 //     PROVIDES(BallPercept),        // the module implements update(BallPercept&)
 //     PARAMETER(float, minConfidence, 0.5f, 0.f, 1.f),  // type, name, default[, min, max]
-//     PARAMETER(bool, publishDebug, true));
+//     PARAMETER(bool, publishDebug, true),
+//     LOADS_PARAMETERS(BallPerceptorParams, parameters));  // every field BallPerceptorParams::visit names
+
 //   class BallPerceptor : public BallPerceptorBase { void update(BallPercept& p) override; };
 //   MAKE_MODULE(BallPerceptor)      // in the .cpp: registers it with the ModuleRegistry
 //
@@ -135,6 +137,50 @@ ParameterInfo makeParameter(const char* name, const char* type, const char* defa
   return p;
 }
 
+template<typename T> const char* parameterTypeName()
+{
+  if constexpr(std::is_same_v<T, bool>) return "bool";
+  else if constexpr(std::is_same_v<T, int>) return "int";
+  else if constexpr(std::is_same_v<T, float>) return "float";
+  else if constexpr(std::is_same_v<T, double>) return "double";
+  else if constexpr(std::is_same_v<T, std::string>) return "std::string";
+  else return "integer";
+}
+
+/// LOADS_PARAMETERS(Params, member): every field that Params::visit names becomes a parameter of
+/// the module, with the struct's default and the range given to visit. The struct (beside the
+/// algorithm it configures) is then the only place a parameter is declared.
+/// visit(v) calls v("name", field) or v("name", field, lo, hi) for each field.
+template<typename Params, typename Access>
+void addParameters(std::vector<ParameterInfo>& out, Access access)
+{
+  Params defaults;
+  defaults.visit([&](const char* name, auto& field, auto... range) {
+    using T = std::remove_reference_t<decltype(field)>;
+    const std::string key = name;
+    // the field of this module's struct with this name (only used while loading the config)
+    auto fieldOf = [access, key](Module& m) -> T& {
+      T* found = nullptr;
+      access(m).visit([&](const char* n, auto& f, auto...) {
+        if constexpr(std::is_same_v<std::remove_reference_t<decltype(f)>, T>)
+          if(key == n)
+            found = &f;
+      });
+      return *found;
+    };
+    ParameterInfo p = makeParameter<T>(name, parameterTypeName<T>(), "", fieldOf, static_cast<double>(range)...);
+    std::ostringstream text;
+    if constexpr(std::is_same_v<T, bool>)
+      text << (field ? "true" : "false");
+    else if constexpr(std::is_same_v<T, std::string>)
+      text << '"' << field << '"';
+    else
+      text << field;
+    p.defaultText = text.str();
+    out.push_back(std::move(p));
+  });
+}
+
 /// Registers a module type at static-initialisation time (see MAKE_MODULE).
 template<typename M> struct ModuleRegistration
 {
@@ -149,7 +195,7 @@ template<typename M> struct ModuleRegistration
 
 // ---------------------------------------------------------------------------
 // Macro machinery: a FOR_EACH over the entries of MODULE(...). Each entry's
-// first token (REQUIRES, USES, PROVIDES, PARAMETER) is pasted onto a prefix,
+// first token (REQUIRES, USES, PROVIDES, PARAMETER, LOADS_PARAMETERS) is pasted onto a prefix,
 // which selects what the entry contributes to each part of the base class.
 // ---------------------------------------------------------------------------
 #define FW_PARENS ()
@@ -167,6 +213,7 @@ template<typename M> struct ModuleRegistration
 #define FW_MEMBER_USES(Rep) const Rep& the##Rep = ::eeball::framework::Blackboard::current().get<Rep>(#Rep);
 #define FW_MEMBER_PROVIDES(Rep) virtual void update(Rep& the##Rep) = 0;
 #define FW_MEMBER_PARAMETER(type, name, def, ...) type name = def;
+#define FW_MEMBER_LOADS_PARAMETERS(Params, name) Params name;
 
 // description for the ModuleManager
 #define FW_INFO(entry) FW_INFO_##entry
@@ -181,6 +228,10 @@ template<typename M> struct ModuleRegistration
   info.parameters.push_back(::eeball::framework::makeParameter<type>(                       \
       #name, #type, #def, [](::eeball::framework::Module& m) -> type& { return static_cast<Self&>(m).name; } \
       __VA_OPT__(, __VA_ARGS__)));
+
+#define FW_INFO_LOADS_PARAMETERS(Params, name)                                       \
+  ::eeball::framework::addParameters<Params>(                                        \
+      info.parameters, [](::eeball::framework::Module& m) -> Params& { return static_cast<Self&>(m).name; });
 
 #define MODULE(Name, ...)                                              \
   class Name##Base : public ::eeball::framework::Module                        \

@@ -34,9 +34,9 @@ struct BallCandidateParams
   int maxTriesPerRun = 6;          ///< positions tried along a too-long run
   int fieldStop = 2;               ///< consecutive field px (at least; 0.2 * radius for larger balls) that end a refinement scan
   float centreChordRatio = 0.85f;  ///< a bounded horizontal chord this wide (of the diameter) fixes the centre row
-  float minOnLineRatio = 0.75f;
+  float minOnLineRatio = 0.75f;    ///< height / expected diameter when the horizontal extent is unbounded
   bool allowOnLineMergedAbove = true;   ///< also try unbounded-width runs merged above (far balls at the boundary) ...
-  float onLineMergedMaxRadius = 8.f;    ///< ... up to this expected radius, px    ///< height / expected diameter when the horizontal extent is unbounded
+  float onLineMergedMaxRadius = 8.f;    ///< ... up to this expected radius, px
   float mergeRatio = 1.0f;         ///< candidates closer than this * radius are merged
   float boundaryMarginRatio = 1.0f;  ///< runs may start this * radius above the field boundary
   float minScore = 0.05f;          ///< weaker hypotheses are dropped

@@ -1,11 +1,6 @@
 #include "eeball/perception/BallPatchProvider.h"
 
-void BallPatchProvider::init()
-{
-  extractor.params.patchScale = patchScale;
-  extractor.params.minBoxSize = minBoxSize;
-  extractor.params.fillValue = fillValue;
-}
+void BallPatchProvider::init() { extractor.params = parameters; }
 
 void BallPatchProvider::update(BallPatches& ballPatches)
 {

@@ -12,9 +12,7 @@ MODULE(BallPatchProvider,
   REQUIRES(Image),
   REQUIRES(BallCandidates),
   PROVIDES(BallPatches),
-  PARAMETER(float, patchScale, 1.5f, 0.5f, 5.f),   // box side = 2 * patchScale * radius
-  PARAMETER(int, minBoxSize, 6, 2, 1000),           // px
-  PARAMETER(int, fillValue, 128, 0, 255));          // R = G = B outside the image
+  LOADS_PARAMETERS(eeball::PatchParams, parameters));  // declared with defaults and ranges in PatchExtractor.h
 
 class BallPatchProvider : public BallPatchProviderBase
 {

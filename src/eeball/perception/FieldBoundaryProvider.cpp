@@ -1,11 +1,6 @@
 #include "eeball/perception/FieldBoundaryProvider.h"
 
-void FieldBoundaryProvider::init()
-{
-  detector.params.minFieldRun = minFieldRun;
-  detector.params.minColumnsWithField = minColumnsWithField;
-  detector.params.margin = margin;
-}
+void FieldBoundaryProvider::init() { detector.params = parameters; }
 
 void FieldBoundaryProvider::update(FieldBoundary& fieldBoundary)
 {

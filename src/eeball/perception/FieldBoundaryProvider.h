@@ -11,9 +11,7 @@ MODULE(FieldBoundaryProvider,
   REQUIRES(CameraInfo),
   REQUIRES(ScanLines),
   PROVIDES(FieldBoundary),
-  PARAMETER(int, minFieldRun, 6, 1, 100),                    // px of field in one segment to count
-  PARAMETER(float, minColumnsWithField, 0.15f, 0.f, 1.f),    // share of columns with field, else invalid
-  PARAMETER(int, margin, 0, 0, 100));                        // px the boundary is moved up
+  LOADS_PARAMETERS(eeball::FieldBoundaryParams, parameters));  // declared with defaults and ranges in FieldBoundaryDetector.h
 
 class FieldBoundaryProvider : public FieldBoundaryProviderBase
 {

@@ -1,15 +1,6 @@
 #include "eeball/perception/ScanLinesProvider.h"
 
-void ScanLinesProvider::init()
-{
-  eeball::ScanLineParams& p = scanner.params;
-  p.spacing = spacing;
-  p.maxLevel = maxLevel;
-  p.spacingPerRadius = spacingPerRadius;
-  p.yStepPerRadius = yStepPerRadius;
-  p.maxYStep = maxYStep;
-  p.ballRadius = ballRadius;
-}
+void ScanLinesProvider::init() { scanner.params = parameters; }
 
 void ScanLinesProvider::update(ScanLines& scanLines)
 {

@@ -15,12 +15,7 @@ MODULE(ScanLinesProvider,
   REQUIRES(CameraMatrix),
   REQUIRES(FieldColor),
   PROVIDES(ScanLines),
-  PARAMETER(int, spacing, 4, 2, 64),                     // px between the finest columns
-  PARAMETER(int, maxLevel, 4, 0, 6),                     // coarsest columns spacing * 2^maxLevel apart
-  PARAMETER(float, spacingPerRadius, 1.0f, 0.1f, 10.f),  // column spacing S suffices where S <= this * radius
-  PARAMETER(float, yStepPerRadius, 0.15f, 0.f, 2.f),     // vertical step = this * radius, >= 1 px ...
-  PARAMETER(int, maxYStep, 4, 1, 16),                    // ... and <= this
-  PARAMETER(float, ballRadius, 0.05f, 0.01f, 1.f));      // m
+  LOADS_PARAMETERS(eeball::ScanLineParams, parameters));  // declared with defaults and ranges in ScanLineScanner.h
 
 class ScanLinesProvider : public ScanLinesProviderBase
 {
