@@ -14,7 +14,7 @@ if [ ! -f build-fuzz/build.ninja ]; then
   CC=clang CXX=clang++ cmake -S . -B build-fuzz -G Ninja -DCMAKE_PREFIX_PATH="$SITE" -DEEBALL_FUZZ=ON \
     -DEEBALL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo >/dev/null
 fi
-cmake build-fuzz -DEEBALL_SKIP="${EEBALL_SKIP-}" >/dev/null
+cmake build-fuzz >/dev/null
 TARGETS=("$@")
 if [ ${#TARGETS[@]} -eq 0 ]; then
   for d in fuzz/corpus/*/; do TARGETS+=("$(basename "$d")"); done

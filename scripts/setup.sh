@@ -3,15 +3,14 @@
 # Python .venv and the build in build/. A second run only re-checks and does
 # an incremental (no-op) build.
 #
-#   ./scripts/setup.sh            # default build (Release, SIMD level of this CPU)
+#   ./scripts/setup.sh            # default build (Release; every CNN level, chosen at run time)
 #   BUILD_DIR=build-asan CMAKE_ARGS="-DEEBALL_SANITIZE=ON" ./scripts/setup.sh
+#   BUILD_DIR=build-nao CMAKE_ARGS="--toolchain cmake/nao-v6.cmake" ./scripts/setup.sh   # NAO V6, no AVX
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
 BUILD_DIR=${BUILD_DIR:-build}
 CMAKE_ARGS=${CMAKE_ARGS:-}
-# folders not yet part of the tested build (work in progress); see CMakeLists.txt
-EEBALL_SKIP=${EEBALL_SKIP-}
 
 log() { printf '[setup] %s\n' "$*"; }
 
@@ -72,7 +71,7 @@ if [ ! -f "$BUILD_DIR/build.ninja" ]; then
   # shellcheck disable=SC2086
   cmake -S . -B "$BUILD_DIR" -G Ninja -DCMAKE_PREFIX_PATH="$SITE" $CMAKE_ARGS >/dev/null
 fi
-cmake "$BUILD_DIR" -DEEBALL_SKIP="$EEBALL_SKIP" >/dev/null
+cmake "$BUILD_DIR" >/dev/null
 log "building $BUILD_DIR"
 # progress lines hidden; errors and warnings shown; the pipeline fails if ninja does
 ninja -C "$BUILD_DIR" -j"$(nproc)" | { grep -vE '^\[[0-9]+/[0-9]+\]|^ninja: Entering' || true; }

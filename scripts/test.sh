@@ -1,8 +1,10 @@
 #!/usr/bin/env bash
 # Every test of the project: set-up (idempotent: packages, .venv, build), the
 # ctest suite (C++ tests and the Python LCM integration tests, those using udpm
-# inside their own network namespace), the same ctest suite built with
-# ASan + UBSan, pytest for the Python package (test/python), and a short run of every fuzzer.
+# inside their own network namespace), pytest for the Python package (test/python),
+# the installed package with an out-of-tree consumer (test/consumer), the NAO V6
+# build (no AVX anywhere) with its ctest suite, the ctest suite built with
+# ASan + UBSan, and a short run of every fuzzer.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -13,6 +15,22 @@ ctest --test-dir build --output-on-failure -j"$(nproc)"
 
 echo "== pytest (test/python)"
 .venv/bin/python -m pytest -q -p no:cacheprovider test/python
+
+echo "== cmake --install and the out-of-tree consumer (test/consumer) on the installed prefix"
+SITE=$(.venv/bin/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+cmake --install build --prefix "$WORK/prefix" >/dev/null
+cmake -S test/consumer -B "$WORK/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$WORK/prefix;$SITE" >/dev/null
+ninja -C "$WORK/consumer" | { grep -vE '^\[[0-9]+/[0-9]+\]|^ninja: Entering' || true; }
+.venv/bin/eeball-simulate --seed 11 --frames 20 --scenario static --out "$WORK/frames" --quiet
+"$WORK/consumer/eeball_consumer" "$WORK/frames"
+# an installed process runs from anywhere with the installed config and models
+(cd / && "$WORK/prefix/bin/perception" --print-graph | head -1)
+
+echo "== NAO V6 build (cmake/nao-v6.cmake: Silvermont, CNN levels scalar + sse42) and its ctest suite (build-nao/)"
+BUILD_DIR=build-nao CMAKE_ARGS="--toolchain cmake/nao-v6.cmake" ./scripts/setup.sh
+ctest --test-dir build-nao --output-on-failure -j"$(nproc)"
 
 echo "== ctest under ASan + UBSan (build-asan/)"
 BUILD_DIR=build-asan CMAKE_ARGS="-DEEBALL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo" ./scripts/setup.sh
