@@ -13,7 +13,7 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   try
   {
     const toml::table table = eeball::framework::parseConfigText(text, "fuzz.toml");
-    eeball::framework::ModuleManager mm("fuzz.toml", table, {"IncomingImage", "BallPerceptInput", "BehaviourInput"});
+    eeball::framework::ModuleManager mm("fuzz.toml", table, {"IncomingImage", "BallPerceptInput", "RobotOdometry", "BehaviourInput"});
     mm.runFrame();
   }
   catch(const eeball::framework::ConfigError&)

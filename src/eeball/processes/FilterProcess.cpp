@@ -25,8 +25,11 @@ int FilterProcess::run(int argc, char** argv, const FilterProcessSpec& spec)
     inChannel = process.get<std::string>(spec.inputKey, spec.inputDefault);
     outChannel = process.get<std::string>(spec.outputKey, spec.outputDefault);
     idleMs = process.get<int>(spec.idleKey, spec.idleDefault, true, 5, 60000);
+    configure(process);
     process.rejectUnknownKeys();
-    modules = std::make_unique<eeball::framework::ModuleManager>(options.config, config, std::set<std::string>{spec.external});
+    std::set<std::string> external{spec.external};
+    external.insert(spec.moreExternal.begin(), spec.moreExternal.end());
+    modules = std::make_unique<eeball::framework::ModuleManager>(options.config, config, external);
     if(!modules->hasProvider(spec.result))
       throw eeball::framework::ConfigError(options.config + ": [providers] must choose a provider for " + spec.result);
     bind(*modules);
@@ -65,6 +68,8 @@ int FilterProcess::run(int argc, char** argv, const FilterProcessSpec& spec)
       std::fprintf(stderr, "%s: %lld undecodable messages on %s\n", name, static_cast<long long>(undecodable),
                    inChannel.c_str());
   });
+  if(subscribed && !subscribeMore(subscriptions))
+    return 3;  // it said which channel
   if(!subscribed)
   {
     std::fprintf(stderr, "%s: cannot subscribe to %s\n", name, inChannel.c_str());
@@ -89,6 +94,7 @@ int FilterProcess::run(int argc, char** argv, const FilterProcessSpec& spec)
       runAndPublish();
     }
   }
+  onStop();
   std::fprintf(stderr, "%s: stopped\n", name);
   return 0;
 }

@@ -7,8 +7,15 @@
 #include <lcm/lcm-cpp.hpp>
 #include <memory>
 #include <string>
+#include <vector>
 
 #include "eeball/framework/ModuleManager.h"
+#include "eeball/processes/ProcessConfig.h"
+
+namespace eeball::infrastructure
+{
+class RawSubscriptions;
+}
 
 namespace eeball::processes
 {
@@ -22,6 +29,7 @@ struct FilterProcessSpec
   int idleDefault = 100;
   std::string external;       ///< the representation the process writes before each run
   std::string result;         ///< the representation that must have a provider
+  std::vector<std::string> moreExternal = {};  ///< further representations the process writes
 };
 
 class FilterProcess
@@ -40,5 +48,12 @@ protected:
   virtual void onIdle(int64_t wallNow) = 0;
   /// Publishes the graph's result.
   virtual void publish(lcm::LCM& lcm, const std::string& channel) = 0;
+  /// Reads process-specific [process] settings (before unknown keys are rejected).
+  virtual void configure(ProcessSection&) {}
+  /// Subscribes to further channels whose messages only update inputs (the graph does not run
+  /// on them); false when a subscription failed.
+  virtual bool subscribeMore(eeball::infrastructure::RawSubscriptions&) { return true; }
+  /// Called once when the process stops (e.g. to report counters).
+  virtual void onStop() {}
 };
 } // namespace eeball::processes
