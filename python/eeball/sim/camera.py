@@ -13,6 +13,8 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .kinematics import RobotState, camera_to_ground
+
 CAMERA_TOP = 0
 CAMERA_BOTTOM = 1
 CAMERA_NAMES = {CAMERA_TOP: "top", CAMERA_BOTTOM: "bottom"}
@@ -95,8 +97,11 @@ def head_to_robot(body: BodyPose) -> tuple[np.ndarray, np.ndarray]:
     return r_head, t_head
 
 
-def camera_to_robot(body: BodyPose, camera: int) -> tuple[np.ndarray, np.ndarray]:
-    """Camera-to-robot pose (R, t): p_robot = R @ p_cam + t."""
+def camera_to_robot(body, camera: int) -> tuple[np.ndarray, np.ndarray]:
+    """Camera-to-robot pose (R, t): p_robot = R @ p_cam + t. ``body`` is a BodyPose (the random
+    scenes) or a kinematics.RobotState (the scenarios: the NAO V6 chain of NaoKinematics.h)."""
+    if isinstance(body, RobotState):
+        return camera_to_ground(body, camera)
     r_head, t_head = head_to_robot(body)
     if camera == CAMERA_TOP:
         off, tilt = TOP_CAMERA_OFFSET, TOP_CAMERA_TILT
@@ -170,7 +175,7 @@ class CameraView:
                 "translation": [float(a) for a in self.t]}
 
 
-def make_view(body: BodyPose, camera: int, robot_pose=(0.0, 0.0, 0.0),
+def make_view(body, camera: int, robot_pose=(0.0, 0.0, 0.0),
               intr: Intrinsics | None = None) -> CameraView:
     r, t = camera_to_robot(body, camera)
     return CameraView(camera, intr or default_intrinsics(camera), r, t, tuple(robot_pose))

@@ -13,6 +13,7 @@ from . import effects as E
 from . import field as F
 from . import hall as H
 from .camera import CameraView, Intrinsics, default_intrinsics, make_view
+from .kinematics import RobotState
 from .objects import ball_pattern, axis_angle, goal_prims, net_planes
 from .scene import Scene
 
@@ -33,6 +34,7 @@ class Frame:
     effects: dict
     view: CameraView
     ball_alpha: np.ndarray | None = None   # (H, W) ball coverage (debug / tests)
+    robot_state: object = None             # kinematics.RobotState the pose was computed from (scenarios)
 
 
 _grid_cache: dict = {}
@@ -195,7 +197,8 @@ class Renderer:
         gt, alpha = self._ball(scene, view, img, depth, obj, lig, exposure_time, intr)
 
         rgb, packed = E.apply(img, effects, rng)
-        return Frame(rgb, packed, view.image_fields(), gt, effects.to_dict(), view, alpha)
+        return Frame(rgb, packed, view.image_fields(), gt, effects.to_dict(), view, alpha,
+                     scene.body if isinstance(scene.body, RobotState) else None)
 
     # ------------------------------------------------------------------ parts
     @staticmethod

@@ -3,7 +3,11 @@
 
   eeball-simulate --seed S --frames N --out DIR [--start K] [--cameras top,bottom] [--scenario NAME]
   eeball-simulate --publish [--rate 30] [--cameras top,bottom] [--scenario NAME] [--duration S]
-              [--frames N] [--pool N] [--url URL]
+              [--frames N] [--pool N] [--url URL] [--pose-in-image]
+
+--publish streams CAMERA_TOP/CAMERA_BOTTOM (image_t), SIM_GROUND_TRUTH and ROBOT_STATE
+(robot_state_t, 100 Hz); by default the images carry no pose (zero rotation/translation):
+the receiver computes it from ROBOT_STATE, as on a NAO.
   eeball-simulate --bench [--frames N] [--json]
 
 See docs/simulator.md for the file format and the effects.
@@ -12,7 +16,9 @@ from __future__ import annotations
 
 import argparse
 import json
+import queue as queue_mod
 import signal
+import threading
 import sys
 import time
 from pathlib import Path
@@ -52,8 +58,11 @@ def progress(total, disable=False, desc=""):
         return _Null()
 
 
-def render_tick(scenario: Scenario, renderer: R.Renderer, seed: int, tick: int, camera: int):
-    scene = scenario.scene_at(tick)
+def render_tick(scenario: Scenario, renderer: R.Renderer, seed: int, tick: int, camera: int,
+                kinematic: bool = False):
+    """Frame `tick` of the scenario; kinematic: the random scenes too get a robot state
+    (the live stream, where every frame's pose comes from ROBOT_STATE)."""
+    scene = scenario.scene_at(tick, random_states=kinematic)
     frame = renderer.render(scene, camera, sim.camera_rng(seed, tick, camera))
     frame.gt["scenario"] = scenario.name
     return frame
@@ -64,38 +73,40 @@ def render_tick(scenario: Scenario, renderer: R.Renderer, seed: int, tick: int, 
 _WORKER = {}
 
 
-def _worker_init(scenario: str, seed: int, rate: float):
+def _worker_init(scenario: str, seed: int, rate: float, kinematic: bool = False):
     cv2.setNumThreads(1)
     R.warm_up()
     _WORKER["scenario"] = Scenario(scenario, seed, rate=rate)
     _WORKER["renderer"] = R.Renderer()
     _WORKER["seed"] = seed
+    _WORKER["kinematic"] = kinematic
 
 
 def _worker_tick(job):
     tick, cams = job
     out = []
     for c in cams:
-        f = render_tick(_WORKER["scenario"], _WORKER["renderer"], _WORKER["seed"], tick, c)
+        f = render_tick(_WORKER["scenario"], _WORKER["renderer"], _WORKER["seed"], tick, c, _WORKER["kinematic"])
         f.ball_alpha = None
         out.append((c, f))
     return out
 
 
-def rendered_ticks(scenario: Scenario, seed: int, ticks, cams, workers: int, rate: float):
+def rendered_ticks(scenario: Scenario, seed: int, ticks, cams, workers: int, rate: float,
+                   kinematic: bool = False):
     """Yield [(camera, Frame), ...] per tick, in order; with workers > 1 in parallel processes
     (each renders a contiguous chunk, so the scenario physics only steps forward)."""
     ticks = list(ticks)
     if workers <= 1:
         renderer = R.Renderer()
         for t in ticks:
-            yield [(c, render_tick(scenario, renderer, seed, t, c)) for c in cams]
+            yield [(c, render_tick(scenario, renderer, seed, t, c, kinematic)) for c in cams]
         return
     import multiprocessing as mp
     # spawn, not fork: a forked child can deadlock in OpenCV's thread pool of the parent
     ctx = mp.get_context("spawn")
     chunk = max(1, min(32, len(ticks) // (4 * workers) or 1))
-    with ctx.Pool(workers, _worker_init, (scenario.name, seed, rate)) as pool:
+    with ctx.Pool(workers, _worker_init, (scenario.name, seed, rate, kinematic)) as pool:
         yield from pool.imap(_worker_tick, [(t, cams) for t in ticks], chunksize=chunk)
 
 
@@ -126,6 +137,10 @@ def write_files(args) -> int:
                 rec = {"file": name, "frame_id": index, "utime": sim.file_utime(index)}
                 rec.update(f.fields)
                 rec["ground_truth"] = f.gt
+                if f.robot_state is not None:      # the scenarios: the robot state of the capture time
+                    rs = f.robot_state.to_dict()
+                    rs["utime"] = sim.UTIME_BASE + rs["utime"]
+                    rec["robot_state"] = rs
                 rec["effects"] = f.effects
                 fj.write(json.dumps(rec) + "\n")
                 bar.update(1)
@@ -142,6 +157,10 @@ def write_files(args) -> int:
 
 # ----------------------------------------------------------------------------- live
 
+CAPTURE_TO_PUBLISH_US = 12_000   # an image is published 12 ms after its capture (utime), after
+                                 # the robot state measured next (every 10 ms)
+
+
 class Stop:
     def __init__(self):
         self.flag = False
@@ -152,7 +171,10 @@ class Stop:
         self.flag = True
 
 
-def make_messages(spl, frame, camera: int, frame_id: int, utime: int, scenario: str):
+def make_messages(spl, frame, camera: int, frame_id: int, utime: int, scenario: str,
+                  pose_in_image: bool = True):
+    """image_t and sim_ground_truth_t of a rendered frame; without pose_in_image the image's
+    rotation and translation are zero (the receiver computes the pose from ROBOT_STATE)."""
     img = spl.image_t()
     img.utime = utime
     img.frame_id = frame_id
@@ -162,8 +184,8 @@ def make_messages(spl, frame, camera: int, frame_id: int, utime: int, scenario: 
     img.row_stride = 2 * f["width"]
     img.pixel_format = spl.image_t.FORMAT_YUYV
     img.fx, img.fy, img.cx, img.cy = f["fx"], f["fy"], f["cx"], f["cy"]
-    img.rotation = list(f["rotation"])
-    img.translation = list(f["translation"])
+    img.rotation = list(f["rotation"]) if pose_in_image else [0.0] * 9
+    img.translation = list(f["translation"]) if pose_in_image else [0.0] * 3
     img.data = frame.yuyv.tobytes()
     img.size = len(img.data)
     g = frame.gt
@@ -185,6 +207,83 @@ def make_messages(spl, frame, camera: int, frame_id: int, utime: int, scenario: 
     return img, gt
 
 
+def state_message(spl, st, utime: int, seq: int):
+    """robot_state_t of a kinematics.RobotState."""
+    m = spl.robot_state_t()
+    m.utime, m.seq = int(utime), int(seq)
+    m.joints = [float(v) for v in st.joints]
+    m.torso_roll, m.torso_pitch = float(st.torso_roll), float(st.torso_pitch)
+    m.gyro = [float(v) for v in st.gyro]
+    m.accelerometer = [float(v) for v in st.accelerometer]
+    m.support_foot = int(st.support_foot)
+    m.odometry_x, m.odometry_y, m.odometry_rotation = (float(st.odometry_x), float(st.odometry_y),
+                                                       float(st.odometry_rotation))
+    return m
+
+
+class Packet:
+    """What is published for one tick: the robot states up to the frame's publication (utimes
+    relative to the frame's capture), then the images (captured at rel 0, published at +delay)."""
+
+    def __init__(self, frames, states, capture_us: int):
+        self.frames = frames                                    # [(camera, Frame)]
+        self.states = [(st.utime - capture_us, st) for st in states]
+
+
+class Publisher(threading.Thread):
+    """Publishes queued packets at their times (wall clock = utime)."""
+
+    def __init__(self, lc, spl, args, scenario_name: str, cams):
+        super().__init__(daemon=True)
+        self.lc, self.spl, self.args, self.name_ = lc, spl, args, scenario_name
+        self.queue = queue_mod.Queue(maxsize=3)
+        self.stop = threading.Event()
+        self.frame_ids = {c: 0 for c in cams}
+        self.sent = self.states = 0
+        self.seq = 0
+        self.last_state_utime = -1
+        self.error = None
+
+    def _wait(self, utime: int):
+        while not self.stop.is_set():
+            d = utime / 1e6 - time.time()
+            if d <= 0:
+                return
+            time.sleep(min(d, 0.05))
+
+    def run(self):
+        channels = {0: "CAMERA_TOP", 1: "CAMERA_BOTTOM"}
+        try:
+            while not self.stop.is_set():
+                item = self.queue.get()
+                if item is None:
+                    return
+                capture, packet = item
+                for rel, st in packet.states:
+                    u = capture + rel
+                    if u <= self.last_state_utime:
+                        continue
+                    self._wait(u)
+                    if self.stop.is_set():
+                        return
+                    self.lc.publish("ROBOT_STATE", state_message(self.spl, st, u, self.seq).encode())
+                    self.last_state_utime = u
+                    self.seq += 1
+                    self.states += 1
+                self._wait(capture + CAPTURE_TO_PUBLISH_US)
+                if self.stop.is_set():
+                    return
+                for c, fr in packet.frames:
+                    img, gt = make_messages(self.spl, fr, c, self.frame_ids[c], capture, self.name_,
+                                            self.args.pose_in_image)
+                    self.lc.publish(channels[c], img.encode())
+                    self.lc.publish("SIM_GROUND_TRUTH", gt.encode())
+                    self.frame_ids[c] += 1
+                    self.sent += 1
+        except Exception as e:                 # pragma: no cover - reported by publish()
+            self.error = e
+
+
 def publish(args) -> int:
     import lcm
     from eeball.bus.lcmtypes import DEFAULT_LCM_URL, spl as load_spl
@@ -192,55 +291,60 @@ def publish(args) -> int:
     url = args.url or DEFAULT_LCM_URL
     if url.startswith("udpm://") and "ttl=0" not in url:
         raise SystemExit("refusing to publish over udpm without ttl=0")
+    if not hasattr(spl, "robot_state_t"):
+        raise SystemExit("the installed LCM types have no robot_state_t: rebuild and reinstall them "
+                         "(./scripts/setup.sh)")
     lc = lcm.LCM(url)
     cams = parse_cameras(args.cameras)
     scenario = Scenario(args.scenario or "lost_and_found", args.seed, rate=args.rate)
     renderer = R.Renderer()
     R.warm_up()
     stop = Stop()
-    channels = {0: "CAMERA_TOP", 1: "CAMERA_BOTTOM"}
+
+    def packet(tick, frames):
+        return Packet(frames, scenario.robot_states(tick, CAPTURE_TO_PUBLISH_US), scenario.frame_utime(tick))
+
     pool = []
     if args.pool:
         bar = progress(args.pool, args.quiet, "pre-render")
-        for frames in rendered_ticks(scenario, args.seed, range(args.pool), cams, args.workers,
-                                     args.rate):
+        for tick, frames in enumerate(rendered_ticks(scenario, args.seed, range(args.pool), cams, args.workers,
+                                                     args.rate, kinematic=True)):
             for _, f in frames:          # keep only what is published (~0.77 MB per tick)
                 f.rgb = None
                 f.ball_alpha = None
-            pool.append(frames)
+            pool.append(packet(tick, frames))
             bar.update(1)
             if stop.flag:
                 return 0
         bar.close()
-    period = 1.0 / args.rate
-    frame_ids = {c: 0 for c in cams}
+    pub = Publisher(lc, spl, args, scenario.name, cams)
+    pub.start()
     t_start = time.perf_counter()
+    base = int(time.time() * 1e6) + 20_000          # utime of the scenario's start
     deadline = t_start + args.duration if args.duration else None
-    sent = 0
-    tick = 0
-    late = 0
-    next_t = t_start
+    tick = late = 0
+    slip = 0
     try:
-        while not stop.flag:
+        while not stop.flag and pub.is_alive():
             if args.frames and tick >= args.frames:
                 break
             if deadline and time.perf_counter() >= deadline:
                 break
-            frames = pool[tick % len(pool)] if pool else [
-                (c, render_tick(scenario, renderer, args.seed, tick, c)) for c in cams]
-            now = time.perf_counter()
-            if now < next_t:
-                time.sleep(next_t - now)
-            else:
-                late += 1
-            next_t = max(next_t + period, time.perf_counter() - period)
-            for c, fr in frames:
-                utime = int(time.time() * 1e6)
-                img, gt = make_messages(spl, fr, c, frame_ids[c], utime, scenario.name)
-                lc.publish(channels[c], img.encode())
-                lc.publish("SIM_GROUND_TRUTH", gt.encode())
-                frame_ids[c] += 1
-                sent += 1
+            pk = pool[tick % len(pool)] if pool else packet(
+                tick, [(c, render_tick(scenario, renderer, args.seed, tick, c, kinematic=True)) for c in cams])
+            capture = base + slip + scenario.frame_utime(tick)
+            first = capture + (pk.states[0][0] if pk.states else 0)
+            now = int(time.time() * 1e6)
+            if first < now:          # rendering fell behind: the timeline moves on (between two
+                late += 1            # packets, so no frame's states are torn apart)
+                slip += now - first
+                capture += now - first
+            while not stop.flag and pub.is_alive():
+                try:
+                    pub.queue.put((capture, pk), timeout=0.1)
+                    break
+                except queue_mod.Full:
+                    pass
             tick += 1
             if not args.quiet and tick % int(max(args.rate * 5, 1)) == 0:
                 el = time.perf_counter() - t_start
@@ -248,15 +352,28 @@ def publish(args) -> int:
                       file=sys.stderr, flush=True)
     except KeyboardInterrupt:
         pass
+    if stop.flag:
+        pub.stop.set()
+    while pub.is_alive():
+        try:
+            pub.queue.put(None, timeout=0.1)
+            break
+        except queue_mod.Full:
+            if stop.flag:
+                pub.stop.set()
+    pub.join()
+    if pub.error is not None:
+        raise pub.error
     el = time.perf_counter() - t_start
-    summary = {"ticks": tick, "messages": sent, "seconds": round(el, 3),
+    summary = {"ticks": tick, "messages": pub.sent, "robot_states": pub.states, "seconds": round(el, 3),
                "rate_hz": round(tick / el, 2) if el > 0 else 0.0, "late_ticks": late,
                "scenario": scenario.name, "cameras": [CAMERA_NAMES[c] for c in cams], "url": url,
-               "pool": args.pool}
+               "pool": args.pool, "pose_in_image": bool(args.pose_in_image)}
     if args.json:
         print(json.dumps(summary))
     else:
-        print(f"published {tick} ticks ({sent} images) in {el:.1f} s = {summary['rate_hz']} Hz")
+        print(f"published {tick} ticks ({pub.sent} images, {pub.states} robot states) in {el:.1f} s = "
+              f"{summary['rate_hz']} Hz")
     return 0
 
 
@@ -309,6 +426,9 @@ def main(argv=None) -> int:
     ap.add_argument("--url", default=None, help="LCM URL (default DEFAULT_LCM_URL, ttl=0)")
     ap.add_argument("--workers", type=int, default=1,
                     help="render files / the --pool in N processes (same output as 1)")
+    ap.add_argument("--pose-in-image", action=argparse.BooleanOptionalAction, default=False,
+                    help="publish: each image_t carries its camera pose (the old path, for logs and tests); "
+                         "default: rotation and translation zero, the receiver computes the pose from ROBOT_STATE")
     ap.add_argument("--json", action="store_true", help="print one JSON summary on stdout")
     ap.add_argument("--quiet", action="store_true", help="no progress output")
     args = ap.parse_args(argv)
