@@ -95,7 +95,7 @@ endif()
 # ---------------------------------------------------------------------------
 # Code: one folder per library, in dependency order (docs/architecture.md)
 # ---------------------------------------------------------------------------
-foreach(dir framework representations image cnn infrastructure perception modeling behaviour processes)
+foreach(dir framework representations image kinematics cnn infrastructure perception modeling behaviour processes camera)
   add_subdirectory(src/eeball/${dir})
 endforeach()
 

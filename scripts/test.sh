@@ -26,7 +26,8 @@ ninja -C "$WORK/consumer" | { grep -vE '^\[[0-9]+/[0-9]+\]|^ninja: Entering' || 
 .venv/bin/eeball-simulate --seed 11 --frames 20 --scenario static --out "$WORK/frames" --quiet
 "$WORK/consumer/eeball_consumer" "$WORK/frames"
 # an installed process runs from anywhere with the installed config and models
-(cd / && "$WORK/prefix/bin/perception" --print-graph | head -1)
+(cd / && "$WORK/prefix/bin/perception" --print-graph > "$WORK/graph.txt")
+grep "module graph from $WORK/prefix/share/eeball/config/" "$WORK/graph.txt"
 
 echo "== NAO V6 build (cmake/nao-v6.cmake: Silvermont, CNN levels scalar + sse42) and its ctest suite (build-nao/)"
 BUILD_DIR=build-nao CMAKE_ARGS="--toolchain cmake/nao-v6.cmake" ./scripts/setup.sh

@@ -1,6 +1,6 @@
 # ctest: plain executables that return non-zero on failure (no gtest), and
 # integration scripts (Python over LCM) run in their own network namespace.
-foreach(d framework infrastructure messages perception cnn modeling behaviour integration)
+foreach(d framework infrastructure messages kinematics perception cnn modeling behaviour camera integration)
   add_subdirectory(${d})
 endforeach()
 
@@ -10,3 +10,9 @@ if(NOT EEBALL_CNN_MAX_LEVEL STREQUAL "avx2")
   add_test(NAME build.no_avx COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_no_avx_binaries.sh ${EEBALL_OBJDUMP}
                                      ${CMAKE_BINARY_DIR})
 endif()
+
+# Every installed program answers --help with its usage and exit code 0.
+foreach(program perception localization behaviour cnn_infer cnn_bench extract_candidates camera_matrix camera)
+  add_test(NAME help.${program} COMMAND ${program} --help)
+  set_tests_properties(help.${program} PROPERTIES PASS_REGULAR_EXPRESSION "usage: ${program}")
+endforeach()

@@ -1,5 +1,5 @@
 # CNN engine tests (plain executables, no gtest). The parity tests read the exported model and
-# Keras test vectors from config/models/ (scripts/make_random_model.py or scripts/export_model.py).
+# Keras test vectors from config/models/ (eeball-make-random-model or eeball-export).
 set(CNN_MODELS ${CMAKE_SOURCE_DIR}/config/models)
 
 add_executable(cnn_parity_test cnn_parity_test.cpp)

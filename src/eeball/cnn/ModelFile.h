@@ -1,5 +1,5 @@
 #pragma once
-// Reader/writer of the engine's model files (format: modules/cnn/MODEL_FORMAT.md).
+// Reader/writer of the engine's model files (format: src/eeball/cnn/MODEL_FORMAT.md).
 #include <cstdint>
 #include <map>
 #include <string>

@@ -1,5 +1,5 @@
 #pragma once
-// Keras test vectors written by scripts/export_model.py (config/models/test_vectors.bin):
+// Keras test vectors written by eeball-export (config/models/test_vectors.bin):
 // patches and the Keras outputs of every stage, for the parity tests and the benchmark.
 #include <cstdint>
 #include <string>

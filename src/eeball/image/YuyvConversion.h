@@ -3,7 +3,7 @@
 // The NAO camera's YUV is full-range BT.601 YCbCr as in JPEG/JFIF, U = Cb, V = Cr:
 //   Y = 0.299 R + 0.587 G + 0.114 B, U = 128 + 0.564 (B - Y), V = 128 + 0.713 (R - Y)
 // i.e. OpenCV's COLOR_RGB2YCrCb (channel order Y, Cr, Cb), as the simulator
-// (scripts/sim/yuv.py). The chroma of a pixel pair is the mean of the two pixels'
+// (eeball.sim.yuv). The chroma of a pixel pair is the mean of the two pixels'
 // chroma (rounded up at .5); decoding repeats the pair's chroma. Not used:
 // OpenCV's COLOR_RGB2YUV (analogue-YUV scaling 0.492/0.877) and its YUYV
 // conversions (limited range 16..235). One implementation, used by ImageReceiver,

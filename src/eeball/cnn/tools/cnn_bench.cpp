@@ -10,6 +10,7 @@
 
 #include "eeball/cnn/BallNetwork.h"
 #include "eeball/cnn/TestVectors.h"
+#include "eeball/framework/DataPaths.h"
 
 namespace
 {
@@ -63,12 +64,26 @@ volatile float sink;
 
 int main(int argc, char** argv)
 {
+  // defaults from the data root (src/eeball/framework/DataPaths.h), not the current directory
   std::string s1 = "config/models/ball_stage1.eenn", s2 = "config/models/ball_stage2.eenn",
               tv = "config/models/test_vectors.bin", levels = "all";
   int n = 3600;
-  for(int i = 1; i + 1 < argc; i += 2)
+  for(int i = 1; i < argc; i += 2)
   {
     const std::string a = argv[i];
+    if(a == "-h" || a == "--help")
+    {
+      std::printf("usage: cnn_bench [--stage1 F] [--stage2 F] [--vectors F] [--measurements N] [--levels L,...]\n"
+                  "  Times the engine on one thread, one patch per call, on the test vectors' patches, for each\n"
+                  "  level (default all compiled and supported); prints one JSON object. Defaults: the shipped\n"
+                  "  networks under <data root>/config/models (EEBALL_DATA_DIR, <prefix>/share/eeball or the source tree).\n");
+      return 0;
+    }
+    if(i + 1 >= argc)
+    {
+      std::fprintf(stderr, "cnn_bench: %s needs a value (--help)\n", a.c_str());
+      return 2;
+    }
     if(a == "--stage1")
       s1 = argv[i + 1];
     else if(a == "--stage2")
@@ -81,12 +96,15 @@ int main(int argc, char** argv)
       levels = argv[i + 1];
     else
     {
-      std::fprintf(stderr, "unknown option %s\n", a.c_str());
+      std::fprintf(stderr, "cnn_bench: unknown option %s (--help)\n", a.c_str());
       return 2;
     }
   }
   try
   {
+    s1 = eeball::framework::dataPath(s1);
+    s2 = eeball::framework::dataPath(s2);
+    tv = eeball::framework::dataPath(tv);
     const auto base = eeball::cnn::BallNetwork::load(s1, s2);
     const auto vec = eeball::cnn::TestVectors::read(tv);
     const int np = vec.count;

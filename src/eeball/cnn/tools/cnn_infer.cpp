@@ -1,4 +1,4 @@
-// cnn_infer: batch inference of the C++ ball engine (modules/cnn) for scripts/evaluate.py.
+// cnn_infer: batch inference of the C++ ball engine (src/eeball/cnn) for eeball-evaluate.
 //
 //   cnn_infer STAGE1.eenn STAGE2.eenn PATCHES.u8 OUT.f32 [--level scalar|sse42|avx2] [--repeat K]
 //
@@ -18,9 +18,18 @@
 
 int main(int argc, char** argv)
 {
+  const char* usage =
+      "usage: cnn_infer STAGE1.eenn STAGE2.eenn PATCHES.u8 OUT.f32 [--level scalar|sse42|avx2] [--repeat K]\n"
+      "  PATCHES.u8: N x 32 x 32 x 3 uint8 RGB; OUT.f32: N rows of [exit confidence, stage-2 confidence, x, y].\n"
+      "  Prints one JSON line: n, level, thresholds, mean us per patch of stage1, stage2, full (best of K).\n";
+  if(argc == 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h"))
+  {
+    std::cout << usage;
+    return 0;
+  }
   if(argc < 5)
   {
-    std::cerr << "usage: engine_infer STAGE1 STAGE2 PATCHES.u8 OUT.f32 [--level L] [--repeat K]\n";
+    std::cerr << usage;
     return 2;
   }
   int repeat = 1;
@@ -34,13 +43,13 @@ int main(int argc, char** argv)
     {
       if(!eeball::cnn::levelFromName(argv[++i], level))
       {
-        std::cerr << "engine_infer: unknown level\n";
+        std::cerr << "cnn_infer: unknown level\n";
         return 2;
       }
     }
     else
     {
-      std::cerr << "engine_infer: unknown argument " << a << "\n";
+      std::cerr << "cnn_infer: unknown argument " << a << "\n";
       return 2;
     }
   }
@@ -97,7 +106,7 @@ int main(int argc, char** argv)
   }
   catch(const std::exception& e)
   {
-    std::cerr << "engine_infer: " << e.what() << "\n";
+    std::cerr << "cnn_infer: " << e.what() << "\n";
     return 1;
   }
   return 0;

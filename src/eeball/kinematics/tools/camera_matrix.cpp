@@ -1,0 +1,158 @@
+// camera_matrix: the camera poses the kinematics give for one robot state, to check the chain by hand.
+//
+//   camera_matrix --state STATE.json [--json] [--calibration FILE]
+//
+// STATE.json: {"joints": {"HeadYaw": 0.0, "HeadPitch": 0.3, "LHipPitch": -0.4, ...},
+//              "imu": {"roll": 0.0, "pitch": 0.0}, "support": "both"}
+// radians; joints left out are 0; support left, right or both (default both).
+// Prints each camera's camera-to-ground pose (robot ground frame, camera frame as in
+// messages/image_t.lcm): translation in metres and the row-major rotation.
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <string>
+
+#include <nlohmann/json.hpp>
+
+#include "eeball/framework/DataPaths.h"
+#include "eeball/kinematics/CameraCalibrationFile.h"
+#include "eeball/kinematics/NaoKinematics.h"
+
+namespace k = eeball::kinematics;
+using nlohmann::json;
+
+namespace
+{
+const char* kUsage =
+    "usage: camera_matrix --state STATE.json [--json] [--calibration FILE]\n"
+    "  STATE.json: {\"joints\": {\"HeadYaw\": 0.0, \"HeadPitch\": 0.3, ...}, \"imu\": {\"roll\": 0.0, \"pitch\": 0.0},\n"
+    "               \"support\": \"both\"}   radians; joints left out are 0; support left|right|both\n"
+    "  --json         {\"top\": {\"translation\": [x, y, z], \"rotation\": [[...], [...], [...]]}, \"bottom\": ...}\n"
+    "                 (camera-to-ground, metres, row-major rotation)\n"
+    "  --calibration  per-robot corrections (default: none; e.g. config/robot/calibration.toml)\n"
+    "Exit codes: 0 ok, 2 usage or an unreadable/invalid state or calibration file.\n";
+
+double number(const json& j, const std::string& what)
+{
+  if(!j.is_number())
+    throw std::runtime_error(what + " must be a number");
+  const double v = j.get<double>();
+  if(!std::isfinite(v))
+    throw std::runtime_error(what + " must be finite");
+  return v;
+}
+
+k::RobotState readState(const std::string& path)
+{
+  std::ifstream in(path);
+  if(!in)
+    throw std::runtime_error("cannot read " + path);
+  const json j = json::parse(in, nullptr, true, true);
+  k::RobotState s;
+  for(const auto& [key, value] : j.items())
+    if(key != "joints" && key != "imu" && key != "support")
+      throw std::runtime_error(path + ": unknown key \"" + key + "\" (expected joints, imu, support)");
+  if(j.contains("joints"))
+    for(const auto& [name, value] : j["joints"].items())
+    {
+      int joint;
+      if(!k::jointFromName(name, joint))
+        throw std::runtime_error(path + ": unknown joint \"" + name + "\" (NAO names: HeadYaw, HeadPitch, LHipYawPitch, ...;"
+                                 " RHipYawPitch is LHipYawPitch)");
+      s.joints[joint] = number(value, path + ": joints." + name);
+    }
+  if(j.contains("imu"))
+    for(const auto& [name, value] : j["imu"].items())
+    {
+      if(name == "roll")
+        s.torsoRoll = number(value, path + ": imu.roll");
+      else if(name == "pitch")
+        s.torsoPitch = number(value, path + ": imu.pitch");
+      else
+        throw std::runtime_error(path + ": unknown key imu." + name + " (expected roll, pitch)");
+    }
+  if(j.contains("support"))
+  {
+    const std::string support = j["support"].is_string() ? j["support"].get<std::string>() : "";
+    if(support == "left")
+      s.support = k::Support::left;
+    else if(support == "right")
+      s.support = k::Support::right;
+    else if(support == "both")
+      s.support = k::Support::both;
+    else
+      throw std::runtime_error(path + ": support must be \"left\", \"right\" or \"both\"");
+  }
+  return s;
+}
+
+json pose(const Eigen::Isometry3d& p)
+{
+  json rotation = json::array();
+  for(int r = 0; r < 3; ++r)
+    rotation.push_back({p.linear()(r, 0), p.linear()(r, 1), p.linear()(r, 2)});
+  return {{"translation", {p.translation().x(), p.translation().y(), p.translation().z()}}, {"rotation", rotation}};
+}
+
+void printText(const char* name, const Eigen::Isometry3d& p)
+{
+  const Eigen::Vector3d t = p.translation() * 1000.0;
+  const Eigen::Vector3d axis = p.linear().col(0);  // the optical axis in ground coordinates
+  const double deg = 180.0 / M_PI;
+  std::printf("%s camera: position (%.2f, %.2f, %.2f) mm, looks %.2f deg down, %.2f deg left\n", name, t.x(), t.y(),
+              t.z(), -std::asin(axis.z()) * deg, std::atan2(axis.y(), axis.x()) * deg);
+  for(int r = 0; r < 3; ++r)
+    std::printf("  [% .6f % .6f % .6f]\n", p.linear()(r, 0), p.linear()(r, 1), p.linear()(r, 2));
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  std::string state, calibration;
+  bool asJson = false;
+  for(int i = 1; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    if(a == "-h" || a == "--help")
+    {
+      std::printf("%s", kUsage);
+      return 0;
+    }
+    if(a == "--json")
+      asJson = true;
+    else if((a == "--state" || a == "--calibration") && i + 1 < argc)
+      (a == "--state" ? state : calibration) = argv[++i];
+    else
+    {
+      std::fprintf(stderr, "camera_matrix: unexpected argument '%s'\n%s", a.c_str(), kUsage);
+      return 2;
+    }
+  }
+  if(state.empty())
+  {
+    std::fprintf(stderr, "camera_matrix: --state is required\n%s", kUsage);
+    return 2;
+  }
+  try
+  {
+    const k::RobotState s = readState(state);
+    const k::CameraCalibration c = calibration.empty() ? k::CameraCalibration{} : k::loadCameraCalibration(calibration);
+    const Eigen::Isometry3d top = k::cameraToGround(s, k::Camera::top, {}, c);
+    const Eigen::Isometry3d bottom = k::cameraToGround(s, k::Camera::bottom, {}, c);
+    if(asJson)
+      std::cout << json{{"top", pose(top)}, {"bottom", pose(bottom)}}.dump() << "\n";
+    else
+    {
+      std::printf("torso %.2f mm above the ground\n", k::torsoToGround(s, {}, c).translation().z() * 1000.0);
+      printText("top", top);
+      printText("bottom", bottom);
+    }
+  }
+  catch(const std::exception& e)
+  {
+    std::fprintf(stderr, "camera_matrix: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}

@@ -1,0 +1,8 @@
+add_executable(kinematics_test kinematics_test.cpp)
+target_link_libraries(kinematics_test PRIVATE eeball_kinematics)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+target_compile_definitions(kinematics_test PRIVATE TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+foreach(c zero_posture head knees_bent torso_tilted buffer calibration_file)
+  add_test(NAME kinematics.${c} COMMAND kinematics_test ${c})
+endforeach()
+add_test(NAME kinematics.cli COMMAND kinematics_test cli $<TARGET_FILE:camera_matrix>)
