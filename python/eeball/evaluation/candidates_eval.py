@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Measure the scan-line ball candidates (issue 4) on simulator frames.
+"""Measure the scan-line ball candidates on simulator frames.
 
 Renders ``--frames N`` scenes of seed ``--seed S`` (top and bottom camera each,
 so 2N images), runs ``build/bin/extract_candidates`` on them (the C++ module

@@ -1,2 +1,2 @@
-"""Training pipeline of the early-exit ball CNN (issue 5): dataset IO, loss, augmentation,
+"""Training pipeline of the early-exit ball CNN: dataset IO, loss, augmentation,
 threshold calibration, metrics. See docs/training.md."""

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Build the ball patch dataset (issue 5, docs/training.md).
+"""Build the ball patch dataset (docs/training.md).
 
     eeball-build-dataset --frames N --seed S --out DIR [--json] [--workers K]
     eeball-build-dataset --coco ANNOTATIONS.json [--images DIR] --split val --out DIR
