@@ -60,6 +60,7 @@ class Knot:
     state: K.RobotState        # measured, float32 (utime relative, µs)
     pose: tuple                # true robot pose on the field (x, y, theta)
     walking: bool
+    gait: float = 0.0          # 0 standing .. 1 walking at full stride
 
 
 def _clip(v, lo, hi):
@@ -200,7 +201,7 @@ class BodyModel:
                              torso_pitch=pitch_m, gyro=gyro, accelerometer=acc, support_foot=support,
                              odometry_x=self.odo[0], odometry_y=self.odo[1],
                              odometry_rotation=self.odo[2]).float32()
-        self.last = Knot(self.index, state, self.pose, g > 0)
+        self.last = Knot(self.index, state, self.pose, g > 0, g)
         return self.last
 
 
