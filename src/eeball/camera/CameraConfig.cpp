@@ -1,5 +1,6 @@
 #include "eeball/camera/CameraConfig.h"
 
+#include <algorithm>
 #include <cmath>
 #include <set>
 
@@ -140,8 +141,14 @@ CameraConfig loadCameraConfig(const std::string& path)
         throw ConfigError(where(path, node) + ": controls." + name + " does not fit a V4L2 control (32 bits)");
       (name.find("auto") != std::string::npos ? autos : rest).emplace_back(name, value);
     }
+    std::sort(autos.begin(), autos.end());  // by normalized name (TOML keys may be labels)
+    std::sort(rest.begin(), rest.end());
     d.controls = autos;
     d.controls.insert(d.controls.end(), rest.begin(), rest.end());
+    for(std::size_t a = 0; a < d.controls.size(); ++a)
+      for(std::size_t b = a + 1; b < d.controls.size(); ++b)
+        if(d.controls[a].first == d.controls[b].first)
+          throw ConfigError(where(path, *n) + ": control '" + d.controls[a].first + "' is given twice");
   }
   return c;
 }

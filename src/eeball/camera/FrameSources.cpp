@@ -9,6 +9,7 @@
 
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/core/utils/logger.hpp>
 #include <opencv2/videoio.hpp>
 
 namespace eeball::camera
@@ -403,14 +404,21 @@ private:
   {
     index_ = 0;
     cap_.release();
-    try
+    // FFmpeg, then OpenCV's own MJPEG reader, then whatever else is built in; the backends' own
+    // complaints about a file they cannot read are not shown (the error below says it)
+    const auto level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
+    for(int api : {int(cv::CAP_FFMPEG), int(cv::CAP_OPENCV_MJPEG), int(cv::CAP_ANY)})
     {
-      cap_.open(file_, cv::CAP_ANY);
+      try
+      {
+        if(cap_.open(file_, api))
+          break;
+      }
+      catch(const cv::Exception&)
+      {
+      }
     }
-    catch(const cv::Exception& e)
-    {
-      throw SourceError(file_ + ": " + e.what());
-    }
+    cv::utils::logging::setLogLevel(level);
     if(!cap_.isOpened())
       throw SourceError(file_ + ": not a video OpenCV can open");
   }

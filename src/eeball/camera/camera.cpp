@@ -88,7 +88,7 @@ const char* kUsage =
     "  --sidecar-utime        folder: utime from the sidecar (default: the time the frame is published)\n"
     "  --first-frame-id N     frame_id of the first frame per camera (default: 30 Hz periods since\n"
     "                         the epoch, so a restarted camera process continues above its old ids)\n"
-    "  --url LCM_URL          (default udpm://239.255.76.67:7667?ttl=0)\n"
+    "  --url LCM_URL          (default udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608)\n"
     "  --json                 print a JSON summary line on stdout at the end\n"
     "  --quiet                no progress lines on stderr\n"
     "\n"
@@ -136,7 +136,7 @@ struct Args
   int jpegQuality = 95;
   bool sidecarUtime = false;
   std::optional<int64_t> firstFrameId;
-  std::string url = "udpm://239.255.76.67:7667?ttl=0";
+  std::string url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608";
   bool json = false, quiet = false;
   bool poseFromSidecar = false, poseFromState = false;
   std::string stateChannel = "ROBOT_STATE";
@@ -434,7 +434,7 @@ public:
   Acks(lcm::LCM& lcm, const std::string& channel) : subs_(lcm)
   {
     if(!subs_.subscribe(channel, [this](const uint8_t* data, std::size_t size, const char*) {
-         spl::timing_t t;
+         spl::timing_t t{};
          if(t.decode(data, 0, int(size)) == int(size) && t.camera >= 0 && t.camera <= 1)
            acked_[t.camera] = std::max(acked_[t.camera], t.frame_id);
        }))
