@@ -54,6 +54,12 @@ def config_dir() -> Path:
     return data_root() / "config"
 
 
+def pose_in_image_config() -> Path:
+    """The perception config that takes each image's camera pose from ``image_t`` (logs and tests whose
+    images carry their pose) instead of computing it from ``ROBOT_STATE`` (the default config)."""
+    return config_dir() / "perception.pose_in_image.modules.toml"
+
+
 def models_dir() -> Path:
     """The shipped networks (``config/models``)."""
     return config_dir() / "models"

@@ -5,3 +5,9 @@ target_compile_definitions(image_receiver_test PRIVATE TEST_TMP_DIR="${CMAKE_CUR
 foreach(c length_fields yuyv_stride formats checks frame_ids pose)
   add_test(NAME image_receiver.${c} COMMAND image_receiver_test ${c})
 endforeach()
+
+add_executable(robot_state_receiver_test robot_state_receiver_test.cpp)
+target_link_libraries(robot_state_receiver_test PRIVATE eeball_infrastructure)
+foreach(c decode order_restart)
+  add_test(NAME robot_state_receiver.${c} COMMAND robot_state_receiver_test ${c})
+endforeach()

@@ -5,6 +5,7 @@ import time
 
 import pytest
 
+from eeball import paths
 from eeball.imaging import field_frame, image_msg
 from eeball.bus.lcmtypes import spl
 from eeball.bus.process import Process, binary, wait_for
@@ -24,7 +25,7 @@ def _percept(frame_id, x, y, seen=True):
 def test_sigterm_during_processing_exits_within_one_second(tmp_path):
     client = Client()
     client.subscribe("PERCEPTION_TIMING", spl().timing_t)
-    proc = Process([binary("perception"), "--url", TEST_URL], log_path=tmp_path / "p.log")
+    proc = Process([binary("perception"), "--config", str(paths.pose_in_image_config()), "--url", TEST_URL], log_path=tmp_path / "p.log")
     try:
         frame = field_frame()
         assert wait_for(lambda: client.publish("CAMERA_TOP", image_msg(frame, frame_id=int(time.time() * 1000)))
@@ -49,7 +50,7 @@ def test_perception_restart_recovers_on_the_next_frame(tmp_path):
     frame = field_frame()
     fid = iter(range(1, 100000))
     for run in range(2):
-        proc = Process([binary("perception"), "--url", TEST_URL], log_path=tmp_path / f"p{run}.log")
+        proc = Process([binary("perception"), "--config", str(paths.pose_in_image_config()), "--url", TEST_URL], log_path=tmp_path / f"p{run}.log")
         try:
             n0 = len(client.messages("PERCEPTION_TIMING"))
             # the stream goes on while the process starts; its first processed frame counts 1

@@ -7,6 +7,7 @@ import time
 import numpy as np
 import pytest
 
+from eeball import paths
 from eeball.imaging import field_frame, image_msg, pitched_pose
 from eeball.bus.lcmtypes import spl
 from eeball.bus.process import Process, binary, wait_for
@@ -18,7 +19,7 @@ def stack(tmp_path):
     client = Client()
     client.subscribe("PERCEPTION_TIMING", spl().timing_t)
     client.subscribe("BALL_PERCEPT", spl().ball_percept_t)
-    proc = Process([binary("perception"), "--url", TEST_URL], log_path=tmp_path / "perception.log")
+    proc = Process([binary("perception"), "--config", str(paths.pose_in_image_config()), "--url", TEST_URL], log_path=tmp_path / "perception.log")
     # wait until it answers: the first good frame produces a timing record
     frame_ids = iter(range(1000, 2000))
     ok = wait_for(lambda: client.publish("CAMERA_TOP", image_msg(field_frame(), frame_id=next(frame_ids))) or

@@ -7,6 +7,7 @@ import subprocess
 import sys
 import time
 
+from eeball import paths
 from eeball.bus.framepool import scenario_pool
 from eeball.bus.process import Process, binary
 from lcm_helpers import TEST_URL, Client
@@ -32,7 +33,7 @@ def test_replay_reproduces_the_recorded_percepts(tmp_path):
     bin_dir = Path(lcm_module.__file__).resolve().parents[1] / "bin"
     pool = scenario_pool("rolling", 20, seed=99)
     log = tmp_path / "run.lcmlog"
-    perception = Process([binary("perception"), "--url", TEST_URL], log_path=tmp_path / "perception.log")
+    perception = Process([binary("perception"), "--config", str(paths.pose_in_image_config()), "--url", TEST_URL], log_path=tmp_path / "perception.log")
     logger = Process([bin_dir / "lcm-logger", "-q", "-f", "-l", TEST_URL, log], log_path=tmp_path / "logger.log")
     client = Client()
     try:

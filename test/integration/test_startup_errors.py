@@ -87,3 +87,15 @@ def test_bad_config(tmp_path, case, old, new, fragments):
 def test_missing_config(tmp_path):
     r = run_perception(tmp_path / "none.toml")
     expect_refusal(r, str(tmp_path / "none.toml"), "cannot open config file")
+
+
+@pytest.mark.parametrize("text,fragment", [("[top]\npitch = 45.0\n", "top.pitch must be in [-20, 20]"),
+                                           ("[top]\npitchh = 1.0\n", "unknown key top.pitchh"),
+                                           (None, "cannot open config file")])
+def test_bad_calibration_file(tmp_path, text, fragment):
+    # the robot's camera calibration (CameraMatrixProvider, the default kinematics path)
+    calib = tmp_path / "calibration.toml"
+    if text is not None:
+        calib.write_text(text)
+    cfg = config_with(tmp_path, 'calibrationFile = "config/robot/calibration.toml"', f'calibrationFile = "{calib}"')
+    expect_refusal(run_perception(cfg), str(calib), fragment)

@@ -35,3 +35,13 @@ target_compile_definitions(perception_detector_test PRIVATE EEBALL_SOURCE_DIR="$
 foreach(c first_accept_ends_frame no_early_exit all_rejected no_candidates invalid_frame above_horizon thresholds)
   add_test(NAME perception.detector.${c} COMMAND perception_detector_test ${c})
 endforeach()
+
+# CameraMatrixProvider: the pose from the robot state at the capture time, rejections (issue 16)
+add_executable(perception_camera_matrix_test camera_matrix_provider_test.cpp)
+target_link_libraries(perception_camera_matrix_test PRIVATE eeball_perception eeball_infrastructure eeball_kinematics
+                                                            eeball_framework eeball_messages)
+file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
+target_compile_definitions(perception_camera_matrix_test PRIVATE TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
+foreach(c interpolated missing_stale_invalid calibration with_image_receiver)
+  add_test(NAME perception.camera_matrix.${c} COMMAND perception_camera_matrix_test ${c})
+endforeach()

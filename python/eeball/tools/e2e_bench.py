@@ -81,7 +81,9 @@ def main(argv=None) -> int:
     pump = threading.Thread(target=lambda: [lc.handle_timeout(10) for _ in iter(stop.is_set, True)], daemon=True)
     report = paths.reports_dir() / "e2e"
     report.mkdir(parents=True, exist_ok=True)
-    perception = Process([binary("perception"), "--url", URL], log_path=report / "perception.log")
+    # the frame pool's images carry their pose
+    perception = Process([binary("perception"), "--config", str(paths.pose_in_image_config()), "--url", URL],
+                         log_path=report / "perception.log")
     localization = Process([binary("localization"), "--url", URL], log_path=report / "localization.log")
     sent_at, truth = {}, {}
     try:

@@ -2,9 +2,11 @@
 """Plays the camera channels of an LCM log into a fresh perception process and
 checks that the percepts it publishes are identical to those recorded in the log.
 
-    eeball-replay LOG [--out DIR] [--speed X] [--json]
+    eeball-replay LOG [--out DIR] [--speed X] [--config FILE] [--json]
 
-Runs in a private network namespace. The new percepts are recorded to
+A log with ROBOT_STATE is replayed with the robot states on the kinematics path (the default
+perception config); a log without them with the pose each image carries
+(config/perception.pose_in_image.modules.toml). Runs in a private network namespace. The new percepts are recorded to
 DIR/replayed.lcmlog (default reports/replay/). Exit code 0 when every recorded
 BALL_PERCEPT is reproduced exactly (all fields but utime of the record itself).
 """
@@ -45,18 +47,29 @@ def compare(recorded: dict, replayed: dict) -> dict:
             "examples": [list(k) for k in (differing + missing)[:5]]}
 
 
-def replay(log: Path, out_dir: Path, speed: float = 1.0) -> Path:
+def has_robot_states(path: Path, channel: str = "ROBOT_STATE") -> bool:
+    import lcm
+    return any(event.channel == channel for event in lcm.EventLog(str(path), "r"))
+
+
+def replay(log: Path, out_dir: Path, speed: float = 1.0, config: Path | None = None) -> Path:
     from eeball.bus.process import Process, binary
     import lcm as lcm_module
     bin_dir = Path(lcm_module.__file__).resolve().parents[1] / "bin"
     out_dir.mkdir(parents=True, exist_ok=True)
     replayed = out_dir / "replayed.lcmlog"
-    perception = Process([binary("perception"), "--url", URL], log_path=out_dir / "perception.log")
+    from eeball import paths
+    states = has_robot_states(log)
+    if config is None:
+        config = paths.config_dir() / "perception.modules.toml" if states else paths.pose_in_image_config()
+    perception = Process([binary("perception"), "--config", str(config), "--url", URL],
+                         log_path=out_dir / "perception.log")
     logger = Process([bin_dir / "lcm-logger", "-q", "-f", "-c", "BALL_PERCEPT|PERCEPTION_TIMING",
                       "-l", URL, replayed], log_path=out_dir / "logger.log")
     try:
         time.sleep(1.0)
-        player = Process([bin_dir / "lcm-logplayer", "-s", str(speed), "-e", "^CAMERA_(TOP|BOTTOM)$",
+        channels = "^(CAMERA_(TOP|BOTTOM)|ROBOT_STATE)$" if states else "^CAMERA_(TOP|BOTTOM)$"
+        player = Process([bin_dir / "lcm-logplayer", "-s", str(speed), "-e", channels,
                           "-l", URL, log], log_path=out_dir / "player.log")
         player.proc.wait()
         time.sleep(1.0)
@@ -71,6 +84,8 @@ def main(argv=None) -> int:
     ap.add_argument("log", type=Path)
     ap.add_argument("--out", type=Path, default=None)
     ap.add_argument("--speed", type=float, default=1.0, help="playback speed (the process must keep up: no drops)")
+    ap.add_argument("--config", type=Path, default=None,
+                    help="perception config (default: by whether the log holds ROBOT_STATE, see above)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     if not args.log.exists():
@@ -83,7 +98,7 @@ def main(argv=None) -> int:
     if not recorded:
         print(f"replay: {args.log} holds no BALL_PERCEPT to compare with", file=sys.stderr)
         return 2
-    result = compare(recorded, read_percepts(replay(args.log, out, args.speed)))
+    result = compare(recorded, read_percepts(replay(args.log, out, args.speed, args.config)))
     result["ok"] = result["identical"] == result["recorded"]
     if args.json:
         print(json.dumps(result))

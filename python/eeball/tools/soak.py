@@ -51,7 +51,9 @@ def main(argv=None) -> int:
     lc.subscribe("PERCEPTION_TIMING", lambda ch, data: timings.append(spl().timing_t.decode(data)))
     report_dir = paths.reports_dir() / "soak"
     report_dir.mkdir(parents=True, exist_ok=True)
-    proc = Process([binary("perception"), "--url", url], log_path=report_dir / "perception.log")
+    # the frame pool's images carry their pose
+    proc = Process([binary("perception"), "--config", str(paths.pose_in_image_config()), "--url", url],
+                   log_path=report_dir / "perception.log")
     try:
         time.sleep(0.5)
         pid = proc.proc.pid

@@ -29,12 +29,32 @@
 
 namespace eeball::framework
 {
+class ModuleManager;
+
 class Module
 {
 public:
   virtual ~Module() = default;
   /// Called once after construction and parameter loading.
   virtual void init() {}
+
+  /// Whether the config chose this module to provide the representation (known from init() on;
+  /// a module that no ModuleManager built counts as providing everything it declares). Lets a
+  /// module skip work that only feeds a representation another module provides.
+  bool chosenToProvide(const std::string& representation) const
+  {
+    if(!chosenKnown_)
+      return true;
+    for(const std::string& r : chosen_)
+      if(r == representation)
+        return true;
+    return false;
+  }
+
+private:
+  friend class ModuleManager;
+  std::vector<std::string> chosen_;
+  bool chosenKnown_ = false;
 };
 
 struct ParameterInfo

@@ -193,8 +193,12 @@ void ModuleManager::build(const toml::table& config, const std::set<std::string>
     {
       auto c = choice.find(inst.info->provides[i]);
       if(c != choice.end() && c->second.module == name)
+      {
         inst.updaters.push_back(i);
+        inst.module->chosen_.push_back(inst.info->provides[i]);
+      }
     }
+    inst.module->chosenKnown_ = true;
     if(parameters)
       if(const toml::table* own = (*parameters)[name].as_table())
         for(const auto& [pkey, pnode] : *own)

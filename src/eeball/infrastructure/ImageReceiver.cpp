@@ -130,6 +130,8 @@ RejectReason ImageReceiver::validate(const spl::image_t& m, std::string& detail)
              " cy=" + std::to_string(m.cy);
     return RejectReason::badIntrinsics;
   }
+  if(!checkPose_)
+    return RejectReason::none;  // the pose comes from the robot state (CameraMatrixProvider)
   if(!allFinite(m.rotation, 9) || !allFinite(m.translation, 3))
   {
     detail = "pose has NaN or infinite entries";
@@ -205,6 +207,8 @@ bool ImageReceiver::convertPixels(const spl::image_t& m, std::string& detail)
   }
   return false;
 }
+
+void ImageReceiver::init() { checkPose_ = chosenToProvide("CameraMatrix"); }
 
 void ImageReceiver::update(ImageStatus& status)
 {

@@ -2,6 +2,9 @@
 // Decodes and validates one image_t from the wire and provides the image, its
 // intrinsics and its camera pose. A message that fails any check is rejected
 // with a reason (ImageStatus) and every later module sees invalid inputs.
+// The pose fields are checked only where the config chooses ImageReceiver to provide
+// CameraMatrix (the pose-in-image path); with CameraMatrixProvider (the kinematics path) an
+// image may come without a pose (all zeros) and its pose fields are ignored.
 #include <cstdint>
 #include <optional>
 
@@ -38,6 +41,7 @@ public:
   static RejectReason decode(const uint8_t* data, std::size_t size, spl::image_t& msg, std::string& detail);
 
 private:
+  void init() override;
   void update(ImageStatus& status) override;
   void update(Image& image) override;
   void update(CameraInfo& info) override;
@@ -49,5 +53,6 @@ private:
   cv::Mat yuyv_;              ///< the accepted frame, packed YUYV
   cv::Mat scratch_;           ///< conversion buffer
   bool accepted_ = false;
+  bool checkPose_ = true;     ///< chosen to provide CameraMatrix (init)
   std::optional<int64_t> lastFrameId_;
 };

@@ -15,6 +15,8 @@ struct PerceptionCounters
   int64_t frameIdJumps = 0;     ///< accepted frames whose id did not follow the previous one
   int64_t moduleErrors = 0;     ///< frames where a module threw (the frame is abandoned)
   std::array<int64_t, static_cast<std::size_t>(RejectReason::count)> rejected{};
+  int64_t robotStatesReceived = 0;  ///< ROBOT_STATE messages (not frames: not in totalRejected)
+  int64_t robotStatesRejected = 0;
 
   int64_t totalRejected() const
   {

@@ -1,5 +1,5 @@
-# Perception: field colour, scan lines, field boundary, ball candidates, patches and the
-# early-exit ball detector.
+# Perception: the camera matrix from the robot state (CameraMatrixProvider), field colour, scan
+# lines, field boundary, ball candidates, patches and the early-exit ball detector.
 #
 #  eeball::perception_core   the algorithms as plain classes (no framework)
 #  eeball::perception        the framework modules (registered when linked, see EeballTargets.cmake)
@@ -17,9 +17,9 @@ target_link_libraries(eeball_perception_core PUBLIC eeball_image ${OpenCV_LIBS} 
 eeball_export(eeball_perception_core perception_core)
 
 eeball_module_library(perception
-  SOURCES FieldColorProvider.cpp ScanLinesProvider.cpp FieldBoundaryProvider.cpp BallCandidateProvider.cpp
-          BallPatchProvider.cpp EarlyExitBallDetector.cpp
-  LINKS eeball_representations eeball_perception_core eeball_cnn ${OpenCV_LIBS} Eigen3::Eigen)
+  SOURCES CameraMatrixProvider.cpp FieldColorProvider.cpp ScanLinesProvider.cpp FieldBoundaryProvider.cpp
+          BallCandidateProvider.cpp BallPatchProvider.cpp EarlyExitBallDetector.cpp
+  LINKS eeball_representations eeball_perception_core eeball_kinematics eeball_cnn ${OpenCV_LIBS} Eigen3::Eigen)
 
 # runs the modules themselves through the framework's ModuleManager
 eeball_binary(extract_candidates SOURCES tools/ExtractCandidates.cpp LINKS eeball_perception ${OpenCV_LIBS})

@@ -1,5 +1,5 @@
-// The perception process: camera images in over LCM, the module graph per
-// frame (one blackboard per camera), ball percepts and timing out.
+// The perception process: camera images (and the robot states for their camera pose) in over
+// LCM, the module graph per frame (one blackboard per camera), ball percepts and timing out.
 //
 //   build/bin/perception [--config config/perception.modules.toml] [--url URL]
 //                        [--print-graph] [--max-frames N]
@@ -24,6 +24,7 @@
 #include "eeball/infrastructure/FrameQueue.h"
 #include "eeball/infrastructure/MessageConversion.h"
 #include "eeball/infrastructure/RawSubscription.h"
+#include "eeball/infrastructure/RobotStateReceiver.h"
 #include "eeball/infrastructure/PerceptionCounters.h"
 #include "eeball/infrastructure/TimingPublisher.h"
 #include "eeball/processes/ProcessConfig.h"
@@ -32,8 +33,10 @@
 #include "eeball/representations/BallCandidates.h"
 #include "eeball/representations/BallPatches.h"
 #include "eeball/representations/BallPercept.h"
+#include "eeball/representations/CameraMatrix.h"
 #include "eeball/representations/ImageStatus.h"
 #include "eeball/representations/IncomingImage.h"
+#include "eeball/representations/RobotStates.h"
 
 namespace
 {
@@ -42,7 +45,9 @@ struct CameraPipeline
 {
   std::unique_ptr<eeball::framework::ModuleManager> modules;
   IncomingImage* incoming = nullptr;
+  RobotStates* robotStates = nullptr;            ///< the recent ROBOT_STATEs, copied in before each frame
   const ImageStatus* status = nullptr;
+  const CameraMatrix* matrix = nullptr;          ///< an accepted image without a valid pose is rejected
   const BallPercept* percept = nullptr;           ///< when the graph detects balls
   const BallCandidates* candidates = nullptr;     ///< when it also provides the debug record
   const BallPatches* patches = nullptr;
@@ -58,7 +63,7 @@ int main(int argc, char** argv)
   const long long maxFrames = options.extra.count("--max-frames") ? std::atoll(options.extra.at("--max-frames").c_str()) : -1;
 
   // Everything that can be wrong with the files is found here, before any subscription.
-  std::string url, channelTop, channelBottom, timingChannel, perceptChannel, candidatesChannel;
+  std::string url, channelTop, channelBottom, timingChannel, perceptChannel, candidatesChannel, robotStateChannel;
   bool publishCandidates = true;
   int queueCapacity = 4;
   CameraPipeline pipelines[2];
@@ -73,16 +78,21 @@ int main(int argc, char** argv)
     timingChannel = process.get<std::string>("timing_channel", "PERCEPTION_TIMING");
     perceptChannel = process.get<std::string>("percept_channel", "BALL_PERCEPT");
     candidatesChannel = process.get<std::string>("candidates_channel", "BALL_CANDIDATES");
+    robotStateChannel = process.get<std::string>("robot_state_channel", "ROBOT_STATE");
     publishCandidates = process.get<bool>("publish_candidates", true);
     process.rejectUnknownKeys();
     for(CameraPipeline& p : pipelines)
     {
-      p.modules = std::make_unique<eeball::framework::ModuleManager>(options.config, config, std::set<std::string>{"IncomingImage"});
+      p.modules = std::make_unique<eeball::framework::ModuleManager>(options.config, config,
+                                                                     std::set<std::string>{"IncomingImage", "RobotStates"});
       p.incoming = &p.modules->blackboard().get<IncomingImage>("IncomingImage");
+      p.robotStates = &p.modules->blackboard().get<RobotStates>("RobotStates");
       if(!p.modules->hasProvider("ImageStatus") || !p.modules->hasProvider("Image"))
         throw eeball::framework::ConfigError(options.config + ": [providers] must choose providers for ImageStatus and Image (ImageReceiver)");
       eeball::framework::Blackboard& bb = p.modules->blackboard();
       p.status = &bb.get<ImageStatus>("ImageStatus");
+      if(p.modules->hasProvider("CameraMatrix"))
+        p.matrix = &bb.get<CameraMatrix>("CameraMatrix");
       if(p.modules->hasProvider("BallPercept"))
         p.percept = &bb.get<BallPercept>("BallPercept");
       if(p.percept && p.modules->hasProvider("BallCandidates") && p.modules->hasProvider("BallPatches") &&
@@ -123,7 +133,23 @@ int main(int argc, char** argv)
   eeball::infrastructure::FrameQueue queue(static_cast<std::size_t>(queueCapacity));
   eeball::infrastructure::PerceptionCounters counters;
   std::atomic<int64_t> received{0};
+  eeball::infrastructure::RobotStateReceiver robotStates;
   eeball::infrastructure::RawSubscriptions subscriptions(lcm);
+  // Robot states: decoded on the receive thread (small, fixed size), kept for the processing thread.
+  if(!subscriptions.subscribe(robotStateChannel, [&robotStates](const uint8_t* data, std::size_t size, const char*) {
+       std::string detail;
+       if(robotStates.push(data, size, &detail) != eeball::infrastructure::RobotStateReceiver::Result::ok)
+       {
+         const int64_t n = robotStates.rejected();
+         if(n <= 10 || n % 1000 == 0)  // a stream of garbage must not flood the log
+           std::fprintf(stderr, "perception: robot state rejected (%lld so far): %s\n", static_cast<long long>(n),
+                        detail.c_str());
+       }
+     }))
+  {
+    std::fprintf(stderr, "perception: cannot subscribe to %s\n", robotStateChannel.c_str());
+    return 3;
+  }
   for(const auto& [channel, camera] : {std::pair{channelTop, CameraId::top}, std::pair{channelBottom, CameraId::bottom}})
     if(!subscriptions.subscribe(channel, [&queue, &received, cam = camera](const uint8_t* data, std::size_t size, const char*) {
          ++received;
@@ -142,15 +168,18 @@ int main(int argc, char** argv)
         eeball::processes::requestStop();
       }
   });
-  std::fprintf(stderr, "perception: listening on %s (%s, %s)\n", url.c_str(), channelTop.c_str(), channelBottom.c_str());
+  std::fprintf(stderr, "perception: listening on %s (%s, %s, %s)\n", url.c_str(), channelTop.c_str(),
+               channelBottom.c_str(), robotStateChannel.c_str());
 
   eeball::infrastructure::RawFrame frame;
+  int64_t poseRejections = 0;
   while(!eeball::processes::stopRequested())
   {
     if(!queue.pop(frame, std::chrono::milliseconds(50)))
       continue;
     CameraPipeline& p = pipelines[frame.camera == CameraId::top ? 0 : 1];
     *p.incoming = IncomingImage{frame.bytes.data(), frame.bytes.size(), frame.camera, frame.receiveUtime};
+    robotStates.snapshot(*p.robotStates);  // copies only when states came in since this camera's last frame
     bool ran = true;
     try
     {
@@ -164,10 +193,21 @@ int main(int argc, char** argv)
     }
     counters.framesReceived = received;
     counters.framesDropped = queue.dropped();
+    counters.robotStatesReceived = robotStates.received();
+    counters.robotStatesRejected = robotStates.rejected();
     eeball::infrastructure::FrameWork work;
+    // an accepted image without a pose for its capture time (no usable robot state) is rejected too
+    RejectReason rejected = p.status->accepted ? RejectReason::none : p.status->reason;
+    if(ran && p.status->accepted && p.matrix && !p.matrix->valid)
+    {
+      rejected = p.matrix->reason != RejectReason::none ? p.matrix->reason : RejectReason::badPose;
+      if(++poseRejections <= 10 || poseRejections % 1000 == 0)
+        std::fprintf(stderr, "perception: frame %lld (%s) rejected, no camera pose: %s\n",
+                     static_cast<long long>(p.status->frameId), cameraName(frame.camera), p.matrix->detail.c_str());
+    }
     if(ran)
     {
-      if(p.status->accepted)
+      if(p.status->accepted && rejected == RejectReason::none)
       {
         ++counters.framesProcessed;
         counters.frameIdJumps += p.status->frameIdJump ? 1 : 0;
@@ -185,7 +225,7 @@ int main(int argc, char** argv)
         }
       }
       else
-        ++counters.rejected[static_cast<std::size_t>(p.status->reason)];
+        ++counters.rejected[static_cast<std::size_t>(rejected)];
     }
     const spl::timing_t timing = eeball::infrastructure::makeTiming("perception", p.status->frameId, frame.camera,
                                                             p.modules->timing(), counters, work);

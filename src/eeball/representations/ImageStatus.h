@@ -1,5 +1,6 @@
 #pragma once
-// Whether the current frame was accepted, and if not, why. Provided by ImageReceiver.
+// Whether the current frame was accepted, and if not, why. Provided by ImageReceiver; the
+// state_* reasons come from the camera-matrix provider (CameraMatrix.reason) of an accepted image.
 #include <cstdint>
 #include <string>
 
@@ -17,6 +18,11 @@ enum class RejectReason : int8_t
   badPose,         ///< rotation/translation not finite, not a rotation, camera below ground
   duplicateFrame,  ///< frame_id seen just before on this camera
   outOfOrder,      ///< frame_id older than the last one, within the reorder window
+  // no camera pose for the capture time (CameraMatrixProvider, from ROBOT_STATE); appended, so the
+  // numbers and names above stay as they were
+  stateMissing,    ///< no robot state at or before the image's capture time
+  stateStale,      ///< the robot states around the capture time are too old / too far apart
+  stateInvalid,    ///< a robot state needed holds NaN or infinity, or gives an implausible pose
   count
 };
 
@@ -36,6 +42,9 @@ inline const char* rejectReasonName(RejectReason r)
     case RejectReason::badPose: return "bad_pose";
     case RejectReason::duplicateFrame: return "duplicate_frame";
     case RejectReason::outOfOrder: return "out_of_order";
+    case RejectReason::stateMissing: return "state_missing";
+    case RejectReason::stateStale: return "state_stale";
+    case RejectReason::stateInvalid: return "state_invalid";
     case RejectReason::count: break;
   }
   return "unknown";
