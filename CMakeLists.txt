@@ -73,6 +73,9 @@ add_dependencies(eeball_messages eeball_lcm_cpp_headers)
 target_include_directories(eeball_messages INTERFACE
   $<BUILD_INTERFACE:${EEBALL_LCMTYPES_DIR}> $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}/eeball/lcmtypes>)
 target_link_libraries(eeball_messages INTERFACE lcm)
+# lcm_coretypes.h decodes double/float arrays through int64_t/int32_t pointers: without this, GCC's
+# strict-aliasing optimisation may drop those writes (seen in the robot_state_t decoder at -O2)
+target_compile_options(eeball_messages INTERFACE -fno-strict-aliasing)
 eeball_export(eeball_messages messages)
 install(DIRECTORY ${EEBALL_LCMTYPES_DIR}/spl DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/eeball/lcmtypes
         FILES_MATCHING PATTERN "*.hpp")
