@@ -1,11 +1,18 @@
 #!/usr/bin/env python3
-"""The demo: the simulator streams both cameras at 30 Hz (a rolling ball that is
-lost and found again) into the perception, localization and behaviour processes;
-a live status line shows what they report; at the end a report folder holds the
-summary (detection precision/recall against ground truth, ball-model error,
-latency, per-module timing), plots and annotated frames.
+"""The demo: the simulator streams both cameras at 30 Hz and the robot state at 100 Hz
+(scenario walk_rolling: the robot looks at the ball, the ball is kicked away, the robot
+walks after it while it rolls and stops, sweeps its head so the ball leaves the view, and
+so on) into the perception, localization and behaviour processes; a live status line
+shows what they report; at the end a report folder holds the summary (detection
+precision/recall against ground truth, ball-model error, latency, per-module timing,
+where the camera pose came from), plots and annotated frames.
 
-    eeball-demo [--duration 20] [--scenario lost_and_found] [--record] [--report DIR]
+By default the whole robot chain runs: the images carry no pose, perception computes each
+camera matrix from ROBOT_STATE (CameraMatrixProvider), localization moves the ball with the
+odometry. --pose-in-image runs the old path: the simulator writes the rendered pose into
+every image_t and perception takes it from there (config/perception.pose_in_image.modules.toml).
+
+    eeball-demo [--duration 20] [--scenario walk_rolling] [--pose-in-image] [--record] [--report DIR]
 
 Use ./scripts/demo.sh, which sets up the build and a private network namespace.
 Ctrl-C ends the demo early (the report is still written); every process it
@@ -26,9 +33,15 @@ from pathlib import Path
 from eeball import paths
 from eeball.bus.lcmtypes import spl
 from eeball.bus.process import Process, binary
-from eeball.evaluation.matching import confusion, percentile
+from eeball.evaluation.matching import detectable, percentile, percept_matches
 
 URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608"
+
+
+def pose_in_image_config() -> Path:
+    """The perception config of the pose-in-image path."""
+    f = getattr(paths, "pose_in_image_config", None)
+    return f() if f else paths.config_dir() / "perception.pose_in_image.modules.toml"
 DECISION_COLOURS = {0: (128, 128, 128), 1: (255, 160, 0), 2: (255, 0, 0), 3: (0, 255, 0)}  # RGB
 DECISION_NAMES = {0: "not run", 1: "early exit", 2: "rejected", 3: "accepted"}
 
@@ -42,7 +55,8 @@ class Collector:
         self.percepts = {}                # (camera, frame_id) -> (ball_percept_t, receipt µs)
         self.candidates = {}              # (camera, frame_id) -> ball_candidates_t
         self.images = OrderedDict()       # (camera, frame_id) -> image_t (recent ones only)
-        self.publish_utime = {}           # (camera, frame_id) -> image utime
+        self.publish_utime = {}           # (camera, frame_id) -> image capture utime
+        self.image_arrival = {}           # (camera, frame_id) -> when the image reached us (µs)
         self.timings = []
         self.models = []                  # (receipt µs, ball_model_t)
         self.behaviour = []
@@ -62,6 +76,7 @@ class Collector:
             if channel.startswith("CAMERA_"):
                 key = (msg.camera, msg.frame_id)
                 self.publish_utime[key] = msg.utime
+                self.image_arrival[key] = now
                 self.images[key] = msg
                 while len(self.images) > 90:
                     self.images.popitem(last=False)
@@ -113,15 +128,55 @@ def status_line(c: Collector, t0: float) -> str:
     return "  ".join(parts)
 
 
+def detection_counts(pairs) -> dict:
+    """pairs: (percept, gt) per frame. Symmetric: a ball the detector is not expected to find
+    (detectable(): < 25 % visible or < 3 px) is no miss when it is not seen, and no hit when it
+    is (counted as `hits_not_counted`); a seen percept off every ball is a false positive."""
+    tp = fp = fn = tn = extra = 0
+    for p, g in pairs:
+        if p.seen:
+            if not percept_matches(p, g):
+                fp += 1
+            elif detectable(g):
+                tp += 1
+            else:
+                extra += 1
+        elif detectable(g):
+            fn += 1
+        else:
+            tn += 1
+    return {"tp": tp, "fp": fp, "fn": fn, "tn": tn, "hits_not_counted": extra,
+            "precision": tp / (tp + fp) if tp + fp else 1.0, "recall": tp / (tp + fn) if tp + fn else 1.0}
+
+
 def model_errors(c: Collector):
-    """Ball-model position error against the ground truth of the top camera frame it refers to."""
+    """Ball-model position error against the ground truth at the model's own time: the truth
+    of the frames captured around model.utime, interpolated (the model is robot-relative, and
+    the robot walks), for every valid model within a frame period of a frame with the ball."""
+    truth = {}
+    for g in c.gt.values():
+        if g.ball_in_scene:
+            truth[g.utime] = (g.ball_robot[0], g.ball_robot[1])
+    times = sorted(truth)
+    if not times:
+        return []
+    import bisect
+    gap = 70_000                          # µs: about two frame periods at 30 Hz
     errors = []
     for _, m in c.models:
-        if not m.valid or m.frame_id < 0:
+        if not m.valid:
             continue
-        g = c.gt.get((m.camera, m.frame_id))
-        if g is not None and g.ball_in_scene:
-            errors.append(math.hypot(m.position[0] - g.ball_robot[0], m.position[1] - g.ball_robot[1]))
+        i = bisect.bisect_left(times, m.utime)
+        if i < len(times) and times[i] == m.utime:
+            x, y = truth[times[i]]
+        elif 0 < i < len(times) and times[i] - times[i - 1] <= gap:
+            t0, t1 = times[i - 1], times[i]
+            w = (m.utime - t0) / (t1 - t0)
+            (x0, y0), (x1, y1) = truth[t0], truth[t1]
+            x, y = x0 + w * (x1 - x0), y0 + w * (y1 - y0)
+        else:
+            continue
+        errors.append(math.hypot(m.position[0] - x, m.position[1] - y))
     return errors
 
 
@@ -162,17 +217,24 @@ def write_report(c: Collector, out: Path, args) -> dict:
     out.mkdir(parents=True, exist_ok=True)
     with c.lock:
         pairs = [(p, c.gt[k]) for k, (p, _) in c.percepts.items() if k in c.gt]
-        latencies = [(recv - c.publish_utime[k]) / 1000 for k, (p, recv) in c.percepts.items() if k in c.publish_utime]
+        latencies = [(recv - c.image_arrival[k]) / 1000 for k, (p, recv) in c.percepts.items() if k in c.image_arrival]
+        capture_latencies = [(recv - c.publish_utime[k]) / 1000 for k, (p, recv) in c.percepts.items()
+                             if k in c.publish_utime]
         timings = list(c.timings)
         errors = model_errors(c)
         states = [b.state_name for b in c.behaviour]
         kept = dict(c.kept)
         models = list(c.models)
         gts = sorted(((k[1], g) for k, g in c.gt.items() if k[0] == 0), key=lambda x: x[0])
-    summary = {"duration_s": args.duration, "scenario": args.scenario, "frames_with_truth": len(pairs)}
-    summary["detection"] = confusion(pairs)
+    summary = {"duration_s": args.duration, "scenario": args.scenario, "prerendered": bool(args.prerender),
+               "pose_source": "image" if args.pose_in_image else "kinematics", "frames_with_truth": len(pairs)}
+    summary["detection"] = detection_counts(pairs)
+    # image arrival (here, next to perception) -> percept arrival; and from the capture time
+    # (image_t.utime; the simulator publishes 12 ms after it, as a camera delivers late)
     summary["latency_ms"] = {"median": percentile(latencies, 50), "p99": percentile(latencies, 99),
                              "max": max(latencies) if latencies else float("nan")}
+    summary["capture_to_percept_ms"] = {"median": percentile(capture_latencies, 50),
+                                        "p99": percentile(capture_latencies, 99)}
     summary["ball_model_error_m"] = {"mean": statistics.fmean(errors) if errors else float("nan"),
                                      "p90": percentile(errors, 90), "samples": len(errors)}
     summary["behaviour_states"] = {s: states.count(s) for s in sorted(set(states))}
@@ -190,17 +252,31 @@ def write_report(c: Collector, out: Path, args) -> dict:
         last = timings[-1]
         summary["frames"] = {"received": last.frames_received, "processed": last.frames_processed,
                              "dropped": last.frames_dropped, "rejected": last.messages_rejected}
+        reasons = {}
+        for t in timings:                 # counters per camera instance: the last record of each
+            for name, n in zip(getattr(t, "reject_reasons", []), getattr(t, "reject_counts", [])):
+                reasons[(t.camera, name)] = n
+        summary["rejected_by_reason"] = {}
+        for (_, name), n in sorted(reasons.items()):
+            summary["rejected_by_reason"][name] = summary["rejected_by_reason"].get(name, 0) + n
+        if hasattr(last, "robot_states_received"):
+            summary["robot_states"] = {"received": last.robot_states_received,
+                                       "rejected": last.robot_states_rejected}
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
 
-    lines = [f"# Demo report ({args.scenario}, {args.duration:.0f} s)", ""]
+    lines = [f"# Demo report ({args.scenario}, {args.duration:.0f} s, camera pose from {summary['pose_source']})", ""]
     d = summary["detection"]
     lines += [f"- frames with ground truth: {len(pairs)}",
               f"- detection: TP {d['tp']}, FP {d['fp']}, FN {d['fn']}, TN {d['tn']} — precision "
-              f"{100 * d['precision']:.2f} %, recall {100 * d['recall']:.2f} % (balls ≥ 25 % visible, ≥ 3 px)",
+              f"{100 * d['precision']:.2f} %, recall {100 * d['recall']:.2f} % (balls ≥ 25 % visible, ≥ 3 px; "
+              f"{d['hits_not_counted']} hits on smaller or more hidden balls not counted)",
               f"- ball model error: mean {summary['ball_model_error_m']['mean']:.3f} m, "
               f"p90 {summary['ball_model_error_m']['p90']:.3f} m over {len(errors)} updates",
               f"- image publish → percept receipt: median {summary['latency_ms']['median']:.2f} ms, "
-              f"p99 {summary['latency_ms']['p99']:.2f} ms, max {summary['latency_ms']['max']:.2f} ms",
+              f"p99 {summary['latency_ms']['p99']:.2f} ms, max {summary['latency_ms']['max']:.2f} ms "
+              f"(from the capture time: median {summary['capture_to_percept_ms']['median']:.2f} ms)",
+              f"- frames rejected: {summary.get('rejected_by_reason', {})}; robot states: "
+              f"{summary.get('robot_states', {})}",
               f"- behaviour states: {summary['behaviour_states']}", "", "| module | median µs | max µs |", "|---|---:|---:|"]
     lines += [f"| {k} | {v['median']:.0f} | {v['max']} |" for k, v in summary["timing_us"].items()]
     (out / "summary.md").write_text("\n".join(lines) + "\n")
@@ -239,8 +315,14 @@ def write_report(c: Collector, out: Path, args) -> dict:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--duration", type=float, default=20.0, help="seconds (default 20)")
-    ap.add_argument("--scenario", default="lost_and_found", help="simulator scenario (see eeball-simulate)")
+    ap.add_argument("--scenario", default="walk_rolling", help="simulator scenario (see eeball-simulate)")
+    ap.add_argument("--pose-in-image", action="store_true",
+                    help="the old path: images carry their pose, perception takes it from image_t "
+                         "(default: perception computes it from ROBOT_STATE)")
     ap.add_argument("--rate", type=float, default=30.0, help="frames per second per camera")
+    ap.add_argument("--prerender", action="store_true",
+                    help="render the whole run first (duration x rate ticks, 2 processes, ~0.77 MB per tick), then "
+                         "stream it in real time: for a machine too busy to render 30 Hz live")
     ap.add_argument("--record", action="store_true", help="also record everything with lcm-logger (demo.lcmlog)")
     ap.add_argument("--report", type=Path, default=paths.reports_dir() / "demo")
     ap.add_argument("--host-network", action="store_true", help="(handled by demo.sh)")
@@ -264,19 +346,29 @@ def main(argv=None) -> int:
             bin_dir = Path(lcm.__file__).resolve().parents[1] / "bin"
             procs.append(Process([bin_dir / "lcm-logger", "-q", "-f", "-l", URL, args.report / "demo.lcmlog"],
                                  log_path=args.report / "logger.log"))
+        config = {"perception": ["--config", str(pose_in_image_config())]} if args.pose_in_image else {}
         for name in ("perception", "localization", "behaviour"):
-            procs.append(Process([binary(name), "--url", URL], log_path=args.report / f"{name}.log"))
+            procs.append(Process([binary(name), *config.get(name, []), "--url", URL],
+                                 log_path=args.report / f"{name}.log"))
         time.sleep(0.5)
         for p in procs:
             if not p.alive():
                 print(f"demo: {Path(p.args[0]).name} exited early; see {args.report}", file=sys.stderr)
                 return 1
+        n_ticks = int(round(args.duration * args.rate))     # --prerender: the whole run, played once
         sim = Process([sys.executable, "-m", "eeball.sim.simulate", "--publish", "--scenario", args.scenario,
-                       "--rate", str(args.rate), "--duration", str(args.duration), "--url", URL, "--quiet"],
+                       "--rate", str(args.rate), "--duration", str(args.duration), "--url", URL, "--quiet",
+                       "--pose-in-image" if args.pose_in_image else "--no-pose-in-image",
+                       *(["--pool", str(n_ticks), "--frames", str(n_ticks), "--workers", "2"] if args.prerender else [])],
                       log_path=args.report / "simulator.log")
         procs.append(sim)
         t0 = time.monotonic()
         tty, last_print = sys.stdout.isatty(), 0.0
+        if args.prerender:
+            print("demo: the simulator pre-renders the run ...", flush=True)
+            while sim.alive() and not collector.gt:
+                time.sleep(0.2)
+            t0 = time.monotonic()
         while sim.alive():
             if tty:
                 print("\r" + status_line(collector, t0)[:180].ljust(180), end="", flush=True)
