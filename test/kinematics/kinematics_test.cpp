@@ -198,6 +198,15 @@ void buffer()
   CHECK(w.at(5, out) == k::RobotStateBuffer::Result::ok);
   CHECK(std::abs(std::remainder(out.odometry.z() - M_PI, 2 * M_PI)) < 1e-12);
   CHECK(!std::strcmp(k::RobotStateBuffer::name(k::RobotStateBuffer::Result::stale), "state_stale"));
+  // hostile times at the ends of int64: no overflow (UBSan), just stale
+  k::RobotStateBuffer h(30000);
+  k::RobotState lo, hiState;
+  lo.utime = INT64_MIN + 1;
+  hiState.utime = INT64_MAX - 1;
+  h.push(lo);
+  h.push(hiState);
+  CHECK(h.at(0, out) == k::RobotStateBuffer::Result::stale);
+  CHECK(h.at(INT64_MAX, out) == k::RobotStateBuffer::Result::ok);
 }
 
 void calibrationFile(const std::string& dir)

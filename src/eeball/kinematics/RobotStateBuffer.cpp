@@ -8,6 +8,8 @@ namespace eeball::kinematics
 namespace
 {
 double lerp(double a, double b, double w) { return a + (b - a) * w; }
+/// later - earlier for later >= earlier, without signed overflow for any int64 pair (hostile utimes)
+uint64_t since(int64_t earlier, int64_t later) { return static_cast<uint64_t>(later) - static_cast<uint64_t>(earlier); }
 /// on the shorter arc, for the odometry rotation (it is not wrapped, but may be)
 double lerpAngle(double a, double b, double w)
 {
@@ -50,7 +52,7 @@ RobotStateBuffer::Result RobotStateBuffer::at(int64_t utime, RobotState& out) co
   if(hi == states_.size() || before.utime == utime)
   {
     // at or after the newest state: hold it for up to maxAge, never extrapolate
-    if(utime - before.utime > maxAgeUs_)
+    if(since(before.utime, utime) > static_cast<uint64_t>(maxAgeUs_))
       return Result::stale;
     if(!before.finite())
       return Result::invalid;
@@ -59,11 +61,11 @@ RobotStateBuffer::Result RobotStateBuffer::at(int64_t utime, RobotState& out) co
     return Result::ok;
   }
   const RobotState& after = states_[hi];
-  if(after.utime - before.utime > maxAgeUs_)
+  if(since(before.utime, after.utime) > static_cast<uint64_t>(maxAgeUs_))
     return Result::stale;
   if(!before.finite() || !after.finite())
     return Result::invalid;
-  const double w = double(utime - before.utime) / double(after.utime - before.utime);
+  const double w = double(since(before.utime, utime)) / double(since(before.utime, after.utime));
   out = w < 0.5 ? before : after;  // discrete fields (support foot) from the nearer state
   out.utime = utime;
   for(int j = 0; j < numJoints; ++j)

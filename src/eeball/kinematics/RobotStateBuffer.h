@@ -23,7 +23,8 @@ public:
   /// @param maxAgeUs  a capture time after the newest state by up to this uses the newest state;
   ///                  two states further apart than this are not interpolated
   explicit RobotStateBuffer(int64_t maxAgeUs = 30000, std::size_t capacity = 256)
-    : maxAgeUs_(maxAgeUs), capacity_(capacity) {}
+    : maxAgeUs_(maxAgeUs < 0 ? 0 : maxAgeUs), capacity_(capacity) {}
+  void setMaxAge(int64_t maxAgeUs) { maxAgeUs_ = maxAgeUs < 0 ? 0 : maxAgeUs; }
 
   /// Adds a state; states must come in time order (an older or equal utime is dropped, false).
   bool push(const RobotState& state);
