@@ -33,7 +33,7 @@ from pathlib import Path
 from eeball import paths
 from eeball.bus.lcmtypes import spl
 from eeball.bus.process import Process, binary
-from eeball.evaluation.matching import detectable, percentile, percept_matches
+from eeball.evaluation.matching import confusion, percentile
 
 URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608"
 
@@ -129,24 +129,11 @@ def status_line(c: Collector, t0: float) -> str:
 
 
 def detection_counts(pairs) -> dict:
-    """pairs: (percept, gt) per frame. Symmetric: a ball the detector is not expected to find
-    (detectable(): < 25 % visible or < 3 px) is no miss when it is not seen, and no hit when it
-    is (counted as `hits_not_counted`); a seen percept off every ball is a false positive."""
-    tp = fp = fn = tn = extra = 0
-    for p, g in pairs:
-        if p.seen:
-            if not percept_matches(p, g):
-                fp += 1
-            elif detectable(g):
-                tp += 1
-            else:
-                extra += 1
-        elif detectable(g):
-            fn += 1
-        else:
-            tn += 1
-    return {"tp": tp, "fp": fp, "fn": fn, "tn": tn, "hits_not_counted": extra,
-            "precision": tp / (tp + fp) if tp + fp else 1.0, "recall": tp / (tp + fn) if tp + fn else 1.0}
+    """pairs: (percept, gt) per frame, counted by the shared symmetric rule
+    (eeball.evaluation.matching.confusion): a ball the detector is not expected to find
+    (< 25 % visible or < 3 px) is neither a miss when it is not seen nor a hit when it is
+    (`uncounted_misses`, `uncounted_accepts`); an accept off the ball is a false positive."""
+    return confusion(pairs)
 
 
 def model_errors(c: Collector):
@@ -269,7 +256,8 @@ def write_report(c: Collector, out: Path, args) -> dict:
     lines += [f"- frames with ground truth: {len(pairs)}",
               f"- detection: TP {d['tp']}, FP {d['fp']}, FN {d['fn']}, TN {d['tn']} — precision "
               f"{100 * d['precision']:.2f} %, recall {100 * d['recall']:.2f} % (balls ≥ 25 % visible, ≥ 3 px; "
-              f"{d['hits_not_counted']} hits on smaller or more hidden balls not counted)",
+              f"{d['uncounted_accepts']} accepts on and {d['uncounted_misses']} misses of smaller or more hidden "
+              f"balls not counted)",
               f"- ball model error: mean {summary['ball_model_error_m']['mean']:.3f} m, "
               f"p90 {summary['ball_model_error_m']['p90']:.3f} m over {len(errors)} updates",
               f"- image publish → percept receipt: median {summary['latency_ms']['median']:.2f} ms, "

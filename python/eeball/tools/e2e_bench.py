@@ -4,9 +4,12 @@
 Starts perception and localization inside a private network namespace, publishes
 simulator frames with ground truth at the given rate (a pre-rendered pool of a
 rolling-ball scenario, replayed with fresh frame ids and timestamps), and reports:
-frames sent and accounted for (processed, dropped, rejected by reason), percept
-precision and recall against ground truth, latency from image publish to percept
-receipt, perception CPU time per frame, and the ball-model error.
+frames sent and accounted for (processed, dropped, rejected by reason), how many distinct
+frames the pool holds and how many of them were replayed, percept precision and recall
+against ground truth by the shared rule of eeball.evaluation.matching (a ball under 25 %
+visible or 3 px is neither a hit nor a miss: uncounted_accepts / uncounted_misses; every
+count is over sent frames, so a pool frame sent k times counts k times), latency from image
+publish to percept receipt, perception CPU time per frame, and the ball-model error.
 
     eeball-e2e-bench [--frames N] [--rate HZ] [--pool TICKS] [--json]
 """
@@ -26,18 +29,6 @@ from eeball.bus.netns import ensure_private_network
 URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608"
 
 
-class GT:
-    """The ground-truth dict of the pool, shaped like sim_ground_truth_t for eeball.evaluation.matching."""
-
-    def __init__(self, d: dict):
-        self.ball_visible = bool(d.get("ball_visible"))
-        self.ball_in_scene = bool(d.get("ball_in_scene"))
-        self.center_x, self.center_y = d.get("center", (math.nan, math.nan))
-        self.radius_px = float(d.get("radius", 0.0))
-        self.visibility = float(d.get("visibility", 0.0))
-        self.ball_robot = d.get("ball_robot", (math.nan, math.nan))
-
-
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--frames", type=int, default=10_000, help="frames to send (both cameras together)")
@@ -54,7 +45,7 @@ def main(argv=None) -> int:
     from eeball.bus.framepool import scenario_pool
     from eeball.bus.lcmtypes import spl
     from eeball.bus.process import Process, binary
-    from eeball.evaluation.matching import confusion, percentile
+    from eeball.evaluation.matching import Truth, confusion, percentile
 
     pool = scenario_pool(args.scenario, args.pool, seed=777, progress=not args.json)
     lc = lcm.LCM(URL)
@@ -97,7 +88,7 @@ def main(argv=None) -> int:
             f = pool[i % len(pool)]
             ids[f.camera] += 1
             key = (f.camera, ids[f.camera])
-            truth[key] = GT(f.ground_truth)
+            truth[key] = Truth(f.ground_truth)
             data = f.message(ids[f.camera], int(time.time() * 1e6))
             sent_at[key] = time.monotonic()
             lc.publish("CAMERA_TOP" if f.camera == 0 else "CAMERA_BOTTOM", data)
@@ -124,6 +115,8 @@ def main(argv=None) -> int:
     processed = last.frames_processed if last else 0
     result = {
         "frames_sent": args.frames,
+        "distinct_frames": min(args.frames, len(pool)),
+        "pool_frames": len(pool),
         "rate_hz": args.rate,
         "frames_received": last.frames_received if last else 0,
         "frames_processed": processed,
@@ -133,6 +126,7 @@ def main(argv=None) -> int:
         "frames_unaccounted": args.frames - ((processed + last.frames_dropped + last.messages_rejected) if last else 0),
         "percepts_received": len(percepts),
         "precision": c["precision"], "recall": c["recall"], "tp": c["tp"], "fp": c["fp"], "fn": c["fn"], "tn": c["tn"],
+        "uncounted_accepts": c["uncounted_accepts"], "uncounted_misses": c["uncounted_misses"],
         "latency_ms_median": percentile(latencies, 50), "latency_ms_p99": percentile(latencies, 99),
         "latency_ms_max": max(latencies) if latencies else math.nan,
         "perception_cpu_ms_per_frame": 1000 * cpu / processed if processed else math.nan,
