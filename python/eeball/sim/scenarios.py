@@ -201,7 +201,8 @@ class Scenario:
         """Look at the ball (1.5 s), the ball is kicked away (to 1.0-2.2 m ahead, +-1 m to the
         side), the robot walks after it (from 0.6 s after the kick, turning towards it, up to
         0.2 m/s) while it rolls and stops, stops 0.5 m before it, sweeps its head +-45 deg
-        (3 s; the ball leaves the view), looks at the ball again, and so on."""
+        while turning in place (0.35 rad/s left, then back; 3 s; the ball leaves the view),
+        looks at the ball again, and so on."""
         b, body = self.ball, self.body
         bx, by = _to_robot(body.pose, b.x, b.y)
         dist, bearing = math.hypot(bx, by), math.atan2(by, bx)
@@ -226,8 +227,9 @@ class Scenario:
             vth = max(-0.6, min(0.6, 1.5 * bearing))
             vx = 0.2 * max(0.0, math.cos(bearing)) * max(0.0, min(1.0, (dist - 0.45) / 0.3))
             return track, (vx, 0.0, vth)
-        if mode == "search":
-            return (math.radians(45.0) * math.sin(2 * math.pi * el / 3.0), math.radians(14.0)), None
+        if mode == "search":       # turning in place, left then back, while the head sweeps
+            turn = 0.35 if el < 1.5 else -0.35
+            return (math.radians(45.0) * math.sin(2 * math.pi * el / 3.0), math.radians(14.0)), (0.0, 0.0, turn)
         return track, None
 
     def _roll(self, b: Ball, dt: float):
