@@ -23,7 +23,20 @@ exit_rate is the early-exit share of the validation split and every ee_mean_us, 
 is stage1 + (1 - exit_rate) * stage2 from the medians (a patch's cost does not depend on its
 content, only on whether it exits); ours' pass over the test vectors is then listed as
 ee_mean_testvectors_us. Without that file the test-vector exit rate is used (see
-"exit_rate_source").
+"exit_rate_source"). ours.<level>.ee_measured_us_mean is that measured pass (the test vectors'
+patches with their real exit decisions; not yet simulator candidates, see ee_measured_source).
+
+LiteRT through its native C API (litert_c, issue 17): the C++ tool litert_bench (built where the
+ai-edge-litert wheel's libLiteRt.so is found) runs the CompiledModel API on the CPU (XNNPACK), one
+thread, steady clock per call, on the same test-vector patches: litert_c.full_us_median (batch 1),
+litert_c.batch30_us_per_patch_median (a batch-30 .tflite exported here from the Keras network into a
+temporary folder, per-call time / 30) and litert_c.overhead_us_median (a 1-element x + 1 .tflite
+through the same path). Input preparation: our engine takes the uint8 patch and converts inside
+its call; litert_c's main figures include the same uint8 -> float conversion (into LiteRT's input
+buffer) inside the timed call, *_run_only convert outside and time the run alone; the Python peers
+(litert, onnxruntime, opencv) get a ready float tensor set outside the timed call, as before. The
+same litert_bench process times our engine at batch 30: the engine has no batch call yet, so it is
+30 consecutive full passes per call (ours.<level>.batch30_us_per_patch_median = that / 30).
 """
 import argparse
 import json
@@ -200,6 +213,42 @@ def find_bench(explicit):
     sys.exit("cnn_bench not found: build it (ninja -C build cnn_bench) or pass --bench-exe")
 
 
+def find_litert_bench():
+    root = paths.root()
+    for c in [paths.bin_dir() / "litert_bench", *sorted(root.glob("build*/bin/litert_bench"))]:
+        if c.exists():
+            return c
+    return None
+
+
+def export_litert_models(model_dir: Path, out_dir: Path) -> None:
+    """ball_full_b30.tflite (the Keras full network at a fixed batch of 30) and trivial.tflite
+    (y = x + 1 on one float) into out_dir; run in a child process (keeps TensorFlow out of the
+    process that times the Python peers)."""
+    os.environ.setdefault("CUDA_VISIBLE_DEVICES", "")
+    import keras
+    import tensorflow as tf
+    from tensorflow.python.framework.convert_to_constants import convert_variables_to_constants_v2
+    from eeball.nn import model as M  # noqa: F401 - registers BallHead
+    ee = keras.models.load_model(model_dir / "ball_ee_cnn.keras", compile=False)
+    full = keras.Model(ee.input, ee.outputs[1], name="ball_full")
+
+    def convert(fn):
+        frozen = convert_variables_to_constants_v2(fn.get_concrete_function())
+        return tf.lite.TFLiteConverter.from_concrete_functions([frozen]).convert()
+
+    @tf.function(input_signature=[tf.TensorSpec([30, 32, 32, 3], tf.float32, name="input")])
+    def batch30(x):
+        return {"out0": full(x, training=False)}
+
+    @tf.function(input_signature=[tf.TensorSpec([1, 1], tf.float32, name="input")])
+    def trivial(x):
+        return {"out0": x + 1.0}
+    out_dir.mkdir(parents=True, exist_ok=True)
+    (out_dir / "ball_full_b30.tflite").write_bytes(convert(batch30))
+    (out_dir / "trivial.tflite").write_bytes(convert(trivial))
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--json", action="store_true", help="print one JSON object on stdout")
@@ -210,8 +259,13 @@ def main(argv=None):
     ap.add_argument("--rounds", type=int, default=3, help="interleaved measurement rounds (>= 1)")
     ap.add_argument("--eval", help="eeball-evaluate --json output whose validation early-exit share "
                                    "weights the EE means (default: MODEL/evaluation.json if present)")
+    ap.add_argument("--skip-litert-c", action="store_true", help="no LiteRT C API run (litert_bench)")
+    ap.add_argument("--export-litert-models", metavar="DIR", help=argparse.SUPPRESS)  # internal
     args = ap.parse_args(argv)
     md = Path(args.model)
+    if args.export_litert_models:
+        export_litert_models(md, Path(args.export_litert_models))
+        return
     tv = read_test_vectors(md / "test_vectors.bin")
     n = args.measurements
 
@@ -267,12 +321,39 @@ def main(argv=None):
                 "cpu": _cpu_name(), "ours_timer_overhead_us": raw["timer_overhead_us_median"]})
     po = python_overhead(n)
     out["python_overhead_us"] = po
+    import tempfile
+    lt_tmp = tempfile.TemporaryDirectory(prefix="eeball-bench-cnn-")
+    lt_exe = None if args.skip_litert_c else find_litert_bench()
+    lt_runs, lt_error = [], None
+    if args.skip_litert_c:
+        lt_error = "skipped (--skip-litert-c)"
+    elif lt_exe is None:
+        lt_error = ("unavailable: litert_bench not built (libLiteRt.so of the ai-edge-litert wheel not found "
+                    "at configure time; configure with -DCMAKE_PREFIX_PATH=<.venv site-packages>)")
+    else:
+        ex = subprocess.run([sys.executable, "-m", "eeball.tools.bench_cnn", "--model", str(md),
+                             "--export-litert-models", lt_tmp.name], capture_output=True, text=True)
+        if ex.returncode != 0:
+            lt_error = f"batch-30/trivial export failed: {ex.stderr.strip().splitlines()[-1:]}"
+
+    def run_litert_c():
+        d = Path(lt_tmp.name)
+        r = subprocess.run([str(lt_exe), "--full", str(md / "ball_full.tflite"),
+                            "--batch30", str(d / "ball_full_b30.tflite"), "--trivial", str(d / "trivial.tflite"),
+                            "--vectors", str(md / "test_vectors.bin"), "--stage1", str(md / "ball_stage1.eenn"),
+                            "--stage2", str(md / "ball_stage2.eenn"), "--measurements", str(n), "--threads", "1"],
+                           capture_output=True, text=True)
+        if r.returncode != 0:
+            return {"error": (r.stderr.strip().splitlines() or ["?"])[-1]}
+        return json.loads(r.stdout)
     peers = {} if args.skip_peers else {"litert": (litert_runner, "tflite"), "onnxruntime": (onnx_runner, "onnx"),
                                         "opencv": (opencv_runner, "onnx")}
     rounds = {name: [] for name in peers}
     for rnd in range(args.rounds):
         if rnd > 0:
             raw_runs.append(run_ours())
+        if lt_error is None:
+            lt_runs.append(run_litert_c())
         for name, (make, ext) in peers.items():
             files = {"full": md / f"ball_full.{ext}", "stage1": md / f"ball_stage1.{ext}",
                      "stage2": md / f"ball_stage2.{ext}"}
@@ -303,12 +384,51 @@ def main(argv=None):
         import ai_edge_litert
         out["versions"] = {"opencv": cv2.__version__, "onnxruntime": onnxruntime.__version__,
                            "ai_edge_litert": getattr(ai_edge_litert, "__version__", "2.x")}
+    lt_ok = [r for r in lt_runs if "error" not in r]
+    if lt_error is None and not lt_ok:
+        lt_error = lt_runs[0]["error"] if lt_runs else "no run"
+    lt_best = min(lt_ok, key=lambda r: r["full"]["median"]) if lt_ok else None
+    if lt_best is None:
+        out["litert_c"] = {"error": lt_error}
+    else:
+        r = lt_best
+        out["litert_c"] = {
+            "full_us_median": r["full"]["median"],
+            "full_us_median_run_only": r["full_run_only"]["median"],
+            "batch30_us_per_patch_median": r["batch30_per_patch"]["median"],
+            "batch30_us_per_patch_median_run_only": r["batch30_per_patch_run_only"]["median"],
+            "overhead_us_median": r["trivial"]["median"],
+            "full_us_median_per_round": [x["full"]["median"] for x in lt_ok],
+            "batch30_us_per_patch_median_per_round": [x["batch30_per_patch"]["median"] for x in lt_ok],
+            "max_abs_diff_vs_keras": max(r["full_max_abs_diff_vs_keras"], r["batch30_max_abs_diff_vs_keras"]),
+            "process_threads_after_compile": r["process_threads_after_compile"],
+            "api": "LiteRT CompiledModel C API (libLiteRt.so of ai-edge-litert), CPU/XNNPACK, "
+                   "cpu_options num_threads = 1",
+            "input_preparation": "uint8 -> float into LiteRT's input buffer inside the timed call "
+                                 "(*_run_only: outside, run alone)",
+            "bench_exe": str(lt_exe), "raw": r,
+        }
+    lt_tmp.cleanup()
     runs = [summarize(r) for r in raw_runs]
     out["rounds"] = args.rounds
     out["ours_full_us_median_per_round"] = [r[best]["full_us_median"] for r in runs]
     out["ours_stage1_us_median_per_round"] = [r[best]["stage1_us_median"] for r in runs]
     ours = min(runs, key=lambda r: r[best]["full_us_median"])
+    for lvl, v in ours.items():
+        v["ee_measured_us_mean"] = v["ee_mean_testvectors_us"]
+        v["ee_measured_source"] = ("test-vector patches (the export's validation patches) with their real "
+                                   "exit decisions, each timed in 7 rounds, median per patch, mean over "
+                                   "patches; not simulator candidates")
+        if lt_best is not None and lvl in lt_best.get("ours_batch30_per_patch", {}):
+            v["batch30_us_per_patch_median"] = lt_best["ours_batch30_per_patch"][lvl]["median"]
+            v["batch30_note"] = "30 consecutive full passes per call (no batch call in the engine yet), / 30"
     out["ours"] = ours
+    out["input_preparation"] = {
+        "ours": "uint8 patch, converted inside the timed call",
+        "litert_c": "uint8 -> float inside the timed call (full_us_median, batch30_us_per_patch_median); "
+                    "outside in *_run_only",
+        "litert, onnxruntime, opencv (Python)": "ready float tensor set outside the timed call",
+    }
     if not args.skip_peers:
         b = ours[best]
         if "full_us_median" in out.get("litert", {}):
@@ -317,6 +437,11 @@ def main(argv=None):
             out["speedup_full_vs_litert_raw"] = lt["full_us_median"] / b["full_us_median"]
             out["speedup_stage1_vs_litert"] = (lt["stage1_us_median"] - po) / b["stage1_us_median"]
     b = ours[best]
+    if lt_best is not None:
+        lc = out["litert_c"]
+        out["speedup_full_vs_litert_c"] = lc["full_us_median"] / b["full_us_median"]
+        if "batch30_us_per_patch_median" in b:
+            out["speedup_batch30_vs_litert_c"] = lc["batch30_us_per_patch_median"] / b["batch30_us_per_patch_median"]
     out["targets"] = {
         "full_le_2.5us": b["full_us_median"] <= 2.5,
         "stage1_le_0.5us": b["stage1_us_median"] <= 0.5,
@@ -325,6 +450,8 @@ def main(argv=None):
         "stage1_plus_stage2_le_1.05_full": b["stage1_us_median"] + b["stage2_us_median"] <= 1.05 * b["full_us_median"],
         "ee_mean_le_0.65_full": b["ee_mean_us"] <= 0.65 * (b["full_us_median"] if from_validation
                                                            else b["full_pass_mean_us"]),
+        "batch30_ge_4x_litert_c": out.get("speedup_batch30_vs_litert_c", 0) >= 4,
+        "ee_measured_le_0.6_full": b["ee_measured_us_mean"] <= 0.6 * b["full_pass_mean_us"],
     }
     if args.json:
         print(json.dumps(out, indent=1))
@@ -361,6 +488,18 @@ def print_human(o):
             continue
         print(f"{p:<22}{v['full_us_median']:>9.3f}{v['stage1_us_median']:>9.3f}{v['stage2_us_median']:>9.3f}"
               f"{v['ee_mean_us']:>9.3f}   max|diff| vs Keras {v['max_abs_diff_vs_keras']:.1e}")
+    lc = o.get("litert_c", {})
+    if "error" in lc:
+        print(f"{'litert_c':<22}{lc['error']}")
+    elif lc:
+        print(f"{'litert_c (C API)':<22}{lc['full_us_median']:>9.3f}   batch 30: {lc['batch30_us_per_patch_median']:.3f}"
+              f" us/patch; run only {lc['full_us_median_run_only']:.3f} / {lc['batch30_us_per_patch_median_run_only']:.3f};"
+              f" per-call overhead (1-element model) {lc['overhead_us_median']:.3f}; threads "
+              f"{lc['process_threads_after_compile']}")
+    for lvl, v in o["ours"].items():
+        if "batch30_us_per_patch_median" in v:
+            print(f"{'ours ' + lvl:<22}batch 30 (30 full passes per call): {v['batch30_us_per_patch_median']:.3f} us/patch;"
+                  f" EE measured mean {v['ee_measured_us_mean']:.3f} (test vectors)")
     rounds = [f"ours {' '.join(f'{x:.3f}' for x in o['ours_full_us_median_per_round'])}"]
     rounds += [f"{p} {' '.join(f'{x:.2f}' for x in o[p]['full_us_median_per_round'])}"
                for p in ("litert", "onnxruntime", "opencv") if "full_us_median_per_round" in o.get(p, {})]

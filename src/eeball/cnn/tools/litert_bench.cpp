@@ -1,0 +1,394 @@
+// LiteRT through its native C API (CompiledModel, CPU/XNNPACK, one thread) on the engine's test-vector
+// patches, steady clock per call; and, in the same process, this engine at batch 30 (30 consecutive
+// full passes per call: the engine has no batch call). Prints one JSON object. Built only when
+// libLiteRt.so (the ai-edge-litert wheel) is found (src/eeball/cnn/CMakeLists.txt).
+//
+//   litert_bench --full F.tflite [--batch30 F.tflite] [--trivial F.tflite] [--vectors F]
+//                [--stage1 F.eenn --stage2 F.eenn] [--measurements N] [--threads N]
+//
+// Input preparation (the same for every runtime timed here): the patches are uint8 [32][32][3]; the
+// Keras network takes them as float 0..255 (it normalises inside). "full" and "batch30" include
+// the uint8 -> float conversion into LiteRT's input buffer inside the timed call, as our engine
+// converts inside its call; "*_run_only" convert outside and time LiteRtRunCompiledModel alone.
+//
+// The wheel ships no C headers: the few functions used are declared below from the public
+// LiteRT C API (litert/c/litert_*.h); handles are opaque pointers, LiteRtStatus 0 is ok, and
+// LiteRtRankedTensorType is only ever filled by LiteRT and passed back (kept in opaque storage).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <dirent.h>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "eeball/cnn/BallNetwork.h"
+#include "eeball/cnn/TestVectors.h"
+
+extern "C"
+{
+  typedef int LiteRtStatus;
+  typedef size_t LiteRtParamIndex;
+  typedef int LiteRtHwAcceleratorSet;
+  typedef struct LiteRtEnvironmentT* LiteRtEnvironment;
+  typedef struct LiteRtModelT* LiteRtModel;
+  typedef struct LiteRtSignatureT* LiteRtSignature;
+  typedef struct LiteRtTensorT* LiteRtTensor;
+  typedef struct LiteRtOptionsT* LiteRtOptions;
+  typedef struct LiteRtOpaqueOptionsT* LiteRtOpaqueOptions;
+  typedef struct LiteRtCompiledModelT* LiteRtCompiledModel;
+  typedef struct LiteRtTensorBufferT* LiteRtTensorBuffer;
+  typedef struct LiteRtTensorBufferRequirementsT* LiteRtTensorBufferRequirements;
+  struct LiteRtRankedTensorType; // filled by LiteRT only
+
+  LiteRtStatus LiteRtCreateEnvironment(int num_options, const void* options, LiteRtEnvironment* env);
+  void LiteRtDestroyEnvironment(LiteRtEnvironment env);
+  LiteRtStatus LiteRtCreateModelFromFile(LiteRtEnvironment env, const char* filename, LiteRtModel* model); // 2.x: env first
+  void LiteRtDestroyModel(LiteRtModel model);
+  LiteRtStatus LiteRtGetModelSignature(LiteRtModel model, LiteRtParamIndex index, LiteRtSignature* sig);
+  LiteRtStatus LiteRtGetNumSignatureInputs(LiteRtSignature sig, LiteRtParamIndex* n);
+  LiteRtStatus LiteRtGetNumSignatureOutputs(LiteRtSignature sig, LiteRtParamIndex* n);
+  LiteRtStatus LiteRtGetSignatureInputTensorByIndex(LiteRtSignature sig, LiteRtParamIndex i, LiteRtTensor* t);
+  LiteRtStatus LiteRtGetSignatureOutputTensorByIndex(LiteRtSignature sig, LiteRtParamIndex i, LiteRtTensor* t);
+  LiteRtStatus LiteRtGetRankedTensorType(LiteRtTensor t, LiteRtRankedTensorType* type);
+  LiteRtStatus LiteRtCreateOptions(LiteRtOptions* options);
+  void LiteRtDestroyOptions(LiteRtOptions options);
+  LiteRtStatus LiteRtSetOptionsHardwareAccelerators(LiteRtOptions options, LiteRtHwAcceleratorSet hw);
+  LiteRtStatus LiteRtCreateOpaqueOptions(const char* identifier, void* payload, void (*destructor)(void*),
+                                         LiteRtOpaqueOptions* options);
+  LiteRtStatus LiteRtAddOpaqueOptions(LiteRtOptions options, LiteRtOpaqueOptions opaque);
+  LiteRtStatus LiteRtCreateCompiledModel(LiteRtEnvironment env, LiteRtModel model, LiteRtOptions options,
+                                         LiteRtCompiledModel* compiled);
+  void LiteRtDestroyCompiledModel(LiteRtCompiledModel compiled);
+  LiteRtStatus LiteRtGetCompiledModelInputBufferRequirements(LiteRtCompiledModel cm, LiteRtParamIndex sig,
+                                                             LiteRtParamIndex i, LiteRtTensorBufferRequirements* r);
+  LiteRtStatus LiteRtGetCompiledModelOutputBufferRequirements(LiteRtCompiledModel cm, LiteRtParamIndex sig,
+                                                              LiteRtParamIndex i, LiteRtTensorBufferRequirements* r);
+  LiteRtStatus LiteRtCreateManagedTensorBufferFromRequirements(LiteRtEnvironment env,
+                                                               const LiteRtRankedTensorType* type,
+                                                               LiteRtTensorBufferRequirements r,
+                                                               LiteRtTensorBuffer* buffer);
+  LiteRtStatus LiteRtGetTensorBufferHostMemory(LiteRtTensorBuffer buffer, void** addr);
+  LiteRtStatus LiteRtGetTensorBufferPackedSize(LiteRtTensorBuffer buffer, size_t* size);
+  void LiteRtDestroyTensorBuffer(LiteRtTensorBuffer buffer);
+  LiteRtStatus LiteRtRunCompiledModel(LiteRtCompiledModel cm, LiteRtParamIndex sig, size_t n_in,
+                                      LiteRtTensorBuffer* in, size_t n_out, LiteRtTensorBuffer* out);
+}
+
+namespace
+{
+using Clock = std::chrono::steady_clock;
+constexpr int kHwAcceleratorCpu = 1; // kLiteRtHwAcceleratorCpu
+
+void check(LiteRtStatus s, const char* what)
+{
+  if(s != 0)
+    throw std::runtime_error(std::string(what) + " failed, LiteRtStatus " + std::to_string(s));
+}
+
+struct Stats
+{
+  double median, mean, min, max;
+};
+
+Stats stats(std::vector<double> v)
+{
+  std::sort(v.begin(), v.end());
+  double sum = 0;
+  for(double x : v)
+    sum += x;
+  return {v[v.size() / 2], sum / double(v.size()), v.front(), v.back()};
+}
+
+int threadCount()
+{
+  int n = 0;
+  if(DIR* d = opendir("/proc/self/task"))
+  {
+    while(const dirent* e = readdir(d))
+      n += e->d_name[0] != '.';
+    closedir(d);
+  }
+  return n;
+}
+
+// one .tflite as a CompiledModel with host-memory buffers for every input and output
+struct Runner
+{
+  LiteRtModel model = nullptr;
+  LiteRtCompiledModel compiled = nullptr;
+  std::vector<LiteRtTensorBuffer> in, out;
+  std::vector<float*> inPtr, outPtr;
+  std::vector<size_t> inFloats, outFloats;
+
+  Runner(LiteRtEnvironment env, const std::string& path, int threads)
+  {
+    check(LiteRtCreateModelFromFile(env, path.c_str(), &model), ("LiteRtCreateModelFromFile " + path).c_str());
+    LiteRtOptions options = nullptr;
+    check(LiteRtCreateOptions(&options), "LiteRtCreateOptions");
+    check(LiteRtSetOptionsHardwareAccelerators(options, kHwAcceleratorCpu), "LiteRtSetOptionsHardwareAccelerators");
+    // CPU options travel as an opaque "cpu_options" item whose payload is a TOML C string
+    // (litert/c/options/litert_cpu_options.cc builds it that way; that helper is not exported)
+    const std::string toml = "num_threads = " + std::to_string(threads) + "\n";
+    char* payload = static_cast<char*>(std::malloc(toml.size() + 1));
+    std::memcpy(payload, toml.c_str(), toml.size() + 1);
+    LiteRtOpaqueOptions cpu = nullptr;
+    check(LiteRtCreateOpaqueOptions("cpu_options", payload, std::free, &cpu), "LiteRtCreateOpaqueOptions");
+    check(LiteRtAddOpaqueOptions(options, cpu), "LiteRtAddOpaqueOptions");
+    check(LiteRtCreateCompiledModel(env, model, options, &compiled), "LiteRtCreateCompiledModel");
+    LiteRtDestroyOptions(options);
+    LiteRtSignature sig = nullptr;
+    check(LiteRtGetModelSignature(model, 0, &sig), "LiteRtGetModelSignature");
+    LiteRtParamIndex nIn = 0, nOut = 0;
+    check(LiteRtGetNumSignatureInputs(sig, &nIn), "LiteRtGetNumSignatureInputs");
+    check(LiteRtGetNumSignatureOutputs(sig, &nOut), "LiteRtGetNumSignatureOutputs");
+    for(int io = 0; io < 2; ++io)
+      for(LiteRtParamIndex i = 0; i < (io ? nOut : nIn); ++i)
+      {
+        LiteRtTensor t = nullptr;
+        check(io ? LiteRtGetSignatureOutputTensorByIndex(sig, i, &t) : LiteRtGetSignatureInputTensorByIndex(sig, i, &t),
+              "LiteRtGetSignature*TensorByIndex");
+        alignas(64) static unsigned char type[4096]; // opaque LiteRtRankedTensorType storage
+        std::memset(type, 0, sizeof type);
+        auto* tt = reinterpret_cast<LiteRtRankedTensorType*>(type);
+        check(LiteRtGetRankedTensorType(t, tt), "LiteRtGetRankedTensorType");
+        LiteRtTensorBufferRequirements req = nullptr;
+        check(io ? LiteRtGetCompiledModelOutputBufferRequirements(compiled, 0, i, &req)
+                 : LiteRtGetCompiledModelInputBufferRequirements(compiled, 0, i, &req),
+              "LiteRtGetCompiledModel*BufferRequirements");
+        LiteRtTensorBuffer b = nullptr;
+        check(LiteRtCreateManagedTensorBufferFromRequirements(env, tt, req, &b), "LiteRtCreateManagedTensorBuffer");
+        void* p = nullptr;
+        check(LiteRtGetTensorBufferHostMemory(b, &p), "LiteRtGetTensorBufferHostMemory");
+        size_t bytes = 0;
+        check(LiteRtGetTensorBufferPackedSize(b, &bytes), "LiteRtGetTensorBufferPackedSize");
+        (io ? out : in).push_back(b);
+        (io ? outPtr : inPtr).push_back(static_cast<float*>(p));
+        (io ? outFloats : inFloats).push_back(bytes / sizeof(float));
+      }
+  }
+  ~Runner()
+  {
+    for(auto b : in)
+      LiteRtDestroyTensorBuffer(b);
+    for(auto b : out)
+      LiteRtDestroyTensorBuffer(b);
+    LiteRtDestroyCompiledModel(compiled);
+    LiteRtDestroyModel(model);
+  }
+  void run() { check(LiteRtRunCompiledModel(compiled, 0, in.size(), in.data(), out.size(), out.data()), "LiteRtRunCompiledModel"); }
+};
+
+// uint8 [k][32][32][3] -> float 0..255, the input the Keras network takes
+inline void toFloat(const std::uint8_t* src, float* dst, size_t n)
+{
+  for(size_t i = 0; i < n; ++i)
+    dst[i] = float(src[i]);
+}
+
+template <class F>
+Stats timeCalls(int n, F&& f)
+{
+  for(int i = 0; i < 1000; ++i)
+    f(i);
+  std::vector<double> t(n);
+  for(int i = 0; i < n; ++i)
+  {
+    const auto a = Clock::now();
+    f(i);
+    const auto b = Clock::now();
+    t[i] = std::chrono::duration<double, std::micro>(b - a).count();
+  }
+  return stats(t);
+}
+
+// timing with an untimed preparation before each call
+template <class P, class F>
+Stats timePrepared(int n, P&& prepare, F&& f)
+{
+  std::vector<double> t(n);
+  for(int i = -1000; i < n; ++i)
+  {
+    prepare(i < 0 ? -i : i);
+    const auto a = Clock::now();
+    f();
+    const auto b = Clock::now();
+    if(i >= 0)
+      t[i] = std::chrono::duration<double, std::micro>(b - a).count();
+  }
+  return stats(t);
+}
+
+void print(const char* name, const Stats& s, double scale = 1.0)
+{
+  std::printf("\"%s\": {\"median\": %.4f, \"mean\": %.4f, \"min\": %.4f, \"max\": %.4f}, ", name, s.median * scale,
+              s.mean * scale, s.min * scale, s.max * scale);
+}
+volatile float sink;
+} // namespace
+
+int main(int argc, char** argv)
+{
+  std::string full, batch30, trivial, tv = "config/models/test_vectors.bin", s1, s2;
+  int n = 3600, threads = 1;
+  for(int i = 1; i < argc; i += 2)
+  {
+    const std::string a = argv[i];
+    if(a == "-h" || a == "--help")
+    {
+      std::printf("usage: litert_bench --full F.tflite [--batch30 F.tflite] [--trivial F.tflite] [--vectors F]\n"
+                  "                    [--stage1 F.eenn --stage2 F.eenn] [--measurements N] [--threads N]\n"
+                  "  LiteRT CompiledModel C API, CPU (XNNPACK), N threads (default 1), per-call steady clock;\n"
+                  "  with --stage1/--stage2 also this engine at batch 30 (30 consecutive full passes per call).\n");
+      return 0;
+    }
+    if(i + 1 >= argc)
+    {
+      std::fprintf(stderr, "litert_bench: %s needs a value (--help)\n", a.c_str());
+      return 2;
+    }
+    const std::string v = argv[i + 1];
+    if(a == "--full")
+      full = v;
+    else if(a == "--batch30")
+      batch30 = v;
+    else if(a == "--trivial")
+      trivial = v;
+    else if(a == "--vectors")
+      tv = v;
+    else if(a == "--stage1")
+      s1 = v;
+    else if(a == "--stage2")
+      s2 = v;
+    else if(a == "--measurements")
+      n = std::stoi(v);
+    else if(a == "--threads")
+      threads = std::stoi(v);
+    else
+    {
+      std::fprintf(stderr, "litert_bench: unknown option %s (--help)\n", a.c_str());
+      return 2;
+    }
+  }
+  if(full.empty())
+  {
+    std::fprintf(stderr, "litert_bench: --full is required (--help)\n");
+    return 2;
+  }
+  try
+  {
+    const auto vec = eeball::cnn::TestVectors::read(tv);
+    const int np = vec.count;
+    LiteRtEnvironment env = nullptr;
+    check(LiteRtCreateEnvironment(0, nullptr, &env), "LiteRtCreateEnvironment");
+    const int threadsBefore = threadCount();
+    std::printf("{\"measurements\": %d, \"patches\": %d, \"num_threads_option\": %d, ", n, np, threads);
+    {
+      Runner r(env, full, threads);
+      if(r.inFloats.at(0) != 3072 || r.outFloats.at(0) < 3)
+        throw std::runtime_error("full model: expected a [1,32,32,3] input and a 3-value output");
+      std::printf("\"process_threads_before\": %d, \"process_threads_after_compile\": %d, ", threadsBefore, threadCount());
+      double maxDiff = 0;
+      for(int i = 0; i < std::min(np, 64); ++i)
+      {
+        toFloat(vec.patch(i), r.inPtr[0], 3072);
+        r.run();
+        for(int k = 0; k < 3; ++k)
+          maxDiff = std::max(maxDiff, double(std::fabs(r.outPtr[0][k] - vec.full[std::size_t(i) * 3 + k])));
+      }
+      std::printf("\"full_max_abs_diff_vs_keras\": %.3g, ", maxDiff);
+      print("full", timeCalls(n, [&](int i) {
+              toFloat(vec.patch(i % np), r.inPtr[0], 3072);
+              r.run();
+              sink = r.outPtr[0][0];
+            }));
+      print("full_run_only", timePrepared(
+                                 n, [&](int i) { toFloat(vec.patch(i % np), r.inPtr[0], 3072); },
+                                 [&] {
+                                   r.run();
+                                   sink = r.outPtr[0][0];
+                                 }));
+    }
+    if(!batch30.empty())
+    {
+      Runner r(env, batch30, threads);
+      if(r.inFloats.at(0) != 30 * 3072 || r.outFloats.at(0) < 90)
+        throw std::runtime_error("batch30 model: expected a [30,32,32,3] input and [30,3] output");
+      std::vector<std::uint8_t> groups(std::size_t(np) * 3072 * 2); // wrap-around copy: any 30 in a row
+      std::memcpy(groups.data(), vec.patches.data(), std::size_t(np) * 3072);
+      std::memcpy(groups.data() + std::size_t(np) * 3072, vec.patches.data(), std::size_t(np) * 3072);
+      auto group = [&](int i) { return groups.data() + std::size_t((i * 30) % np) * 3072; };
+      double maxDiff = 0;
+      toFloat(group(0), r.inPtr[0], 30 * 3072);
+      r.run();
+      for(int j = 0; j < 30; ++j)
+        for(int k = 0; k < 3; ++k)
+          maxDiff = std::max(maxDiff, double(std::fabs(r.outPtr[0][j * 3 + k] - vec.full[std::size_t(j) * 3 + k])));
+      std::printf("\"batch30_max_abs_diff_vs_keras\": %.3g, ", maxDiff);
+      const int nb = std::max(200, n / 10);
+      print("batch30_per_patch", timeCalls(nb, [&](int i) {
+              toFloat(group(i), r.inPtr[0], 30 * 3072);
+              r.run();
+              sink = r.outPtr[0][0];
+            }), 1.0 / 30);
+      print("batch30_per_patch_run_only", timePrepared(
+                                              nb, [&](int i) { toFloat(group(i), r.inPtr[0], 30 * 3072); },
+                                              [&] {
+                                                r.run();
+                                                sink = r.outPtr[0][0];
+                                              }), 1.0 / 30);
+      std::printf("\"batch30_calls\": %d, ", nb);
+    }
+    if(!trivial.empty())
+    {
+      Runner r(env, trivial, threads);
+      float x = 0;
+      print("trivial", timeCalls(n, [&](int) {
+              r.inPtr[0][0] = x;
+              r.run();
+              x = r.outPtr[0][0];
+            }));
+      sink = x;
+    }
+    if(!s1.empty() && !s2.empty())
+    {
+      // this engine, 30 consecutive full passes per call (no batch call in the engine yet)
+      const auto base = eeball::cnn::BallNetwork::load(s1, s2);
+      std::vector<std::uint8_t> groups(std::size_t(np) * 3072 * 2);
+      std::memcpy(groups.data(), vec.patches.data(), std::size_t(np) * 3072);
+      std::memcpy(groups.data() + std::size_t(np) * 3072, vec.patches.data(), std::size_t(np) * 3072);
+      std::printf("\"ours_batch30_per_patch\": {");
+      bool first = true;
+      for(auto l : {eeball::cnn::Level::scalar, eeball::cnn::Level::sse42, eeball::cnn::Level::avx2})
+      {
+        if(!eeball::cnn::levelSupported(l))
+          continue;
+        const auto net = base.withLevel(l);
+        eeball::cnn::Scratch scratch;
+        const int nb = std::max(200, n / 10);
+        const Stats s = timeCalls(nb, [&](int i) {
+          const std::uint8_t* g = groups.data() + std::size_t((i * 30) % np) * 3072;
+          float acc = 0;
+          for(int j = 0; j < 30; ++j)
+            acc += net.full(g + std::size_t(j) * 3072, scratch).x;
+          sink = acc;
+        });
+        std::printf("%s\"%s\": {\"median\": %.4f, \"mean\": %.4f, \"min\": %.4f, \"max\": %.4f}", first ? "" : ", ",
+                    eeball::cnn::levelName(l), s.median / 30, s.mean / 30, s.min / 30, s.max / 30);
+        first = false;
+      }
+      std::printf("}, ");
+    }
+    std::printf("\"process_threads_end\": %d}\n", threadCount());
+    LiteRtDestroyEnvironment(env);
+  }
+  catch(const std::exception& e)
+  {
+    std::fprintf(stderr, "litert_bench: %s\n", e.what());
+    return 1;
+  }
+  return 0;
+}
