@@ -94,11 +94,11 @@ class RobotState:
         return s
 
     def to_dict(self) -> dict:
+        """What the pose depends on, as camera_matrix's STATE.json and the camera process's
+        frames.jsonl sidecar read it (utime, joints, imu, support)."""
         return {"utime": int(self.utime), "joints": {n: float(v) for n, v in zip(JOINT_NAMES, self.joints)},
                 "imu": {"roll": float(self.torso_roll), "pitch": float(self.torso_pitch)},
-                "gyro": [float(v) for v in self.gyro], "accelerometer": [float(v) for v in self.accelerometer],
-                "support": ("left", "right", "both")[self.support_foot],
-                "odometry": [float(self.odometry_x), float(self.odometry_y), float(self.odometry_rotation)]}
+                "support": ("left", "right", "both")[self.support_foot]}
 
     def float32(self) -> "RobotState":
         """The state as robot_state_t carries it (floats), so the rendered pose is the one the
