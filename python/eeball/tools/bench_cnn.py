@@ -24,7 +24,12 @@ is stage1 + (1 - exit_rate) * stage2 from the medians (a patch's cost does not d
 content, only on whether it exits); ours' pass over the test vectors is then listed as
 ee_mean_testvectors_us. Without that file the test-vector exit rate is used (see
 "exit_rate_source"). ours.<level>.ee_measured_us_mean is that measured pass (the test vectors'
-patches with their real exit decisions; not yet simulator candidates, see ee_measured_source).
+patches with their real exit decisions) unless simulator candidates are available: with
+extract_candidates built (same build folder), --cand-frames simulator frames (seed --cand-seed, both
+cameras) are rendered into a temporary folder, the robot's candidate modules cut their patches, and
+cnn_bench times the early-exit pipeline over those real candidates with their real exit decisions
+(every candidate timed in 7 rounds, median per candidate, mean over candidates; its full pass the same
+way, for the ratio); ee_measured_source says which it is.
 
 LiteRT through its native C API (litert_c, issue 17): the C++ tool litert_bench (built where the
 ai-edge-litert wheel's libLiteRt.so is found) runs the CompiledModel API on the CPU (XNNPACK), one
@@ -249,6 +254,40 @@ def export_litert_models(model_dir: Path, out_dir: Path) -> None:
     (out_dir / "trivial.tflite").write_bytes(convert(trivial))
 
 
+def write_plain_vectors(path: Path, patches: np.ndarray, like: Path) -> None:
+    """A test-vector file (src/eeball/cnn/TestVectors.h) holding only patches (no Keras outputs, which
+    cnn_bench's timing does not read), thresholds copied from `like`."""
+    import zlib
+    b = like.read_bytes()
+    version = struct.unpack_from("<I", b, 4)[0]
+    et, at = struct.unpack_from("<ff", b, 20)
+    n = len(patches)
+    out = bytearray(b"EETV" + struct.pack("<IIII", version, n, 0, 0) + struct.pack("<ff", et, at))
+    out += np.ascontiguousarray(patches, np.uint8).tobytes()
+    out += bytes(4 * n + 12 * n + 12 * n)
+    out += struct.pack("<I", zlib.crc32(bytes(out)) & 0xFFFFFFFF)
+    path.write_bytes(bytes(out))
+
+
+def candidate_patches(frames: int, seed: int, folder: Path):
+    """Real candidates of simulator frames: render `frames` frames (seed, both cameras), run the robot's
+    candidate modules (extract_candidates) on them. Returns (patches uint8 [N,32,32,3], info) or raises."""
+    from multiprocessing import Pool
+    from eeball.training import build_dataset as B
+    exe = B.locate_extractor()
+    if exe is None:
+        raise RuntimeError("extract_candidates not built")
+    with Pool(2) as pool:
+        B.render_frames(seed, frames, folder, pool, quiet=True)
+    try:
+        B.run_extractor(exe, ["--sim", str(folder)], folder / "cand")
+    except SystemExit as e:
+        raise RuntimeError(str(e)) from None
+    fr, patches = B.read_candidates(folder / "cand")
+    return patches, {"frames": frames, "seed": seed, "candidates": int(len(patches)),
+                     "candidates_per_frame": float(len(patches) / max(1, frames)), "extractor": str(exe)}
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--json", action="store_true", help="print one JSON object on stdout")
@@ -260,6 +299,9 @@ def main(argv=None):
     ap.add_argument("--eval", help="eeball-evaluate --json output whose validation early-exit share "
                                    "weights the EE means (default: MODEL/evaluation.json if present)")
     ap.add_argument("--skip-litert-c", action="store_true", help="no LiteRT C API run (litert_bench)")
+    ap.add_argument("--cand-frames", type=int, default=100,
+                    help="simulator frames whose real candidates time the early-exit pipeline (0: test vectors)")
+    ap.add_argument("--cand-seed", type=int, default=7)
     ap.add_argument("--export-litert-models", metavar="DIR", help=argparse.SUPPRESS)  # internal
     args = ap.parse_args(argv)
     md = Path(args.model)
@@ -408,6 +450,18 @@ def main(argv=None):
                                  "(*_run_only: outside, run alone)",
             "bench_exe": str(lt_exe), "raw": r,
         }
+    cand = None
+    if args.cand_frames > 0:
+        try:
+            patches, info = candidate_patches(args.cand_frames, args.cand_seed, Path(lt_tmp.name) / "sim")
+            vf = Path(lt_tmp.name) / "candidates.tv"
+            write_plain_vectors(vf, patches, md / "test_vectors.bin")
+            r = subprocess.run([str(exe), "--stage1", str(md / "ball_stage1.eenn"), "--stage2",
+                                str(md / "ball_stage2.eenn"), "--vectors", str(vf), "--measurements", "300"],
+                               check=True, capture_output=True, text=True)
+            cand = {"info": info, "levels": json.loads(r.stdout)["levels"]}
+        except Exception as e:  # noqa: BLE001 - fall back to the test vectors and say why
+            cand = {"error": f"{type(e).__name__}: {e}"}
     lt_tmp.cleanup()
     runs = [summarize(r) for r in raw_runs]
     out["rounds"] = args.rounds
@@ -415,10 +469,24 @@ def main(argv=None):
     out["ours_stage1_us_median_per_round"] = [r[best]["stage1_us_median"] for r in runs]
     ours = min(runs, key=lambda r: r[best]["full_us_median"])
     for lvl, v in ours.items():
-        v["ee_measured_us_mean"] = v["ee_mean_testvectors_us"]
-        v["ee_measured_source"] = ("test-vector patches (the export's validation patches) with their real "
-                                   "exit decisions, each timed in 7 rounds, median per patch, mean over "
-                                   "patches; not simulator candidates")
+        c = cand["levels"].get(lvl) if cand and "levels" in cand else None
+        if c is not None:
+            inf = cand["info"]
+            v["ee_measured_us_mean"] = c["ee_pass_mean"]["median"]
+            v["ee_measured_full_pass_us_mean"] = c["full_pass_mean"]["median"]
+            v["ee_measured_over_full"] = c["ee_pass_mean"]["median"] / c["full_pass_mean"]["median"]
+            v["ee_measured_exit_rate"] = c["exit_rate"]
+            v["ee_measured_source"] = (f"{inf['candidates']} real candidates of {inf['frames']} simulator frames "
+                                       f"(seed {inf['seed']}, both cameras) with their real exit decisions, each "
+                                       "timed in 7 rounds, median per candidate, mean over candidates "
+                                       "(a separate cnn_bench run; ee_measured_over_full from that run)")
+        else:
+            v["ee_measured_us_mean"] = v["ee_mean_testvectors_us"]
+            v["ee_measured_over_full"] = v["ee_mean_testvectors_us"] / v["full_pass_mean_us"]
+            v["ee_measured_source"] = ("test-vector patches (the export's validation patches) with their real "
+                                       "exit decisions, each timed in 7 rounds, median per patch, mean over "
+                                       "patches; not simulator candidates"
+                                       + (f" ({cand['error']})" if cand and "error" in cand else ""))
         if lt_best is not None and lvl in lt_best.get("ours_batch30_per_patch", {}):
             v["batch30_us_per_patch_median"] = lt_best["ours_batch30_per_patch"][lvl]["median"]
             v["batch30_note"] = "30 consecutive full passes per call (no batch call in the engine yet), / 30"
@@ -451,7 +519,7 @@ def main(argv=None):
         "ee_mean_le_0.65_full": b["ee_mean_us"] <= 0.65 * (b["full_us_median"] if from_validation
                                                            else b["full_pass_mean_us"]),
         "batch30_ge_4x_litert_c": out.get("speedup_batch30_vs_litert_c", 0) >= 4,
-        "ee_measured_le_0.6_full": b["ee_measured_us_mean"] <= 0.6 * b["full_pass_mean_us"],
+        "ee_measured_le_0.6_full": b["ee_measured_over_full"] <= 0.6,
     }
     if args.json:
         print(json.dumps(out, indent=1))
@@ -499,7 +567,9 @@ def print_human(o):
     for lvl, v in o["ours"].items():
         if "batch30_us_per_patch_median" in v:
             print(f"{'ours ' + lvl:<22}batch 30 (30 full passes per call): {v['batch30_us_per_patch_median']:.3f} us/patch;"
-                  f" EE measured mean {v['ee_measured_us_mean']:.3f} (test vectors)")
+                  f" EE measured mean {v['ee_measured_us_mean']:.3f} ({v['ee_measured_over_full']:.2f}x its full pass)")
+    b = o["ours"][o["best_level"]]
+    print(f"EE measured: {b['ee_measured_source']}")
     rounds = [f"ours {' '.join(f'{x:.3f}' for x in o['ours_full_us_median_per_round'])}"]
     rounds += [f"{p} {' '.join(f'{x:.2f}' for x in o[p]['full_us_median_per_round'])}"
                for p in ("litert", "onnxruntime", "opencv") if "full_us_median_per_round" in o.get(p, {})]

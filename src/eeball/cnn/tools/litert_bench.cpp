@@ -6,6 +6,9 @@
 //   litert_bench --full F.tflite [--batch30 F.tflite] [--trivial F.tflite] [--vectors F]
 //                [--stage1 F.eenn --stage2 F.eenn] [--measurements N] [--threads N]
 //
+// Batch 30: LiteRT (with and without the conversion) and this engine at every level run in 10
+// interleaved blocks of calls, so that a shared machine's load falls on all of them alike.
+//
 // Input preparation (the same for every runtime timed here): the patches are uint8 [32][32][3]; the
 // Keras network takes them as float 0..255 (it normalises inside). "full" and "batch30" include
 // the uint8 -> float conversion into LiteRT's input buffer inside the timed call, as our engine
@@ -242,7 +245,8 @@ int main(int argc, char** argv)
       std::printf("usage: litert_bench --full F.tflite [--batch30 F.tflite] [--trivial F.tflite] [--vectors F]\n"
                   "                    [--stage1 F.eenn --stage2 F.eenn] [--measurements N] [--threads N]\n"
                   "  LiteRT CompiledModel C API, CPU (XNNPACK), N threads (default 1), per-call steady clock;\n"
-                  "  with --stage1/--stage2 also this engine at batch 30 (30 consecutive full passes per call).\n");
+                  "  with --batch30 and --stage1/--stage2 also this engine at batch 30 (30 consecutive full passes per\n"
+                  "  call), interleaved with LiteRT's batch-30 calls.\n");
       return 0;
     }
     if(i + 1 >= argc)
@@ -328,19 +332,81 @@ int main(int argc, char** argv)
         for(int k = 0; k < 3; ++k)
           maxDiff = std::max(maxDiff, double(std::fabs(r.outPtr[0][j * 3 + k] - vec.full[std::size_t(j) * 3 + k])));
       std::printf("\"batch30_max_abs_diff_vs_keras\": %.3g, ", maxDiff);
-      const int nb = std::max(200, n / 10);
-      print("batch30_per_patch", timeCalls(nb, [&](int i) {
-              toFloat(group(i), r.inPtr[0], 30 * 3072);
-              r.run();
-              sink = r.outPtr[0][0];
-            }), 1.0 / 30);
-      print("batch30_per_patch_run_only", timePrepared(
-                                              nb, [&](int i) { toFloat(group(i), r.inPtr[0], 30 * 3072); },
-                                              [&] {
-                                                r.run();
-                                                sink = r.outPtr[0][0];
-                                              }), 1.0 / 30);
-      std::printf("\"batch30_calls\": %d, ", nb);
+      // this engine in the same process: 30 consecutive full passes per call (no batch call yet)
+      struct Ours
+      {
+        eeball::cnn::Level level;
+        eeball::cnn::BallNetwork net;
+        std::vector<double> t;
+      };
+      std::vector<Ours> ours;
+      eeball::cnn::Scratch scratch;
+      if(!s1.empty() && !s2.empty())
+      {
+        const auto base = eeball::cnn::BallNetwork::load(s1, s2);
+        for(auto l : {eeball::cnn::Level::scalar, eeball::cnn::Level::sse42, eeball::cnn::Level::avx2})
+          if(eeball::cnn::levelSupported(l))
+            ours.push_back({l, base.withLevel(l), {}});
+      }
+      // interleaved blocks (LiteRT with conversion, LiteRT run only, ours per level), so that the
+      // load of a shared machine falls on all of them alike
+      const int blocks = 10, perBlock = std::max(20, n / 100);
+      std::vector<double> tConv, tRun;
+      auto timed = [&](std::vector<double>& t, int calls, auto&& prepare, auto&& f, bool keep) {
+        for(int i = 0; i < calls; ++i)
+        {
+          prepare(i);
+          const auto a = Clock::now();
+          f(i);
+          const auto b = Clock::now();
+          if(keep)
+            t.push_back(std::chrono::duration<double, std::micro>(b - a).count());
+        }
+      };
+      auto none = [](int) {};
+      auto ltConv = [&](int i) {
+        toFloat(group(i), r.inPtr[0], 30 * 3072);
+        r.run();
+        sink = r.outPtr[0][0];
+      };
+      auto ltPrep = [&](int i) { toFloat(group(i), r.inPtr[0], 30 * 3072); };
+      auto ltRun = [&](int) {
+        r.run();
+        sink = r.outPtr[0][0];
+      };
+      auto oursCall = [&](Ours& o) {
+        return [&](int i) {
+          const std::uint8_t* g = group(i);
+          float acc = 0;
+          for(int j = 0; j < 30; ++j)
+            acc += o.net.full(g + std::size_t(j) * 3072, scratch).x;
+          sink = acc;
+        };
+      };
+      for(int blk = -1; blk < blocks; ++blk) // block -1: warm-up
+      {
+        const bool keep = blk >= 0;
+        timed(tConv, perBlock, none, ltConv, keep);
+        timed(tRun, perBlock, ltPrep, ltRun, keep);
+        for(auto& o : ours)
+          timed(o.t, o.level == eeball::cnn::Level::scalar ? std::max(2, perBlock / 10) : perBlock, none, oursCall(o),
+                keep);
+      }
+      print("batch30_per_patch", stats(tConv), 1.0 / 30);
+      print("batch30_per_patch_run_only", stats(tRun), 1.0 / 30);
+      std::printf("\"batch30_calls\": %d, \"batch30_blocks\": %d, ", int(tConv.size()), blocks);
+      if(!ours.empty())
+      {
+        std::printf("\"ours_batch30_per_patch\": {");
+        for(std::size_t k = 0; k < ours.size(); ++k)
+        {
+          const Stats st = stats(ours[k].t);
+          std::printf("%s\"%s\": {\"median\": %.4f, \"mean\": %.4f, \"min\": %.4f, \"max\": %.4f, \"calls\": %d}",
+                      k ? ", " : "", eeball::cnn::levelName(ours[k].level), st.median / 30, st.mean / 30, st.min / 30,
+                      st.max / 30, int(ours[k].t.size()));
+        }
+        std::printf("}, ");
+      }
     }
     if(!trivial.empty())
     {
@@ -352,35 +418,6 @@ int main(int argc, char** argv)
               x = r.outPtr[0][0];
             }));
       sink = x;
-    }
-    if(!s1.empty() && !s2.empty())
-    {
-      // this engine, 30 consecutive full passes per call (no batch call in the engine yet)
-      const auto base = eeball::cnn::BallNetwork::load(s1, s2);
-      std::vector<std::uint8_t> groups(std::size_t(np) * 3072 * 2);
-      std::memcpy(groups.data(), vec.patches.data(), std::size_t(np) * 3072);
-      std::memcpy(groups.data() + std::size_t(np) * 3072, vec.patches.data(), std::size_t(np) * 3072);
-      std::printf("\"ours_batch30_per_patch\": {");
-      bool first = true;
-      for(auto l : {eeball::cnn::Level::scalar, eeball::cnn::Level::sse42, eeball::cnn::Level::avx2})
-      {
-        if(!eeball::cnn::levelSupported(l))
-          continue;
-        const auto net = base.withLevel(l);
-        eeball::cnn::Scratch scratch;
-        const int nb = std::max(200, n / 10);
-        const Stats s = timeCalls(nb, [&](int i) {
-          const std::uint8_t* g = groups.data() + std::size_t((i * 30) % np) * 3072;
-          float acc = 0;
-          for(int j = 0; j < 30; ++j)
-            acc += net.full(g + std::size_t(j) * 3072, scratch).x;
-          sink = acc;
-        });
-        std::printf("%s\"%s\": {\"median\": %.4f, \"mean\": %.4f, \"min\": %.4f, \"max\": %.4f}", first ? "" : ", ",
-                    eeball::cnn::levelName(l), s.median / 30, s.mean / 30, s.min / 30, s.max / 30);
-        first = false;
-      }
-      std::printf("}, ");
     }
     std::printf("\"process_threads_end\": %d}\n", threadCount());
     LiteRtDestroyEnvironment(env);
