@@ -121,7 +121,7 @@ def test_bench_script_smoke():
     if exe is None or not (ROOT / "config/models/test_vectors.bin").exists():
         pytest.skip("cnn_bench not built or no exported model")
     out = subprocess.run([sys.executable, "-m", "eeball.tools.bench_cnn", "--json", "--measurements", "200",
-                          "--rounds", "2", "--bench-exe", str(exe)], check=True, capture_output=True, text=True,
+                          "--rounds", "2", "--cand-frames", "0", "--bench-exe", str(exe)], check=True, capture_output=True, text=True,
                          timeout=600).stdout
     d = json.loads(out)
     # every runtime is reported from its fastest of the interleaved rounds
