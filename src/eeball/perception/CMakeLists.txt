@@ -4,6 +4,7 @@
 #  eeball::perception_core   the algorithms as plain classes (no framework)
 #  eeball::perception        the framework modules (registered when linked, see EeballTargets.cmake)
 #  extract_candidates        the dataset builder's and the evaluation's front end
+#  run_perception            the candidate graph + EarlyExitBallDetector on simulator frames (eeball-evaluate-frames)
 
 add_library(eeball_perception_core STATIC
   geometry/CameraGeometry.cpp
@@ -23,3 +24,4 @@ eeball_module_library(perception
 
 # runs the modules themselves through the framework's ModuleManager
 eeball_binary(extract_candidates SOURCES tools/ExtractCandidates.cpp LINKS eeball_perception ${OpenCV_LIBS})
+eeball_binary(run_perception SOURCES tools/RunPerception.cpp LINKS eeball_perception ${OpenCV_LIBS})

@@ -1,0 +1,232 @@
+// run_perception: runs the perception module graph on simulator frames read from files, as the
+// perception process runs it on each camera frame, and writes one percept per frame.
+// The graph: the providers of config/perception/candidates.toml (field colour, scan lines, field
+// boundary, ball candidates, patches) plus BallPercept / BallCandidateDecisions =
+// EarlyExitBallDetector. The tool itself writes Image, CameraInfo and CameraMatrix from each
+// line of frames.jsonl (the simulator's camera pose), as test/consumer/main.cpp does.
+// Used by eeball-evaluate-frames (python/eeball/evaluation/evaluate_frames.py).
+#include <cmath>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "eeball/framework/Config.h"
+#include "eeball/framework/DataPaths.h"
+#include "eeball/framework/ModuleManager.h"
+#include "eeball/image/YuyvConversion.h"
+#include "eeball/representations/BallPercept.h"
+#include "eeball/representations/BallPrediction.h"
+#include "eeball/representations/CameraInfo.h"
+#include "eeball/representations/CameraMatrix.h"
+#include "eeball/representations/FrameTiming.h"
+#include "eeball/representations/Image.h"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace
+{
+void usage(std::ostream& os)
+{
+  os << "usage: run_perception --sim DIR [--out FILE] [--config FILE] [--models DIR] [--limit N] [--quiet]\n"
+        "  --sim DIR      simulator output (eeball-simulate --out DIR): DIR/frames.jsonl, images relative to DIR\n"
+        "  --out FILE     one JSON line per frame (default: stdout): index, file, frame_id, camera, seen,\n"
+        "                 x, y, radius, confidence, status, candidates, tried, early_exits, us\n"
+        "  --config FILE  the candidate stage's graph and parameters (default: the data root's\n"
+        "                 config/perception/candidates.toml); BallPercept and BallCandidateDecisions are\n"
+        "                 added as EarlyExitBallDetector, its [parameters.EarlyExitBallDetector] are kept\n"
+        "  --models DIR   take DIR/ball_stage1.eenn and DIR/ball_stage2.eenn (default: the data root's\n"
+        "                 config/models)\n"
+        "  --limit N      only the first N lines of frames.jsonl\n";
+}
+
+const char* statusName(BallPercept::Status s)
+{
+  switch(s)
+  {
+    case BallPercept::Status::seen: return "seen";
+    case BallPercept::Status::noCandidates: return "no_candidates";
+    case BallPercept::Status::allRejected: return "all_rejected";
+    case BallPercept::Status::invalidFrame: return "invalid_frame";
+  }
+  return "?";
+}
+
+double num(const json& j, const char* key, double def = NAN)
+{
+  auto it = j.find(key);
+  return it != j.end() && it->is_number() ? it->get<double>() : def;
+}
+} // namespace
+
+int main(int argc, char** argv)
+{
+  std::string simDir, outFile, configFile, modelsDir;
+  long limit = -1;
+  bool quiet = false;
+  for(int i = 1; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if(i + 1 >= argc)
+      {
+        std::cerr << "run_perception: " << a << " needs a value\n";
+        usage(std::cerr);
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if(a == "--sim")
+      simDir = next();
+    else if(a == "--out")
+      outFile = next();
+    else if(a == "--config")
+      configFile = next();
+    else if(a == "--models")
+      modelsDir = next();
+    else if(a == "--limit")
+      limit = std::stol(next());
+    else if(a == "--quiet")
+      quiet = true;
+    else if(a == "-h" || a == "--help")
+    {
+      usage(std::cout);
+      return 0;
+    }
+    else
+    {
+      std::cerr << "run_perception: unknown argument " << a << "\n";
+      usage(std::cerr);
+      return 2;
+    }
+  }
+  if(simDir.empty())
+  {
+    std::cerr << "run_perception: --sim DIR is needed\n";
+    usage(std::cerr);
+    return 2;
+  }
+  cv::setNumThreads(1);  // one core per camera process, as on the robot
+  try
+  {
+    if(configFile.empty())
+      configFile = eeball::framework::dataPath("config/perception/candidates.toml");
+    toml::table file = eeball::framework::parseConfigFile(configFile);
+    toml::table providers;
+    if(const toml::table* p = file["providers"].as_table())
+      providers = *p;
+    providers.insert_or_assign("BallPercept", "EarlyExitBallDetector");
+    providers.insert_or_assign("BallCandidateDecisions", "EarlyExitBallDetector");
+    toml::table params;
+    if(const toml::table* p = file["parameters"].as_table())
+      params = *p;
+    if(!modelsDir.empty())
+    {
+      toml::table det;
+      if(const toml::table* d = params["EarlyExitBallDetector"].as_table())
+        det = *d;
+      det.insert_or_assign("stage1Model", fs::absolute(fs::path(modelsDir) / "ball_stage1.eenn").string());
+      det.insert_or_assign("stage2Model", fs::absolute(fs::path(modelsDir) / "ball_stage2.eenn").string());
+      params.insert_or_assign("EarlyExitBallDetector", det);
+    }
+    toml::table config;
+    config.insert("providers", providers);
+    config.insert("parameters", params);
+    eeball::framework::ModuleManager graph(configFile, config, {"Image", "CameraInfo", "CameraMatrix", "BallPrediction"});
+    eeball::framework::Blackboard& bb = graph.blackboard();
+    Image& image = bb.get<Image>("Image");
+    CameraInfo& info = bb.get<CameraInfo>("CameraInfo");
+    CameraMatrix& matrix = bb.get<CameraMatrix>("CameraMatrix");
+    bb.get<BallPrediction>("BallPrediction").valid = false;  // no ball model: every frame on its own
+    const BallPercept& percept = bb.get<BallPercept>("BallPercept");
+    const FrameTiming& timing = graph.timing();
+
+    std::ifstream in(fs::path(simDir) / "frames.jsonl");
+    if(!in)
+      throw std::runtime_error("cannot read " + (fs::path(simDir) / "frames.jsonl").string());
+    std::ofstream outStream;
+    if(!outFile.empty())
+    {
+      outStream.open(outFile);
+      if(!outStream)
+        throw std::runtime_error("cannot write " + outFile);
+    }
+    std::ostream& out = outFile.empty() ? std::cout : outStream;
+    long index = 0, skipped = 0, seen = 0;
+    for(std::string line; std::getline(in, line);)
+    {
+      if(line.find_first_not_of(" \t\r") == std::string::npos)
+        continue;
+      if(limit >= 0 && index >= limit)
+        break;
+      const json f = json::parse(line, nullptr, false);
+      if(f.is_discarded() || !f.is_object() || !f.contains("file"))
+        throw std::runtime_error("frames.jsonl line " + std::to_string(index + 1) + ": not a frame object");
+      const std::string name = f["file"].get<std::string>();
+      const cv::Mat bgr = cv::imread((fs::path(simDir) / name).string(), cv::IMREAD_COLOR);
+      json rec = {{"index", index}, {"file", name}, {"frame_id", f.value("frame_id", -1)},
+                  {"camera", f.value("camera", 0)}};
+      ++index;
+      if(bgr.empty() || bgr.cols % 2 != 0)
+      {
+        rec["status"] = "unreadable";
+        rec["seen"] = false;
+        out << rec.dump() << "\n";
+        ++skipped;
+        continue;
+      }
+      eeball::bgrToYuyv(bgr, image.yuyv);
+      image.valid = true;
+      image.frameId = static_cast<int64_t>(num(f, "frame_id", -1));
+      image.utime = static_cast<int64_t>(num(f, "utime", 0));
+      image.camera = info.camera = f.value("camera", 0) == 1 ? CameraId::bottom : CameraId::top;
+      info.width = bgr.cols;
+      info.height = bgr.rows;
+      info.fx = num(f, "fx");
+      info.fy = num(f, "fy");
+      info.cx = num(f, "cx");
+      info.cy = num(f, "cy");
+      info.valid = std::isfinite(info.fx) && std::isfinite(info.fy) && info.fx > 0 && info.fy > 0 &&
+                   std::isfinite(info.cx) && std::isfinite(info.cy);
+      std::vector<double> r(9, NAN), t(3, NAN);
+      if(f.contains("rotation") && f["rotation"].is_array() && f["rotation"].size() == 9 &&
+         f.contains("translation") && f["translation"].is_array() && f["translation"].size() == 3)
+      {
+        r = f["rotation"].get<std::vector<double>>();
+        t = f["translation"].get<std::vector<double>>();
+      }
+      matrix.setPose(r.data(), t.data());
+      matrix.valid = matrix.cameraToRobot.matrix().allFinite();
+      graph.runFrame();
+      seen += percept.seen;
+      rec["seen"] = percept.seen;
+      rec["status"] = statusName(percept.status);
+      rec["x"] = percept.positionInImage.x();
+      rec["y"] = percept.positionInImage.y();
+      rec["radius"] = percept.radiusInImage;
+      rec["confidence"] = percept.confidence;
+      rec["candidates"] = percept.candidates;
+      rec["tried"] = percept.candidatesTried;
+      rec["early_exits"] = percept.earlyExits;
+      rec["us"] = timing.totalMicros;
+      out << rec.dump() << "\n";
+    }
+    out.flush();
+    if(!quiet)
+      std::cerr << "run_perception: " << index << " frames (" << skipped << " unreadable), ball seen in " << seen
+                << "\n";
+  }
+  catch(const std::exception& e)
+  {
+    std::cerr << "run_perception: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}
