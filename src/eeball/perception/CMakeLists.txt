@@ -4,6 +4,7 @@
 #  eeball::perception_core   the algorithms as plain classes (no framework)
 #  eeball::perception        the framework modules (registered when linked, see EeballTargets.cmake)
 #  extract_candidates        the dataset builder's and the evaluation's front end
+#  frame_bench               the whole graph per frame (image_t in, as the process), docs/frame-cost.md
 #  run_perception            the candidate graph + EarlyExitBallDetector on simulator frames (eeball-evaluate-frames)
 
 add_library(eeball_perception_core STATIC
@@ -16,6 +17,10 @@ add_library(eeball_perception_core STATIC
   CandidatePipeline.cpp)
 target_link_libraries(eeball_perception_core PUBLIC eeball_image ${OpenCV_LIBS} Eigen3::Eigen)
 eeball_export(eeball_perception_core perception_core)
+# PatchExtractor::extractBox gets an AVX2 clone (chosen at load time) only where the build has the AVX2 level
+if(EEBALL_CNN_MAX_LEVEL STREQUAL "avx2")
+  target_compile_definitions(eeball_perception_core PRIVATE EEBALL_PATCH_AVX2_CLONE=1)
+endif()
 
 eeball_module_library(perception
   SOURCES CameraMatrixProvider.cpp FieldColorProvider.cpp ScanLinesProvider.cpp FieldBoundaryProvider.cpp
@@ -25,3 +30,5 @@ eeball_module_library(perception
 # runs the modules themselves through the framework's ModuleManager
 eeball_binary(extract_candidates SOURCES tools/ExtractCandidates.cpp LINKS eeball_perception ${OpenCV_LIBS})
 eeball_binary(run_perception SOURCES tools/RunPerception.cpp LINKS eeball_perception ${OpenCV_LIBS})
+# the perception process's graph from the raw image_t bytes, per frame and module (eeball-bench-frame)
+eeball_binary(frame_bench SOURCES tools/FrameBench.cpp LINKS eeball_infrastructure eeball_perception eeball_process ${OpenCV_LIBS})

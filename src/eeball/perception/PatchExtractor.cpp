@@ -1,14 +1,248 @@
 #include "eeball/perception/PatchExtractor.h"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
+#include <cstring>
+#if defined(__SSE__) || defined(_M_X64)
+#include <xmmintrin.h>
+#endif
 
 #include <opencv2/imgproc.hpp>
 
 
 namespace eeball
 {
+namespace
+{
+std::atomic<bool> gUseReference{false};
+
+int16_t fixedWeight(float w) { return static_cast<int16_t>(std::clamp<long>(std::lrint(w * 2048.f), -32768, 32767)); }
+}  // namespace
+
+void PatchExtractor::setUseReference(bool reference) { gUseReference.store(reference, std::memory_order_relaxed); }
+bool PatchExtractor::useReference() { return gUseReference.load(std::memory_order_relaxed); }
+
+const PatchExtractor::LinearTable& PatchExtractor::linearTable(int n)
+{
+  LinearTable& t = linear_[static_cast<size_t>(n)];
+  if(t.ready)
+    return t;
+  // cv::resize(INTER_LINEAR) from n to 32 (hal::resize's table set-up; 8U: fixed point, 11 bits)
+  const double scale = 1. / (static_cast<double>(BallPatch::side) / n);
+  for(int d = 0; d < BallPatch::side; ++d)
+  {
+    float f = static_cast<float>((d + 0.5) * scale - 0.5);
+    int s = static_cast<int>(std::floor(f));
+    f -= static_cast<float>(s);
+    // rows: the weights of the unclamped position, the row indices clipped (resizeGeneric_Invoker)
+    t.b0[d] = fixedWeight(1.f - f);
+    t.b1[d] = fixedWeight(f);
+    // columns: positions outside are clamped with weight 0 (xmin / xmax)
+    int sx = s;
+    float fx = f;
+    if(sx < 0)
+      fx = 0.f, sx = 0;
+    if(sx + 1 >= n)
+      fx = 0.f, sx = n - 1;
+    t.a0[d] = fixedWeight(1.f - fx);
+    t.a1[d] = fixedWeight(fx);
+    t.ofs0[d] = static_cast<int16_t>(sx);
+    t.ofs1[d] = static_cast<int16_t>(std::min(sx + 1, n - 1));
+    t.row0[d] = static_cast<int16_t>(std::clamp(s, 0, n - 1));
+    t.row1[d] = static_cast<int16_t>(std::clamp(s + 1, 0, n - 1));
+  }
+  t.ready = true;
+  return t;
+}
+
+namespace
+{
+constexpr int kSide = BallPatch::side;
+
+/// 32 pixels of planar Y, Cr, Cb to interleaved RGB: OpenCV's YCrCb2RGB_i<uchar> (yuv_shift 14;
+/// CR2RI, CR2GI, CB2GI, CB2BI), i.e. cv::cvtColor(COLOR_YCrCb2RGB). Planar int arithmetic that
+/// the compiler vectorises, then one interleaving pass.
+inline void convertRow(const int16_t* y, const int16_t* cr, const int16_t* cb, uint8_t* out)
+{
+  uint8_t r[kSide], g[kSide], b[kSide];
+  constexpr int half = 1 << 13;
+  for(int i = 0; i < kSide; ++i)
+  {
+    const int vr = cr[i] - 128, vb = cb[i] - 128;
+    r[i] = static_cast<uint8_t>(std::clamp(y[i] + ((vr * 22987 + half) >> 14), 0, 255));
+    g[i] = static_cast<uint8_t>(std::clamp(y[i] + ((vb * -5636 + vr * -11698 + half) >> 14), 0, 255));
+    b[i] = static_cast<uint8_t>(std::clamp(y[i] + ((vb * 29049 + half) >> 14), 0, 255));
+  }
+  for(int i = 0; i < kSide; ++i, out += 3)
+    out[0] = r[i], out[1] = g[i], out[2] = b[i];
+}
+/// sum[ox] += the M samples of block ox
+template<int M> inline void addBlocks(const int16_t* line, int* sum)
+{
+  for(int ox = 0; ox < kSide; ++ox)
+  {
+    int acc = 0;
+    for(int i = 0; i < M; ++i)
+      acc += line[ox * M + i];
+    sum[ox] += acc;
+  }
+}
+
+/// cvRound(float): round to nearest, ties to even (the current rounding mode), as saturate_cast<uchar>(float)
+inline int roundHalfEven(float v)
+{
+#if defined(__SSE__) || defined(_M_X64)
+  return _mm_cvtss_si32(_mm_set_ss(v));
+#else
+  return static_cast<int>(std::lrint(v));
+#endif
+}
+}  // namespace
+
+#if defined(EEBALL_PATCH_AVX2_CLONE) && defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__AVX2__)
+// a build with the AVX2 level (EEBALL_CNN_MAX_LEVEL avx2, CMake sets the define) and generic x86-64 flags:
+// an AVX2 variant chosen at load time (the NAO build has no AVX anywhere, build.no_avx)
+__attribute__((target_clones("avx2", "default")))
+#endif
 void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallPatch& patch)
+{
+  patch.originX = static_cast<float>(x0);
+  patch.originY = static_cast<float>(y0);
+  patch.size = static_cast<float>(s);
+  const int w = image.width(), h = image.height();
+  const int16_t fill = static_cast<int16_t>(std::clamp(params.fillValue, 0, 255));
+  const int m = std::clamp(s / kSide, 1, 4);
+  const int n = s < kSide ? s : kSide * m;
+  const double cell = static_cast<double>(s) / n;
+  const bool haveImage = !image.yuyv.empty() && image.yuyv.type() == CV_8UC2;
+  // per sampled column: the byte offset of its Y and of its pixel pair, -1 outside the image
+  int yOfs[4 * kSide], pairOfs[4 * kSide];
+  for(int i = 0; i < n; ++i)
+  {
+    const int ix = x0 + static_cast<int>(std::floor((i + 0.5) * cell));
+    const bool inside = ix >= 0 && ix < w;
+    pairOfs[i] = inside ? 4 * (ix >> 1) : -1;
+    yOfs[i] = inside ? 4 * (ix >> 1) + ((ix & 1) << 1) : -1;
+  }
+  const bool contiguous = s == n && x0 >= 0 && x0 + n <= w;  // cell = 1 px, columns inside
+  // one sampled row, planar Y, Cr (= V), Cb (= U); outside (fill, 128, 128)
+  auto sampleRow = [&](int j, int16_t* y, int16_t* cr, int16_t* cb) {
+    const int iy = y0 + static_cast<int>(std::floor((j + 0.5) * cell));
+    if(!haveImage || iy < 0 || iy >= h)
+    {
+      std::fill(y, y + n, fill);
+      std::fill(cr, cr + n, int16_t(128));
+      std::fill(cb, cb + n, int16_t(128));
+      return;
+    }
+    const uint8_t* row = image.yuyv.ptr<uint8_t>(iy);
+    if(contiguous)
+    {
+      // one sample per pixel, all inside: Y at stride 2, the pair's U and V
+      const uint8_t* yp = row + 2 * x0;
+      for(int i = 0; i < n; ++i)
+        y[i] = yp[2 * i];
+      const uint8_t* cp = row + 4 * (x0 >> 1);
+      const int parity = x0 & 1;
+      for(int i = 0; i < n; ++i)
+      {
+        const uint8_t* q = cp + 4 * ((i + parity) >> 1);
+        cb[i] = q[1];
+        cr[i] = q[3];
+      }
+      return;
+    }
+    for(int i = 0; i < n; ++i)
+      if(pairOfs[i] < 0)
+        y[i] = fill, cr[i] = 128, cb[i] = 128;
+      else
+      {
+        const uint8_t* pair = row + pairOfs[i];
+        y[i] = row[yOfs[i]];
+        cr[i] = pair[3];
+        cb[i] = pair[1];
+      }
+  };
+  uint8_t* dst = patch.rgb.data();
+  if(n == kSide)
+  {
+    int16_t y[kSide], cr[kSide], cb[kSide];
+    for(int j = 0; j < kSide; ++j, dst += 3 * kSide)
+    {
+      sampleRow(j, y, cr, cb);
+      convertRow(y, cr, cb, dst);
+    }
+  }
+  else if(n > kSide)
+  {
+    // cv::resize(INTER_AREA) at the integer factor m (resizeAreaFast): 2x2 as (sum + 2) >> 2,
+    // larger factors as cvRound(sum * (1.f / area))
+    const float inv = 1.f / static_cast<float>(m * m);
+    int16_t line[3][4 * kSide];
+    int sum[3][kSide];
+    int16_t avg[3][kSide];
+    for(int oy = 0; oy < kSide; ++oy, dst += 3 * kSide)
+    {
+      std::memset(sum, 0, sizeof(sum));
+      for(int k = 0; k < m; ++k)
+      {
+        sampleRow(oy * m + k, line[0], line[1], line[2]);
+        for(int p = 0; p < 3; ++p)
+          switch(m)
+          {
+            case 2: addBlocks<2>(line[p], sum[p]); break;
+            case 3: addBlocks<3>(line[p], sum[p]); break;
+            default: addBlocks<4>(line[p], sum[p]); break;
+          }
+      }
+      for(int p = 0; p < 3; ++p)
+        if(m == 2)
+          for(int ox = 0; ox < kSide; ++ox)
+            avg[p][ox] = static_cast<int16_t>((sum[p][ox] + 2) >> 2);
+        else
+          for(int ox = 0; ox < kSide; ++ox)
+            avg[p][ox] = static_cast<int16_t>(std::clamp(roundHalfEven(static_cast<float>(sum[p][ox]) * inv), 0, 255));
+      convertRow(avg[0], avg[1], avg[2], dst);
+    }
+  }
+  else
+  {
+    // cv::resize(INTER_LINEAR) enlarging n x n to 32 x 32 (8U fixed point, 11-bit weights): the
+    // horizontal pass per sampled row in int (kept >> 4, as VResizeLinear<uchar> uses it), the
+    // vertical pass ((b0 * (h0 >> 4)) >> 16) + ((b1 * (h1 >> 4)) >> 16) + 2) >> 2
+    const LinearTable& t = linearTable(n);
+    int16_t hor[3][kSide][kSide];  // [plane][sampled row][dx], h >> 4
+    int16_t line[3][kSide];
+    for(int j = 0; j < n; ++j)
+    {
+      sampleRow(j, line[0], line[1], line[2]);
+      for(int p = 0; p < 3; ++p)
+      {
+        int16_t g0[kSide], g1[kSide];  // gathered, then multiplied in vectors
+        for(int dx = 0; dx < kSide; ++dx)
+          g0[dx] = line[p][t.ofs0[dx]], g1[dx] = line[p][t.ofs1[dx]];
+        for(int dx = 0; dx < kSide; ++dx)
+          hor[p][j][dx] = static_cast<int16_t>((g0[dx] * t.a0[dx] + g1[dx] * t.a1[dx]) >> 4);
+      }
+    }
+    int16_t out[3][kSide];
+    for(int dy = 0; dy < kSide; ++dy, dst += 3 * kSide)
+    {
+      const int b0 = t.b0[dy], b1 = t.b1[dy];
+      for(int p = 0; p < 3; ++p)
+      {
+        const int16_t* h0 = hor[p][t.row0[dy]];
+        const int16_t* h1 = hor[p][t.row1[dy]];
+        for(int dx = 0; dx < kSide; ++dx)
+          out[p][dx] = static_cast<int16_t>(std::clamp((((b0 * h0[dx]) >> 16) + ((b1 * h1[dx]) >> 16) + 2) >> 2, 0, 255));
+      }
+      convertRow(out[0], out[1], out[2], dst);
+    }
+  }
+}
+
+void PatchExtractor::extractBoxReference(const Image& image, int x0, int y0, int s, BallPatch& patch)
 {
   patch.originX = static_cast<float>(x0);
   patch.originY = static_cast<float>(y0);
@@ -77,6 +311,7 @@ void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallP
 void PatchExtractor::extract(const Image& image, const BallCandidates& candidates, BallPatches& out)
 {
   out.patches.resize(candidates.candidates.size());
+  const bool reference = useReference();
   for(size_t i = 0; i < candidates.candidates.size(); ++i)
   {
     const BallCandidate& c = candidates.candidates[i];
@@ -84,7 +319,10 @@ void PatchExtractor::extract(const Image& image, const BallCandidates& candidate
     const int s = std::clamp(static_cast<int>(std::lround(side)), std::max(2, params.minBoxSize), 4096);
     const int x0 = static_cast<int>(std::lround(c.x - 0.5f * s));
     const int y0 = static_cast<int>(std::lround(c.y - 0.5f * s));
-    extractBox(image, x0, y0, s, out.patches[i]);
+    if(reference)
+      extractBoxReference(image, x0, y0, s, out.patches[i]);
+    else
+      extractBox(image, x0, y0, s, out.patches[i]);
     out.patches[i].candidateIndex = static_cast<int>(i);
   }
 }

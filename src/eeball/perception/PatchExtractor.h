@@ -5,6 +5,14 @@
 // converted to RGB (full-range BT.601 YCbCr, as image/YuyvConversion). Parts outside the
 // image are filled with a neutral value. The patch keeps the exact box it was cut from, so
 // patch coordinates map back: image = origin + patch * size / 32.
+//
+// extractBox samples the YUYV image directly into the patch with integer arithmetic that
+// reproduces OpenCV's cv::resize (INTER_AREA at integer factors, INTER_LINEAR's fixed-point
+// weights) and cv::cvtColor(COLOR_YCrCb2RGB) bit for bit; extractBoxReference is the former
+// implementation (a box buffer plus those two OpenCV calls), kept for parity checks and A/B
+// benchmarks (setUseReference switches extract() to it, process-wide).
+#include <array>
+#include <cstdint>
 #include <vector>
 
 #include <opencv2/core.hpp>
@@ -36,10 +44,28 @@ public:
   void extract(const Image& image, const BallCandidates& candidates, BallPatches& out);
   /// One patch for a box (origin x0, y0, side s in px), also used by tests.
   void extractBox(const Image& image, int x0, int y0, int s, BallPatch& patch);
+  /// The former implementation (box buffer, cv::resize, cv::cvtColor): the same bytes, slower.
+  void extractBoxReference(const Image& image, int x0, int y0, int s, BallPatch& patch);
+
+  /// extract() uses extractBoxReference instead (all extractors of the process; benchmarks only).
+  static void setUseReference(bool reference);
+  static bool useReference();
 
 private:
+  /// OpenCV's INTER_LINEAR fixed-point tables for enlarging n (< 32) samples to 32.
+  struct LinearTable
+  {
+    bool ready = false;
+    std::array<int16_t, 32> ofs0{}, ofs1{};  ///< sample indices (clamped to 0..n-1)
+    std::array<int16_t, 32> a0{}, a1{};      ///< horizontal weights (sum 2048)
+    std::array<int16_t, 32> b0{}, b1{};      ///< vertical weights (of the unclamped position)
+    std::array<int16_t, 32> row0{}, row1{};  ///< sample rows (clipped to 0..n-1)
+  };
+  const LinearTable& linearTable(int n);
+
   std::vector<uint8_t> boxBuffer;  ///< reused buffers
   cv::Mat yuv32;
   std::vector<int> xs;
+  std::array<LinearTable, 32> linear_;
 };
 }  // namespace eeball

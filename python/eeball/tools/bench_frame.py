@@ -1,0 +1,132 @@
+"""Frame benchmark: what one camera frame costs in the perception process.
+
+Renders simulator scenes (top and bottom image each; cached under
+``data/bench_frames/<seed>-<frames>``), runs ``frame_bench`` (C++, the real module graph in one
+process: every frame encoded as an image_t message and fed as raw bytes through the
+ModuleManager, as the perception process does) for every CNN level it supports, and reports per
+camera the median and p99 of the whole frame and the median of each module, next to the
+reference: one OpenCV ``cvtColor(COLOR_YUV2RGB_YUYV)`` of a 640x480 frame, timed in the same
+process. See docs/frame-cost.md.
+
+  eeball-bench-frame [--frames N] [--seed S] [--json] [--levels avx2,sse42[,scalar]] [--ab]
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import shlex
+import subprocess
+import sys
+from pathlib import Path
+
+from eeball import paths
+
+
+def cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    import platform
+    return platform.processor() or "unknown"
+
+
+def find_exe(explicit: str | None) -> Path:
+    if explicit:
+        return Path(explicit)
+    root = paths.root()
+    for c in [paths.bin_dir() / "frame_bench", *sorted(root.glob("build*/bin/frame_bench"))]:
+        if c.exists():
+            return c
+    sys.exit("frame_bench not found: build it (ninja -C build frame_bench) or pass --bench-exe")
+
+
+def render(seed: int, frames: int) -> Path:
+    """The simulator's frames (both cameras), rendered once and cached."""
+    out = paths.root() / "data" / "bench_frames" / f"{seed}-{frames}"
+    if (out / "frames.jsonl").is_file():
+        return out
+    tmp = out.with_name(out.name + ".tmp")
+    exe = Path(sys.executable).with_name("eeball-simulate")
+    cmd = [str(exe) if exe.exists() else "eeball-simulate", "--seed", str(seed), "--frames", str(frames),
+           "--out", str(tmp), "--quiet"]
+    subprocess.run(cmd, check=True)
+    tmp.rename(out)
+    return out
+
+
+def table(res: dict) -> str:
+    ref = res["reference_us_median"]
+    lines = [f"CPU: {res['cpu']}",
+             f"command: {res['command']}",
+             f"seed {res['seed']}, {res['frames']} scenes ({res['frames_top']} top 640x480, "
+             f"{res['frames_bottom']} bottom 320x240 frames)",
+             f"reference: cvtColor(YUYV->RGB) 640x480, median {ref:.1f} us", ""]
+    groups = [("", res["levels"])]
+    if "levels_reference_patches" in res:
+        groups.append(("(former patches) ", res["levels_reference_patches"]))
+    order = None
+    for _, levels in groups:
+        for cams in levels.values():
+            order = order or cams["top"]["module_order"]
+    hdr = f"{'level':<26}{'camera':<8}{'median':>9}{'x ref':>7}{'p99':>9} | " + " ".join(f"{m[:14]:>14}" for m in order)
+    lines += [hdr, "-" * len(hdr)]
+    for prefix, levels in groups:
+        for level, cams in levels.items():
+            for cam in ("top", "bottom"):
+                c = cams[cam]
+                mods = " ".join(f"{c['modules_us_median'].get(m, 0.0):>14.1f}" for m in order)
+                lines.append(f"{prefix + level:<26}{cam:<8}{c['frame_us_median']:>9.1f}{c['frame_us_median'] / ref:>7.2f}"
+                             f"{c['frame_us_p99']:>9.1f} | {mods}")
+    if "ab" in res:
+        lines.append("")
+        lines.append(f"A/B check (same percepts and patch bytes): {res['ab']['percept_mismatches']} percept, "
+                     f"{res['ab']['patch_mismatches']} patch mismatches")
+    lines.append("(us; medians per module; frame = ModuleManager::runFrame from the image_t bytes)")
+    return "\n".join(lines)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--frames", type=int, default=300, help="simulator scenes (a top and a bottom frame each), >= 300")
+    ap.add_argument("--seed", type=int, default=7)
+    ap.add_argument("--json", action="store_true", help="print one JSON object on stdout")
+    ap.add_argument("--levels", help="CNN levels, comma separated, or 'all' (default: every supported but scalar)")
+    ap.add_argument("--ab", action="store_true", help="also run the former patch extraction, check identical results")
+    ap.add_argument("--config", help="perception modules file (default: the pose-in-image config)")
+    ap.add_argument("--bench-exe", help="the frame_bench binary (default: build*/bin/frame_bench)")
+    ap.add_argument("--taskset", default="", help="pin to this CPU list (taskset -c), e.g. 0")
+    args = ap.parse_args(argv)
+
+    exe = find_exe(args.bench_exe)
+    sim = render(args.seed, args.frames)
+    config = args.config or str(paths.pose_in_image_config())
+    cmd = [str(exe), "--sim", str(sim), "--config", config, "--json"]
+    if args.levels:
+        cmd += ["--levels", args.levels]
+    if args.ab:
+        cmd.append("--ab")
+    if args.taskset:
+        cmd = ["taskset", "-c", args.taskset] + cmd
+    proc = subprocess.run(cmd, capture_output=True, text=True, cwd=paths.data_root())
+    if proc.returncode not in (0, 1) or not proc.stdout.strip():
+        sys.stderr.write(proc.stderr)
+        sys.exit(f"frame_bench failed ({proc.returncode})")
+    res = json.loads(proc.stdout)
+    res = {"cpu": cpu_model(),
+           "command": " ".join(shlex.quote(a) for a in ["eeball-bench-frame", *(argv if argv is not None else sys.argv[1:])]),
+           "bench_command": " ".join(shlex.quote(a) for a in cmd),
+           **res, "seed": args.seed, "frames": args.frames}
+    if args.json:
+        print(json.dumps(res, indent=2))
+    else:
+        print(table(res))
+        print()
+        print(json.dumps(res))
+    return 1 if proc.returncode == 1 else 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())

@@ -1,0 +1,469 @@
+// frame_bench: the perception process's whole module graph per frame, in one process, on
+// simulator frames. Every frame is encoded as the image_t message the camera would publish
+// (YUYV, with the frame's pose) and its raw bytes go in as IncomingImage through the
+// ModuleManager, as in src/eeball/processes/perception.cpp (one graph per camera). One graph
+// pair per CNN level; the variants run frame by frame in rotating order, so that they share
+// the machine's state. The reference: one OpenCV cvtColor(COLOR_YUV2RGB_YUYV) of a 640x480
+// frame, measured in the same loop. Output: a table, or one JSON object (--json).
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+#include <iostream>
+#include <map>
+#include <memory>
+#include <set>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+#include <opencv2/core/utility.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "eeball/cnn/BallNetwork.h"
+#include "eeball/framework/Config.h"
+#include "eeball/framework/ModuleManager.h"
+#include "eeball/image/YuyvConversion.h"
+#include "eeball/perception/PatchExtractor.h"
+#include "eeball/representations/BallPatches.h"
+#include "eeball/representations/BallPercept.h"
+#include "eeball/representations/FrameTiming.h"
+#include "eeball/representations/ImageStatus.h"
+#include "eeball/representations/IncomingImage.h"
+#include "spl/image_t.hpp"
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+using Clock = std::chrono::steady_clock;
+
+namespace
+{
+void usage()
+{
+  std::cerr <<
+    "usage: frame_bench --sim DIR [--config FILE] [--levels LIST] [--limit N] [--ab] [--json]\n"
+    "  --sim DIR      simulator output (eeball-simulate --out DIR): DIR/frames.jsonl, both cameras\n"
+    "  --config FILE  the perception process's modules file (default\n"
+    "                 config/perception.pose_in_image.modules.toml: the pose comes with each image)\n"
+    "  --levels LIST  CNN levels, comma separated (default: every supported level but scalar; 'all')\n"
+    "  --limit N      only the first N records of frames.jsonl\n"
+    "  --ab           also run every level with the former patch extraction (PatchExtractor's\n"
+    "                 reference path) and check that percepts and patches are identical\n"
+    "  --json         one JSON object on stdout instead of the table\n"
+    "  --check-patches  only compare PatchExtractor's extraction with its reference path on random\n"
+    "                 images and boxes (every side 2..300, inside, at the borders, outside); exit 1 on a difference\n";
+}
+
+double median(std::vector<double> v);
+
+/// PatchExtractor::extractBox against extractBoxReference (the former OpenCV path), byte for byte.
+int checkPatches()
+{
+  cv::RNG rng(12345);
+  long boxes = 0, differ = 0;
+  for(int img = 0; img < 6; ++img)
+  {
+    const int w = img % 2 ? 320 : 640, h = img % 2 ? 240 : 480;
+    Image image;
+    image.yuyv.create(h, w, CV_8UC2);
+    if(img < 2)
+      rng.fill(image.yuyv, cv::RNG::UNIFORM, 0, 256);  // noise: every rounding case
+    else
+    {
+      cv::Mat bgr(h, w, CV_8UC3);
+      rng.fill(bgr, cv::RNG::UNIFORM, 0, 256);
+      cv::GaussianBlur(bgr, bgr, cv::Size(0, 0), 1.0 + img);
+      eeball::bgrToYuyv(bgr, image.yuyv);
+    }
+    eeball::PatchExtractor ex;
+    ex.params.fillValue = img == 3 ? 0 : (img == 4 ? 255 : 128);
+    BallPatch a, b;
+    for(int s = 2; s <= 300; ++s)
+      for(int k = 0; k < 12; ++k)
+      {
+        const int x0 = rng.uniform(-s - 4, w + 4), y0 = rng.uniform(-s - 4, h + 4);
+        ex.extractBox(image, x0, y0, s, a);
+        ex.extractBoxReference(image, x0, y0, s, b);
+        ++boxes;
+        if(a.rgb != b.rgb)
+        {
+          if(++differ <= 5)
+            std::fprintf(stderr, "frame_bench: patch differs: image %d, box (%d, %d) side %d\n", img, x0, y0, s);
+        }
+      }
+  }
+  Image empty;
+  BallPatch a, b;
+  eeball::PatchExtractor ex;
+  ex.extractBox(empty, 0, 0, 20, a);
+  ex.extractBoxReference(empty, 0, 0, 20, b);
+  differ += a.rgb != b.rgb;
+  std::printf("check-patches: %ld boxes, %ld differ\n", boxes + 1, differ);
+  // per-patch cost of both paths inside the image, by box side (the candidates' sizes)
+  {
+    Image image;
+    cv::Mat bgr(480, 640, CV_8UC3);
+    rng.fill(bgr, cv::RNG::UNIFORM, 0, 256);
+    eeball::bgrToYuyv(bgr, image.yuyv);
+    eeball::PatchExtractor px;
+    for(const int s : {12, 24, 31, 32, 48, 64, 100, 128})
+    {
+      double us[2];
+      std::vector<double> t[2];
+      for(int k = 0; k < 800; ++k)  // alternating, in rotating order
+        for(int q = 0; q < 2; ++q)
+        {
+          const int r = (k + q) % 2;
+          const auto t0 = Clock::now();
+          if(r == 0)
+            px.extractBox(image, 100 + k % 200, 100, s, a);
+          else
+            px.extractBoxReference(image, 100 + k % 200, 100, s, b);
+          t[r].push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+        }
+      us[0] = median(t[0]);
+      us[1] = median(t[1]);
+      std::printf("  side %3d: extractBox %.2f us, reference %.2f us (%.2f x)\n", s, us[0], us[1], us[0] / us[1]);
+    }
+  }
+  return differ ? 1 : 0;
+}
+
+double num(const json& j, const char* key, double def)
+{
+  auto it = j.find(key);
+  return it != j.end() && it->is_number() ? it->get<double>() : def;
+}
+
+struct Message
+{
+  int camera = 0;
+  std::vector<uint8_t> bytes;
+};
+
+double median(std::vector<double> v)
+{
+  if(v.empty())
+    return 0.0;
+  std::sort(v.begin(), v.end());
+  const size_t k = v.size() / 2;
+  return v.size() % 2 ? v[k] : 0.5 * (v[k - 1] + v[k]);
+}
+
+double percentile(std::vector<double> v, double p)
+{
+  if(v.empty())
+    return 0.0;
+  std::sort(v.begin(), v.end());
+  const double idx = p * (v.size() - 1);
+  const size_t lo = static_cast<size_t>(std::floor(idx)), hi = static_cast<size_t>(std::ceil(idx));
+  return v[lo] + (v[hi] - v[lo]) * (idx - lo);
+}
+
+struct CameraStats
+{
+  std::vector<double> frame;
+  std::map<std::string, std::vector<double>> modules;
+  std::vector<std::string> order;
+};
+
+struct Variant
+{
+  std::string level;
+  bool reference = false;  ///< the former patch extraction
+  std::unique_ptr<eeball::framework::ModuleManager> graphs[2];
+  IncomingImage* incoming[2] = {nullptr, nullptr};
+  const BallPercept* percept[2] = {nullptr, nullptr};
+  const BallPatches* patches[2] = {nullptr, nullptr};
+  const ImageStatus* status[2] = {nullptr, nullptr};
+  CameraStats stats[2];
+  std::string name() const { return reference ? level + "/reference-patches" : level; }
+};
+
+bool samePercept(const BallPercept& a, const BallPercept& b)
+{
+  return a.seen == b.seen && a.status == b.status && a.positionInImage == b.positionInImage &&
+         a.radiusInImage == b.radiusInImage && a.confidence == b.confidence && a.candidates == b.candidates &&
+         a.candidatesTried == b.candidatesTried && a.earlyExits == b.earlyExits;
+}
+
+bool samePatches(const BallPatches& a, const BallPatches& b)
+{
+  if(a.patches.size() != b.patches.size())
+    return false;
+  for(size_t i = 0; i < a.patches.size(); ++i)
+    if(a.patches[i].rgb != b.patches[i].rgb || a.patches[i].originX != b.patches[i].originX ||
+       a.patches[i].originY != b.patches[i].originY || a.patches[i].size != b.patches[i].size)
+      return false;
+  return true;
+}
+}  // namespace
+
+int main(int argc, char** argv)
+{
+  std::string simDir, configFile = "config/perception.pose_in_image.modules.toml", levelsArg;
+  long limit = -1;
+  bool jsonOut = false, ab = false;
+  for(int i = 1; i < argc; ++i)
+  {
+    const std::string a = argv[i];
+    auto next = [&]() -> std::string {
+      if(i + 1 >= argc)
+      {
+        std::cerr << "frame_bench: " << a << " needs a value\n";
+        usage();
+        std::exit(2);
+      }
+      return argv[++i];
+    };
+    if(a == "--help" || a == "-h")
+    {
+      usage();
+      return 0;
+    }
+    else if(a == "--sim")
+      simDir = next();
+    else if(a == "--config")
+      configFile = next();
+    else if(a == "--levels")
+      levelsArg = next();
+    else if(a == "--limit")
+      limit = std::atol(next().c_str());
+    else if(a == "--ab")
+      ab = true;
+    else if(a == "--json")
+      jsonOut = true;
+    else if(a == "--check-patches")
+      return checkPatches();
+    else
+    {
+      std::cerr << "frame_bench: unknown option " << a << "\n";
+      usage();
+      return 2;
+    }
+  }
+  if(simDir.empty())
+  {
+    usage();
+    return 2;
+  }
+  cv::setNumThreads(1);  // as the perception process
+
+  try
+  {
+    // CNN levels: those asked for, each must be supported
+    std::vector<std::string> levels;
+    for(const auto lv : {eeball::cnn::Level::avx2, eeball::cnn::Level::sse42, eeball::cnn::Level::scalar})
+    {
+      const std::string name = eeball::cnn::levelName(lv);
+      const bool wanted = levelsArg.empty() ? lv != eeball::cnn::Level::scalar
+                                            : levelsArg == "all" || ("," + levelsArg + ",").find("," + name + ",") != std::string::npos;
+      if(wanted && eeball::cnn::levelSupported(lv))
+        levels.push_back(name);
+      else if(wanted && !levelsArg.empty() && levelsArg != "all")
+        throw std::runtime_error("level " + name + " is not supported by this build or CPU");
+    }
+    if(levels.empty())
+      throw std::runtime_error("no CNN level to run");
+
+    // the frames as image_t messages
+    std::ifstream in(fs::path(simDir) / "frames.jsonl");
+    if(!in)
+      throw std::runtime_error("cannot read " + (fs::path(simDir) / "frames.jsonl").string());
+    std::vector<Message> messages;
+    std::vector<cv::Mat> topYuyv;  // for the reference conversion
+    std::string line;
+    int64_t frameIds[2] = {0, 0};
+    while(std::getline(in, line) && (limit < 0 || static_cast<long>(messages.size()) < limit))
+    {
+      if(line.find_first_not_of(" \t\r") == std::string::npos)
+        continue;
+      const json j = json::parse(line);
+      const cv::Mat bgr = cv::imread((fs::path(simDir) / j.at("file").get<std::string>()).string(), cv::IMREAD_COLOR);
+      if(bgr.empty())
+        throw std::runtime_error("cannot read " + j.at("file").get<std::string>());
+      cv::Mat yuyv;
+      eeball::bgrToYuyv(bgr, yuyv);
+      spl::image_t msg{};
+      const int camera = static_cast<int>(num(j, "camera", 0)) == 1 ? 1 : 0;
+      msg.utime = static_cast<int64_t>(num(j, "utime", 0));
+      msg.frame_id = ++frameIds[camera];  // increasing per camera, as a publisher's
+      msg.camera = static_cast<int8_t>(camera);
+      msg.width = yuyv.cols;
+      msg.height = yuyv.rows;
+      msg.row_stride = yuyv.cols * 2;
+      msg.pixel_format = spl::image_t::FORMAT_YUYV;
+      msg.fx = num(j, "fx", 0);
+      msg.fy = num(j, "fy", 0);
+      msg.cx = num(j, "cx", 0);
+      msg.cy = num(j, "cy", 0);
+      for(int k = 0; k < 9; ++k)
+        msg.rotation[k] = j.at("rotation").at(k).get<double>();
+      for(int k = 0; k < 3; ++k)
+        msg.translation[k] = j.at("translation").at(k).get<double>();
+      msg.size = static_cast<int32_t>(yuyv.total() * 2);
+      msg.data.assign(yuyv.data, yuyv.data + msg.size);
+      Message m;
+      m.camera = camera;
+      m.bytes.resize(static_cast<size_t>(msg.getEncodedSize()));
+      if(msg.encode(m.bytes.data(), 0, static_cast<int>(m.bytes.size())) < 0)
+        throw std::runtime_error("image_t encoding failed");
+      messages.push_back(std::move(m));
+      if(camera == 0 && yuyv.cols == 640 && yuyv.rows == 480 && topYuyv.size() < 8)
+        topYuyv.push_back(yuyv);
+    }
+    if(messages.empty())
+      throw std::runtime_error("no frames in " + simDir);
+    if(topYuyv.empty())
+      topYuyv.push_back(cv::Mat(480, 640, CV_8UC2, cv::Scalar(128, 128)));
+
+    // one graph pair per variant, from the process's config with the level set
+    const toml::table base = eeball::framework::parseConfigFile(configFile);
+    std::vector<std::unique_ptr<Variant>> variants;
+    for(const std::string& level : levels)
+      for(int r = 0; r < (ab ? 2 : 1); ++r)
+      {
+        auto v = std::make_unique<Variant>();
+        v->level = level;
+        v->reference = r == 1;
+        toml::table config = base;
+        if(!config.contains("parameters"))
+          config.insert("parameters", toml::table{});
+        toml::table& params = *config["parameters"].as_table();
+        if(!params.contains("EarlyExitBallDetector"))
+          params.insert("EarlyExitBallDetector", toml::table{});
+        params["EarlyExitBallDetector"].as_table()->insert_or_assign("level", level);
+        for(int c = 0; c < 2; ++c)
+        {
+          v->graphs[c] = std::make_unique<eeball::framework::ModuleManager>(configFile, config,
+                                                                           std::set<std::string>{"IncomingImage", "RobotStates"});
+          eeball::framework::Blackboard& bb = v->graphs[c]->blackboard();
+          v->incoming[c] = &bb.get<IncomingImage>("IncomingImage");
+          v->status[c] = &bb.get<ImageStatus>("ImageStatus");
+          if(v->graphs[c]->hasProvider("BallPercept"))
+            v->percept[c] = &bb.get<BallPercept>("BallPercept");
+          if(v->graphs[c]->hasProvider("BallPatches"))
+            v->patches[c] = &bb.get<BallPatches>("BallPatches");
+        }
+        variants.push_back(std::move(v));
+      }
+
+    // frame by frame: every variant (rotating order), then the reference conversion
+    std::vector<double> reference;
+    cv::Mat rgb;
+    long rejected = 0, perceptMismatches = 0, patchMismatches = 0, seen[2] = {0, 0}, processed[2] = {0, 0};
+    for(size_t f = 0; f < messages.size(); ++f)
+    {
+      const Message& m = messages[f];
+      for(size_t k = 0; k < variants.size(); ++k)
+      {
+        Variant& v = *variants[(f + k) % variants.size()];
+        *v.incoming[m.camera] = IncomingImage{m.bytes.data(), m.bytes.size(),
+                                              m.camera ? CameraId::bottom : CameraId::top, 0};
+        eeball::PatchExtractor::setUseReference(v.reference);
+        const auto t0 = Clock::now();
+        v.graphs[m.camera]->runFrame();
+        const auto t1 = Clock::now();
+        eeball::PatchExtractor::setUseReference(false);
+        if(!v.status[m.camera]->accepted)
+        {
+          ++rejected;
+          continue;
+        }
+        CameraStats& s = v.stats[m.camera];
+        s.frame.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+        const FrameTiming& timing = v.graphs[m.camera]->timing();
+        if(s.order.empty())
+          s.order = timing.moduleNames;
+        for(size_t i = 0; i < timing.moduleNames.size(); ++i)
+          s.modules[timing.moduleNames[i]].push_back(timing.moduleMicros[i]);
+      }
+      // identical results: each level's reference-patch twin
+      for(size_t k = 0; ab && k + 1 < variants.size(); k += 2)
+      {
+        const Variant &a = *variants[k], &b = *variants[k + 1];
+        if(a.percept[m.camera] && !samePercept(*a.percept[m.camera], *b.percept[m.camera]))
+          ++perceptMismatches;
+        if(a.patches[m.camera] && !samePatches(*a.patches[m.camera], *b.patches[m.camera]))
+          ++patchMismatches;
+      }
+      if(variants[0]->percept[m.camera] && variants[0]->status[m.camera]->accepted)
+      {
+        ++processed[m.camera];
+        seen[m.camera] += variants[0]->percept[m.camera]->seen ? 1 : 0;
+      }
+      if(m.camera == 0)
+      {
+        const cv::Mat& src = topYuyv[f % topYuyv.size()];
+        const auto t0 = Clock::now();
+        cv::cvtColor(src, rgb, cv::COLOR_YUV2RGB_YUYV);
+        const auto t1 = Clock::now();
+        reference.push_back(std::chrono::duration<double, std::micro>(t1 - t0).count());
+      }
+    }
+
+    json out = {{"reference_us_median", median(reference)},
+                {"reference", "cv::cvtColor(COLOR_YUV2RGB_YUYV), 640x480, one call, same process"},
+                {"messages", messages.size()},
+                {"frames_top", processed[0]},
+                {"frames_bottom", processed[1]},
+                {"balls_seen_top", seen[0]},
+                {"balls_seen_bottom", seen[1]},
+                {"rejected", rejected},
+                {"config", configFile}};
+    if(ab)
+      out["ab"] = {{"percept_mismatches", perceptMismatches}, {"patch_mismatches", patchMismatches}};
+    json lv = json::object(), refLv = json::object();
+    for(const auto& v : variants)
+    {
+      json cams = json::object();
+      for(int c = 0; c < 2; ++c)
+      {
+        const CameraStats& s = v->stats[c];
+        json mods = json::object();
+        for(const std::string& name : s.order)
+          mods[name] = median(s.modules.at(name));
+        cams[c ? "bottom" : "top"] = {{"frames", s.frame.size()},
+                                      {"frame_us_median", median(s.frame)},
+                                      {"frame_us_p99", percentile(s.frame, 0.99)},
+                                      {"modules_us_median", mods},
+                                      {"module_order", s.order}};
+      }
+      (v->reference ? refLv : lv)[v->level] = cams;
+    }
+    out["levels"] = lv;
+    if(ab)
+      out["levels_reference_patches"] = refLv;
+
+    if(jsonOut)
+    {
+      std::cout << out.dump(2) << "\n";
+      return perceptMismatches || patchMismatches ? 1 : 0;
+    }
+    std::printf("frames: %zu messages (%ld top, %ld bottom processed), reference cvtColor(YUYV->RGB) 640x480: %.1f us median\n",
+                messages.size(), processed[0], processed[1], median(reference));
+    for(const auto& v : variants)
+      for(int c = 0; c < 2; ++c)
+      {
+        const CameraStats& s = v->stats[c];
+        const double fm = median(s.frame);
+        std::printf("%-28s %-6s frame median %8.1f us (%.2f x ref)  p99 %8.1f us |", v->name().c_str(),
+                    c ? "bottom" : "top", fm, fm / std::max(1e-9, median(reference)), percentile(s.frame, 0.99));
+        for(const std::string& name : s.order)
+          std::printf(" %s %.1f", name.c_str(), median(s.modules.at(name)));
+        std::printf("\n");
+      }
+    if(ab)
+      std::printf("A/B check: %ld percept mismatches, %ld patch mismatches\n", perceptMismatches, patchMismatches);
+    return perceptMismatches || patchMismatches ? 1 : 0;
+  }
+  catch(const std::exception& e)
+  {
+    std::fprintf(stderr, "frame_bench: %s\n", e.what());
+    return 2;
+  }
+}
