@@ -45,3 +45,7 @@ target_compile_definitions(perception_camera_matrix_test PRIVATE TEST_TMP_DIR="$
 foreach(c interpolated missing_stale_invalid calibration with_image_receiver)
   add_test(NAME perception.camera_matrix.${c} COMMAND perception_camera_matrix_test ${c})
 endforeach()
+
+# the fast patch extraction (YUYV sampled straight into the patch, AVX2 where built) is byte for
+# byte the former OpenCV path on random images and boxes at every side, inside and at the borders
+add_test(NAME perception.patches.fast_equals_reference COMMAND frame_bench --check-patches)
