@@ -12,7 +12,7 @@ if(NOT EEBALL_CNN_MAX_LEVEL STREQUAL "avx2")
 endif()
 
 # Every installed program answers --help with its usage and exit code 0.
-foreach(program perception localization behaviour cnn_infer cnn_bench extract_candidates camera_matrix camera frame_bench)
+foreach(program perception localization behaviour cnn_infer cnn_bench extract_candidates camera_matrix camera frame_bench run_perception)
   add_test(NAME help.${program} COMMAND ${program} --help)
   set_tests_properties(help.${program} PROPERTIES PASS_REGULAR_EXPRESSION "usage: ${program}")
 endforeach()
