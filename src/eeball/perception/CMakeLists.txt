@@ -28,7 +28,7 @@ eeball_module_library(perception
   LINKS eeball_representations eeball_perception_core eeball_kinematics eeball_cnn ${OpenCV_LIBS} Eigen3::Eigen)
 
 # runs the modules themselves through the framework's ModuleManager
-eeball_binary(extract_candidates SOURCES tools/ExtractCandidates.cpp LINKS eeball_perception ${OpenCV_LIBS})
-eeball_binary(run_perception SOURCES tools/RunPerception.cpp LINKS eeball_perception ${OpenCV_LIBS})
+eeball_binary(extract_candidates SOURCES tools/ExtractCandidates.cpp tools/SimFrames.cpp LINKS eeball_perception ${OpenCV_LIBS})
+eeball_binary(run_perception SOURCES tools/RunPerception.cpp tools/SimFrames.cpp LINKS eeball_perception ${OpenCV_LIBS})
 # the perception process's graph from the raw image_t bytes, per frame and module (eeball-bench-frame)
-eeball_binary(frame_bench SOURCES tools/FrameBench.cpp LINKS eeball_infrastructure eeball_perception eeball_process ${OpenCV_LIBS})
+eeball_binary(frame_bench SOURCES tools/FrameBench.cpp tools/SimFrames.cpp LINKS eeball_infrastructure eeball_perception eeball_process ${OpenCV_LIBS})

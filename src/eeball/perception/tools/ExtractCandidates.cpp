@@ -23,6 +23,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "SimFrames.h"
 #include "eeball/framework/Config.h"
 #include "eeball/framework/ModuleManager.h"
 #include "eeball/image/YuyvConversion.h"
@@ -67,77 +68,9 @@ void usage()
     "  --only TEXT     only frames whose file name contains TEXT\n";
 }
 
-struct Frame
-{
-  std::string file;
-  int64_t frameId = -1, utime = 0;
-  int camera = 0;
-  double fx = 0, fy = 0, cx = 0, cy = 0;
-  double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
-  double t[3] = {0, 0, 0};
-  bool poseOk = false;
-  json groundTruth;
-};
-
-double num(const json& j, const char* key, double def = NAN)
-{
-  auto it = j.find(key);
-  if(it == j.end() || it->is_null())
-    return def;
-  if(it->is_number())
-    return it->get<double>();
-  return def;
-}
-
-void readPose(const json& j, Frame& f)
-{
-  f.fx = num(j, "fx");
-  f.fy = num(j, "fy");
-  f.cx = num(j, "cx");
-  f.cy = num(j, "cy");
-  f.camera = static_cast<int>(num(j, "camera", 0));
-  bool ok = std::isfinite(f.fx) && std::isfinite(f.fy) && std::isfinite(f.cx) && std::isfinite(f.cy);
-  auto r = j.find("rotation");
-  auto t = j.find("translation");
-  if(r != j.end() && r->is_array() && r->size() == 9 && t != j.end() && t->is_array() && t->size() == 3)
-  {
-    for(int i = 0; i < 9; ++i)
-      f.R[i] = (*r)[i].is_number() ? (*r)[i].get<double>() : NAN;
-    for(int i = 0; i < 3; ++i)
-      f.t[i] = (*t)[i].is_number() ? (*t)[i].get<double>() : NAN;
-  }
-  else
-    ok = false;
-  f.poseOk = ok;
-}
-
-std::vector<Frame> readSim(const fs::path& dir)
-{
-  std::ifstream in(dir / "frames.jsonl");
-  if(!in)
-    throw std::runtime_error("cannot read " + (dir / "frames.jsonl").string());
-  std::vector<Frame> frames;
-  std::string line;
-  int n = 0;
-  while(std::getline(in, line))
-  {
-    ++n;
-    if(line.find_first_not_of(" \t\r") == std::string::npos)
-      continue;
-    json j = json::parse(line, nullptr, false);
-    if(j.is_discarded() || !j.is_object() || !j.contains("file"))
-      throw std::runtime_error((dir / "frames.jsonl").string() + ":" + std::to_string(n) + ": not a frame object");
-    Frame f;
-    f.file = (dir / j["file"].get<std::string>()).string();
-    f.frameId = static_cast<int64_t>(num(j, "frame_id", -1));
-    f.utime = static_cast<int64_t>(num(j, "utime", 0));
-    readPose(j, f);
-    if(j.contains("ground_truth"))
-      f.groundTruth = j["ground_truth"];
-    frames.push_back(std::move(f));
-  }
-  return frames;
-}
+using eeball::tools::SimFrame;
+using Frame = SimFrame;
+double num(const json& j, const char* key, double def = NAN) { return eeball::tools::jsonNumber(j, key, def); }
 
 std::vector<Frame> readCoco(const fs::path& file, const fs::path& imageDir)
 {
@@ -166,7 +99,7 @@ std::vector<Frame> readCoco(const fs::path& file, const fs::path& imageDir)
     f.file = (imageDir / im.value("file_name", "")).string();
     f.frameId = im.value("id", static_cast<int64_t>(-1));
     f.utime = static_cast<int64_t>(num(im, "utime", 0));
-    readPose(im.contains("camera_pose") ? im["camera_pose"] : im, f);
+    eeball::tools::readPose(im.contains("camera_pose") ? im["camera_pose"] : im, f);
     json gt = {{"annotations", balls.count(f.frameId) ? balls[f.frameId] : json::array()}};
     f.groundTruth = gt;
     frames.push_back(std::move(f));
@@ -252,7 +185,7 @@ int main(int argc, char** argv)
   try
   {
     std::vector<Frame> frames = !simDir.empty()
-      ? readSim(simDir)
+      ? eeball::tools::readSimFrames(simDir)
       : readCoco(cocoFile, imageDir.empty() ? fs::path(cocoFile).parent_path() : fs::path(imageDir));
     if(!only.empty())
       frames.erase(std::remove_if(frames.begin(), frames.end(),
@@ -317,21 +250,7 @@ int main(int argc, char** argv)
         ++skipped;
         continue;
       }
-      eeball::bgrToYuyv(bgr, image.yuyv);
-      image.valid = true;
-      image.frameId = f.frameId;
-      image.utime = f.utime;
-      image.camera = f.camera == 1 ? CameraId::bottom : CameraId::top;
-      info.camera = image.camera;
-      info.width = bgr.cols;
-      info.height = bgr.rows;
-      info.fx = f.fx;
-      info.fy = f.fy;
-      info.cx = f.cx;
-      info.cy = f.cy;
-      info.valid = f.poseOk && f.fx > 0 && f.fy > 0;
-      matrix.setPose(f.R, f.t);
-      matrix.valid = f.poseOk && matrix.cameraToRobot.matrix().allFinite();
+      eeball::tools::fillRepresentations(f, bgr, image, info, matrix);
 
       std::vector<double> best(timing.moduleMicros.size(), 1e300);
       double bestTotal = 1e300;

@@ -25,6 +25,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "eeball/cnn/BallNetwork.h"
+#include "SimFrames.h"
 #include "eeball/framework/Config.h"
 #include "eeball/framework/ModuleManager.h"
 #include "eeball/image/YuyvConversion.h"
@@ -133,11 +134,6 @@ int checkPatches()
   return differ ? 1 : 0;
 }
 
-double num(const json& j, const char* key, double def)
-{
-  auto it = j.find(key);
-  return it != j.end() && it->is_number() ? it->get<double>() : def;
-}
 
 struct Message
 {
@@ -271,40 +267,33 @@ int main(int argc, char** argv)
       throw std::runtime_error("no CNN level to run");
 
     // the frames as image_t messages
-    std::ifstream in(fs::path(simDir) / "frames.jsonl");
-    if(!in)
-      throw std::runtime_error("cannot read " + (fs::path(simDir) / "frames.jsonl").string());
     std::vector<Message> messages;
     std::vector<cv::Mat> topYuyv;  // for the reference conversion
-    std::string line;
     int64_t frameIds[2] = {0, 0};
-    while(std::getline(in, line) && (limit < 0 || static_cast<long>(messages.size()) < limit))
+    for(const eeball::tools::SimFrame& f : eeball::tools::readSimFrames(simDir, limit))
     {
-      if(line.find_first_not_of(" \t\r") == std::string::npos)
-        continue;
-      const json j = json::parse(line);
-      const cv::Mat bgr = cv::imread((fs::path(simDir) / j.at("file").get<std::string>()).string(), cv::IMREAD_COLOR);
+      const cv::Mat bgr = cv::imread(f.file, cv::IMREAD_COLOR);
       if(bgr.empty())
-        throw std::runtime_error("cannot read " + j.at("file").get<std::string>());
+        throw std::runtime_error("cannot read " + f.file);
+      if(!f.poseOk)
+        throw std::runtime_error(f.file + ": no camera pose in frames.jsonl (the benchmark sends it in image_t)");
       cv::Mat yuyv;
       eeball::bgrToYuyv(bgr, yuyv);
       spl::image_t msg{};
-      const int camera = static_cast<int>(num(j, "camera", 0)) == 1 ? 1 : 0;
-      msg.utime = static_cast<int64_t>(num(j, "utime", 0));
+      const int camera = f.camera;
+      msg.utime = f.utime;
       msg.frame_id = ++frameIds[camera];  // increasing per camera, as a publisher's
       msg.camera = static_cast<int8_t>(camera);
       msg.width = yuyv.cols;
       msg.height = yuyv.rows;
       msg.row_stride = yuyv.cols * 2;
       msg.pixel_format = spl::image_t::FORMAT_YUYV;
-      msg.fx = num(j, "fx", 0);
-      msg.fy = num(j, "fy", 0);
-      msg.cx = num(j, "cx", 0);
-      msg.cy = num(j, "cy", 0);
-      for(int k = 0; k < 9; ++k)
-        msg.rotation[k] = j.at("rotation").at(k).get<double>();
-      for(int k = 0; k < 3; ++k)
-        msg.translation[k] = j.at("translation").at(k).get<double>();
+      msg.fx = f.fx;
+      msg.fy = f.fy;
+      msg.cx = f.cx;
+      msg.cy = f.cy;
+      std::copy(f.R, f.R + 9, msg.rotation);
+      std::copy(f.t, f.t + 3, msg.translation);
       msg.size = static_cast<int32_t>(yuyv.total() * 2);
       msg.data.assign(yuyv.data, yuyv.data + msg.size);
       Message m;

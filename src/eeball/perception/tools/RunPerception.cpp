@@ -17,6 +17,7 @@
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
 
+#include "SimFrames.h"
 #include "eeball/framework/Config.h"
 #include "eeball/framework/DataPaths.h"
 #include "eeball/framework/ModuleManager.h"
@@ -59,11 +60,6 @@ const char* statusName(BallPercept::Status s)
   return "?";
 }
 
-double num(const json& j, const char* key, double def = NAN)
-{
-  auto it = j.find(key);
-  return it != j.end() && it->is_number() ? it->get<double>() : def;
-}
 } // namespace
 
 int main(int argc, char** argv)
@@ -148,9 +144,7 @@ int main(int argc, char** argv)
     const BallPercept& percept = bb.get<BallPercept>("BallPercept");
     const FrameTiming& timing = graph.timing();
 
-    std::ifstream in(fs::path(simDir) / "frames.jsonl");
-    if(!in)
-      throw std::runtime_error("cannot read " + (fs::path(simDir) / "frames.jsonl").string());
+    const std::vector<eeball::tools::SimFrame> frames = eeball::tools::readSimFrames(simDir, limit);
     std::ofstream outStream;
     if(!outFile.empty())
     {
@@ -160,19 +154,10 @@ int main(int argc, char** argv)
     }
     std::ostream& out = outFile.empty() ? std::cout : outStream;
     long index = 0, skipped = 0, seen = 0;
-    for(std::string line; std::getline(in, line);)
+    for(const eeball::tools::SimFrame& f : frames)
     {
-      if(line.find_first_not_of(" \t\r") == std::string::npos)
-        continue;
-      if(limit >= 0 && index >= limit)
-        break;
-      const json f = json::parse(line, nullptr, false);
-      if(f.is_discarded() || !f.is_object() || !f.contains("file"))
-        throw std::runtime_error("frames.jsonl line " + std::to_string(index + 1) + ": not a frame object");
-      const std::string name = f["file"].get<std::string>();
-      const cv::Mat bgr = cv::imread((fs::path(simDir) / name).string(), cv::IMREAD_COLOR);
-      json rec = {{"index", index}, {"file", name}, {"frame_id", f.value("frame_id", -1)},
-                  {"camera", f.value("camera", 0)}};
+      const cv::Mat bgr = cv::imread(f.file, cv::IMREAD_COLOR);
+      json rec = {{"index", index}, {"file", f.name}, {"frame_id", f.frameId}, {"camera", f.camera}};
       ++index;
       if(bgr.empty() || bgr.cols % 2 != 0)
       {
@@ -182,28 +167,7 @@ int main(int argc, char** argv)
         ++skipped;
         continue;
       }
-      eeball::bgrToYuyv(bgr, image.yuyv);
-      image.valid = true;
-      image.frameId = static_cast<int64_t>(num(f, "frame_id", -1));
-      image.utime = static_cast<int64_t>(num(f, "utime", 0));
-      image.camera = info.camera = f.value("camera", 0) == 1 ? CameraId::bottom : CameraId::top;
-      info.width = bgr.cols;
-      info.height = bgr.rows;
-      info.fx = num(f, "fx");
-      info.fy = num(f, "fy");
-      info.cx = num(f, "cx");
-      info.cy = num(f, "cy");
-      info.valid = std::isfinite(info.fx) && std::isfinite(info.fy) && info.fx > 0 && info.fy > 0 &&
-                   std::isfinite(info.cx) && std::isfinite(info.cy);
-      std::vector<double> r(9, NAN), t(3, NAN);
-      if(f.contains("rotation") && f["rotation"].is_array() && f["rotation"].size() == 9 &&
-         f.contains("translation") && f["translation"].is_array() && f["translation"].size() == 3)
-      {
-        r = f["rotation"].get<std::vector<double>>();
-        t = f["translation"].get<std::vector<double>>();
-      }
-      matrix.setPose(r.data(), t.data());
-      matrix.valid = matrix.cameraToRobot.matrix().allFinite();
+      eeball::tools::fillRepresentations(f, bgr, image, info, matrix);
       graph.runFrame();
       seen += percept.seen;
       rec["seen"] = percept.seen;

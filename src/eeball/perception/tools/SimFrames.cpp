@@ -1,0 +1,89 @@
+#include "SimFrames.h"
+
+#include <cmath>
+#include <fstream>
+#include <stdexcept>
+
+#include "eeball/image/YuyvConversion.h"
+
+namespace eeball::tools
+{
+using nlohmann::json;
+namespace fs = std::filesystem;
+
+double jsonNumber(const json& j, const char* key, double def)
+{
+  auto it = j.find(key);
+  if(it == j.end() || it->is_null() || !it->is_number())
+    return def;
+  return it->get<double>();
+}
+
+void readPose(const json& j, SimFrame& f)
+{
+  f.fx = jsonNumber(j, "fx");
+  f.fy = jsonNumber(j, "fy");
+  f.cx = jsonNumber(j, "cx");
+  f.cy = jsonNumber(j, "cy");
+  f.camera = static_cast<int>(jsonNumber(j, "camera", 0)) == 1 ? 1 : 0;
+  bool ok = std::isfinite(f.fx) && std::isfinite(f.fy) && std::isfinite(f.cx) && std::isfinite(f.cy);
+  auto r = j.find("rotation");
+  auto t = j.find("translation");
+  if(r != j.end() && r->is_array() && r->size() == 9 && t != j.end() && t->is_array() && t->size() == 3)
+  {
+    for(int i = 0; i < 9; ++i)
+      f.R[i] = (*r)[i].is_number() ? (*r)[i].get<double>() : NAN;
+    for(int i = 0; i < 3; ++i)
+      f.t[i] = (*t)[i].is_number() ? (*t)[i].get<double>() : NAN;
+  }
+  else
+    ok = false;
+  f.poseOk = ok;
+}
+
+std::vector<SimFrame> readSimFrames(const fs::path& dir, long limit)
+{
+  const fs::path list = dir / "frames.jsonl";
+  std::ifstream in(list);
+  if(!in)
+    throw std::runtime_error("cannot read " + list.string());
+  std::vector<SimFrame> frames;
+  std::string line;
+  for(int n = 1; std::getline(in, line) && (limit < 0 || static_cast<long>(frames.size()) < limit); ++n)
+  {
+    if(line.find_first_not_of(" \t\r") == std::string::npos)
+      continue;
+    const json j = json::parse(line, nullptr, false);
+    if(j.is_discarded() || !j.is_object() || !j.contains("file") || !j["file"].is_string())
+      throw std::runtime_error(list.string() + ":" + std::to_string(n) + ": not a frame object");
+    SimFrame f;
+    f.name = j["file"].get<std::string>();
+    f.file = (dir / f.name).string();
+    f.frameId = static_cast<int64_t>(jsonNumber(j, "frame_id", -1));
+    f.utime = static_cast<int64_t>(jsonNumber(j, "utime", 0));
+    readPose(j, f);
+    if(j.contains("ground_truth"))
+      f.groundTruth = j["ground_truth"];
+    frames.push_back(std::move(f));
+  }
+  return frames;
+}
+
+void fillRepresentations(const SimFrame& f, const cv::Mat& bgr, Image& image, CameraInfo& info, CameraMatrix& matrix)
+{
+  eeball::bgrToYuyv(bgr, image.yuyv);
+  image.valid = true;
+  image.frameId = f.frameId;
+  image.utime = f.utime;
+  image.camera = info.camera = f.camera == 1 ? CameraId::bottom : CameraId::top;
+  info.width = bgr.cols;
+  info.height = bgr.rows;
+  info.fx = f.fx;
+  info.fy = f.fy;
+  info.cx = f.cx;
+  info.cy = f.cy;
+  info.valid = f.poseOk && f.fx > 0 && f.fy > 0;
+  matrix.setPose(f.R, f.t);
+  matrix.valid = f.poseOk && matrix.cameraToRobot.matrix().allFinite();
+}
+} // namespace eeball::tools
