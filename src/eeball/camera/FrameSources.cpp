@@ -1,5 +1,7 @@
 #include "eeball/camera/FrameSources.h"
 
+#include "eeball/kinematics/RobotStateJson.h"
+
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -51,62 +53,6 @@ bool isImageFile(const fs::path& p)
 }
 
 bool isJpeg(const std::vector<uint8_t>& b) { return b.size() > 3 && b[0] == 0xff && b[1] == 0xd8 && b[2] == 0xff; }
-
-kinematics::RobotState parseRobotState(const json& j)
-{
-  namespace k = eeball::kinematics;
-  if(!j.is_object())
-    throw std::runtime_error("robot_state must be an object");
-  k::RobotState s;
-  for(const auto& [key, value] : j.items())
-  {
-    if(key == "utime")
-    {
-      if(!value.is_number_integer())
-        throw std::runtime_error("robot_state.utime must be an integer");
-      s.utime = value.get<int64_t>();
-    }
-    else if(key == "joints")
-    {
-      if(!value.is_object())
-        throw std::runtime_error("robot_state.joints must be an object of joint name: radians");
-      for(const auto& [name, angle] : value.items())
-      {
-        int joint;
-        if(!k::jointFromName(name, joint))
-          throw std::runtime_error("robot_state.joints: unknown joint \"" + name + "\"");
-        s.joints[std::size_t(joint)] = number(angle, "robot_state.joints." + name);
-      }
-    }
-    else if(key == "imu")
-    {
-      if(!value.is_object())
-        throw std::runtime_error("robot_state.imu must be an object");
-      for(const auto& [name, v] : value.items())
-        if(name == "roll")
-          s.torsoRoll = number(v, "robot_state.imu.roll");
-        else if(name == "pitch")
-          s.torsoPitch = number(v, "robot_state.imu.pitch");
-        else
-          throw std::runtime_error("robot_state.imu." + name + ": unknown (expected roll, pitch)");
-    }
-    else if(key == "support")
-    {
-      const std::string v = value.is_string() ? value.get<std::string>() : "";
-      if(v == "left")
-        s.support = k::Support::left;
-      else if(v == "right")
-        s.support = k::Support::right;
-      else if(v == "both")
-        s.support = k::Support::both;
-      else
-        throw std::runtime_error("robot_state.support must be \"left\", \"right\" or \"both\"");
-    }
-    else
-      throw std::runtime_error("robot_state." + key + ": unknown (expected utime, joints, imu, support)");
-  }
-  return s;
-}
 
 Sidecar sidecarFrom(const json& j)
 {
@@ -169,7 +115,7 @@ Sidecar sidecarFrom(const json& j)
     s.hasPose = true;
   }
   if(j.contains("robot_state"))
-    s.robotState = parseRobotState(j["robot_state"]);
+    s.robotState = kinematics::robotStateFromJson(j["robot_state"], "robot_state");
   return s;
 }
 

@@ -18,6 +18,7 @@
 #include "eeball/framework/DataPaths.h"
 #include "eeball/kinematics/CameraCalibrationFile.h"
 #include "eeball/kinematics/NaoKinematics.h"
+#include "eeball/kinematics/RobotStateJson.h"
 
 namespace k = eeball::kinematics;
 using nlohmann::json;
@@ -33,58 +34,15 @@ const char* kUsage =
     "  --calibration  per-robot corrections (default: none; e.g. config/robot/calibration.toml)\n"
     "Exit codes: 0 ok, 2 usage or an unreadable/invalid state or calibration file.\n";
 
-double number(const json& j, const std::string& what)
-{
-  if(!j.is_number())
-    throw std::runtime_error(what + " must be a number");
-  const double v = j.get<double>();
-  if(!std::isfinite(v))
-    throw std::runtime_error(what + " must be finite");
-  return v;
-}
-
 k::RobotState readState(const std::string& path)
 {
   std::ifstream in(path);
   if(!in)
     throw std::runtime_error("cannot read " + path);
-  const json j = json::parse(in, nullptr, true, true);
-  k::RobotState s;
-  for(const auto& [key, value] : j.items())
-    if(key != "joints" && key != "imu" && key != "support")
-      throw std::runtime_error(path + ": unknown key \"" + key + "\" (expected joints, imu, support)");
-  if(j.contains("joints"))
-    for(const auto& [name, value] : j["joints"].items())
-    {
-      int joint;
-      if(!k::jointFromName(name, joint))
-        throw std::runtime_error(path + ": unknown joint \"" + name + "\" (NAO names: HeadYaw, HeadPitch, LHipYawPitch, ...;"
-                                 " RHipYawPitch is LHipYawPitch)");
-      s.joints[joint] = number(value, path + ": joints." + name);
-    }
-  if(j.contains("imu"))
-    for(const auto& [name, value] : j["imu"].items())
-    {
-      if(name == "roll")
-        s.torsoRoll = number(value, path + ": imu.roll");
-      else if(name == "pitch")
-        s.torsoPitch = number(value, path + ": imu.pitch");
-      else
-        throw std::runtime_error(path + ": unknown key imu." + name + " (expected roll, pitch)");
-    }
-  if(j.contains("support"))
-  {
-    const std::string support = j["support"].is_string() ? j["support"].get<std::string>() : "";
-    if(support == "left")
-      s.support = k::Support::left;
-    else if(support == "right")
-      s.support = k::Support::right;
-    else if(support == "both")
-      s.support = k::Support::both;
-    else
-      throw std::runtime_error(path + ": support must be \"left\", \"right\" or \"both\"");
-  }
-  return s;
+  const json j = json::parse(in, nullptr, false, true);
+  if(j.is_discarded())
+    throw std::runtime_error(path + ": not JSON");
+  return k::robotStateFromJson(j, path);
 }
 
 json pose(const Eigen::Isometry3d& p)
