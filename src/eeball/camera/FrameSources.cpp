@@ -350,10 +350,11 @@ private:
   {
     index_ = 0;
     cap_.release();
-    // FFmpeg, then OpenCV's own MJPEG reader, then whatever else is built in; the backends' own
-    // complaints about a file they cannot read are not shown (the error below says it)
+    // FFmpeg, then OpenCV's own MJPEG reader: the file readers. Not CAP_ANY: that also probes the
+    // camera backends (libdc1394 enumerates USB devices and leaks while doing so). The backends'
+    // own complaints about a file they cannot read are not shown (the error below says it).
     const auto level = cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
-    for(int api : {int(cv::CAP_FFMPEG), int(cv::CAP_OPENCV_MJPEG), int(cv::CAP_ANY)})
+    for(int api : {int(cv::CAP_FFMPEG), int(cv::CAP_OPENCV_MJPEG)})
     {
       try
       {
