@@ -1,4 +1,4 @@
-"""Resident memory, open files and CPU time of a process, from /proc."""
+"""Resident memory, open files and CPU time of a process, and the machine's CPU model, from /proc."""
 from __future__ import annotations
 
 import os
@@ -35,3 +35,15 @@ def udp_drops() -> int:
         except FileNotFoundError:
             pass
     return total
+
+
+def cpu_model(default: str = "unknown") -> str:
+    """The CPU's model name (/proc/cpuinfo), named beside every figure; default when unreadable."""
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                if line.startswith("model name"):
+                    return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return default

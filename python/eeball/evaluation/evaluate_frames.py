@@ -40,6 +40,7 @@ import time
 from pathlib import Path
 
 from eeball import paths
+from eeball.bus.procstat import cpu_model
 from eeball.evaluation.matching import MIN_RADIUS, MIN_VISIBILITY, Percept, Truth, confusion, judge, visible_share
 
 DISTANCE_BUCKETS = [("0-1", 0.0, 1.0), ("1-2", 1.0, 2.0), ("2-3", 2.0, 3.0), ("3-4.5", 3.0, 4.5),
@@ -190,16 +191,6 @@ def model_files(models: Path) -> dict:
     return out
 
 
-def cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
-
-
 def run(seed: int, frames: int, models: Path | None, workers: int, sim_dir: Path | None = None) -> dict:
     data = sim_dir or cache_dir(seed)
     t0 = time.time()
@@ -229,7 +220,7 @@ def run(seed: int, frames: int, models: Path | None, workers: int, sim_dir: Path
             "models": model_files(models or paths.models_dir()),
             "criterion": {"min_visible_fraction": MIN_VISIBILITY, "min_radius_px": MIN_RADIUS,
                           "match_px": "max(radius, 4)"},
-            "cpu": cpu_model(), "render_s": round(t1 - t0, 1), "perception_s": round(time.time() - t1, 1)}
+            "cpu": cpu_model(platform.processor() or "unknown"), "render_s": round(t1 - t0, 1), "perception_s": round(time.time() - t1, 1)}
 
 
 def table(res: dict) -> str:

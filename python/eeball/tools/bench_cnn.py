@@ -59,6 +59,7 @@ os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "3")
 import numpy as np  # noqa: E402
 
 from eeball import paths  # noqa: E402
+from eeball.bus.procstat import cpu_model  # noqa: E402
 
 
 def read_test_vectors(path: Path):
@@ -360,7 +361,7 @@ def main(argv=None):
     best = raw["best"]
     out.update({"measurements": n, "model": str(md), "bench_exe": str(exe), "best_level": best,
                 "exit_rate": exit_rate, "exit_rate_source": exit_rate_source,
-                "cpu": _cpu_name(), "ours_timer_overhead_us": raw["timer_overhead_us_median"]})
+                "cpu": cpu_model("?"), "ours_timer_overhead_us": raw["timer_overhead_us_median"]})
     po = python_overhead(n)
     out["python_overhead_us"] = po
     import tempfile
@@ -525,16 +526,6 @@ def main(argv=None):
         print(json.dumps(out, indent=1))
     else:
         print_human(out)
-
-
-def _cpu_name():
-    try:
-        for line in open("/proc/cpuinfo"):
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return "?"
 
 
 def print_human(o):

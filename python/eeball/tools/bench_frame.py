@@ -19,18 +19,10 @@ import subprocess
 import sys
 from pathlib import Path
 
+import platform
+
 from eeball import paths
-
-
-def cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    import platform
-    return platform.processor() or "unknown"
+from eeball.bus.procstat import cpu_model
 
 
 def find_exe(explicit: str | None) -> Path:
@@ -115,7 +107,7 @@ def main(argv=None):
         sys.stderr.write(proc.stderr)
         sys.exit(f"frame_bench failed ({proc.returncode})")
     res = json.loads(proc.stdout)
-    res = {"cpu": cpu_model(),
+    res = {"cpu": cpu_model(platform.processor() or "unknown"),
            "command": " ".join(shlex.quote(a) for a in ["eeball-bench-frame", *(argv if argv is not None else sys.argv[1:])]),
            "bench_command": " ".join(shlex.quote(a) for a in cmd),
            **res, "seed": args.seed, "frames": args.frames}
