@@ -23,7 +23,6 @@ RejectReason toReason(eeball::kinematics::RobotStateBuffer::Result r)
 
 void CameraMatrixProvider::init()
 {
-  buffer_ = eeball::kinematics::RobotStateBuffer(maxStateAgeUs);
   if(!calibrationFile.empty())
     calibration_ = eeball::kinematics::loadCameraCalibration(eeball::framework::dataPath(calibrationFile));
 }
@@ -36,21 +35,14 @@ void CameraMatrixProvider::update(CameraMatrix& matrix)
   if(!theImage.valid || !theCameraInfo.valid)
     return;  // the image itself was rejected; ImageStatus says why
 
-  if(bufferVersion_ != theRobotStates.version)
-  {
-    buffer_.clear();
-    for(const eeball::kinematics::RobotState& s : theRobotStates.states)
-      buffer_.push(s);
-    bufferVersion_ = theRobotStates.version;
-  }
-
   eeball::kinematics::RobotState state;
-  const auto result = buffer_.at(theImage.utime, state);
+  const auto result =
+      eeball::kinematics::RobotStateBuffer::at(theRobotStates.states, theImage.utime, maxStateAgeUs, state);
   if(result != eeball::kinematics::RobotStateBuffer::Result::ok)
   {
     matrix.reason = toReason(result);
     matrix.detail = std::string(eeball::kinematics::RobotStateBuffer::name(result)) + " at utime " +
-                    std::to_string(theImage.utime) + " (" + std::to_string(buffer_.size()) + " states, newest " +
+                    std::to_string(theImage.utime) + " (" + std::to_string(theRobotStates.states.size()) + " states, newest " +
                     (theRobotStates.states.empty() ? std::string("none")
                                                    : std::to_string(theRobotStates.states.back().utime)) +
                     ")";

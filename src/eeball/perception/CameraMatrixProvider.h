@@ -37,7 +37,5 @@ private:
   void init() override;
   void update(CameraMatrix& matrix) override;
 
-  eeball::kinematics::RobotStateBuffer buffer_;
-  int64_t bufferVersion_ = -1;   ///< RobotStates.version the buffer holds
   eeball::kinematics::CameraCalibration calibration_;
 };
