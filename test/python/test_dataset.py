@@ -140,3 +140,25 @@ def test_tables_count_the_confusion_cells_and_exits():
     assert (e["tp"], e["fp"], e["tn"], e["fn"], e["early_exits"]) == (1, 1, 2, 2, 3)
     assert e["recall_cost_points"] == pytest.approx(100 / 3)
     assert MET.expected_time(0.4, 5.0, 10.0) == pytest.approx(11.0)
+
+
+def test_jitterable_accepts_partial_balls_at_the_border_only_up_to_half_a_radius():
+    from eeball.training import build_dataset as B
+    ball = {"visible": True, "visibility": 0.5, "radius": 10.0, "center": (-4.0, 100.0)}
+    assert B.jitterable(ball, 640, 480)                       # centre 0.4 r left of the image
+    assert not B.jitterable({**ball, "center": (-6.0, 100.0)}, 640, 480)   # 0.6 r outside
+    assert not B.jitterable({**ball, "center": (100.0, 485.5)}, 640, 480)  # 0.55 r below
+    assert not B.jitterable({**ball, "visible": False, "center": (100.0, 100.0)}, 640, 480)
+    assert not B.jitterable({**ball, "radius": 1.0, "center": (100.0, 100.0)}, 640, 480)
+
+
+def test_repeat_real_positives_repeats_only_real_ball_candidates():
+    from eeball.training import train as T
+    d = D.empty(5)
+    d["label"][:] = [1, 0, 1, 1, 0]
+    d["source"][:] = [D.SOURCE_CANDIDATE, D.SOURCE_CANDIDATE, D.SOURCE_JITTER, D.SOURCE_CANDIDATE,
+                      D.SOURCE_JITTER]
+    d["frame"][:] = np.arange(5)
+    r = T.repeat_real_positives(d, 3)
+    assert list(r["frame"]) == [0, 0, 0, 1, 2, 3, 3, 3, 4]
+    assert len(r["patches"]) == 9

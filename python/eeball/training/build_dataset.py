@@ -117,9 +117,16 @@ def jitter_pool(errors: np.ndarray) -> np.ndarray:
                      np.exp(rng.normal(0.01, 0.02, 200))], 1)
 
 
+BORDER_MARGIN = 0.5  # a ball cut by the image border still gets jittered positives up to r/2 outside
+
+
 def jitterable(ball, width, height) -> bool:
-    return (ball is not None and ball["visible"] and ball["visibility"] > 0 and ball["radius"] >= 1.5
-            and 0 <= ball["center"][0] < width and 0 <= ball["center"][1] < height)
+    """A ball that gets jittered positives: visible, at least 1.5 px in radius and its centre in the image
+    or up to BORDER_MARGIN radii outside it (partial balls at the border, cut with the extractor's fill)."""
+    if ball is None or not ball["visible"] or ball["visibility"] <= 0 or ball["radius"] < 1.5:
+        return False
+    m = BORDER_MARGIN * ball["radius"]
+    return -m <= ball["center"][0] < width + m and -m <= ball["center"][1] < height + m
 
 
 def _label_frame(args):

@@ -162,6 +162,15 @@ def fit_phase(name, model, loss_fn, x, t, xc, tc, args, logger, ckpt_dir, epochs
             "seconds": time.time() - t0}
 
 
+def repeat_real_positives(d: dict, k: int) -> dict:
+    """The split with every real positive candidate (source candidate, label 1) k times; the copies differ
+    once augmented. Lets the robot's own candidates weigh k times as much as a jittered ball."""
+    from eeball.training import dataset as D
+    real = np.flatnonzero((d["source"] == D.SOURCE_CANDIDATE) & (d["label"] == 1))
+    idx = np.concatenate([np.arange(len(d["label"])), np.repeat(real, k - 1)])
+    return D.take(d, np.sort(idx))
+
+
 def load_cnn(path):
     """A saved CNN of the paper's architecture (train.py checkpoint or cnn.keras)."""
     import keras
@@ -209,6 +218,9 @@ def main(argv=None):
     ap.add_argument("--photometric-from", type=int, default=3)
     ap.add_argument("--max-recall-cost", type=float, default=0.3, help="exit threshold: recall points")
     ap.add_argument("--limit", type=int, help="use only the first N training patches (smoke runs)")
+    ap.add_argument("--real-positive-repeat", type=int, default=1,
+                    help="repeat every real ball candidate of the train split K times (the robot's own "
+                         "positives, scarce beside the jittered ones; calibration is never repeated)")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--progress", action="store_true", help="Keras progress bar even without a terminal")
     ap.add_argument("--quiet", action="store_true")
@@ -233,6 +245,8 @@ def main(argv=None):
     tr, ca = D.load_split(args.dataset, "train"), D.load_split(args.dataset, "calib")
     if args.limit:
         tr = D.take(tr, slice(0, args.limit))
+    if args.real_positive_repeat > 1:
+        tr = repeat_real_positives(tr, args.real_positive_repeat)
     x, t = tr["patches"], D.model_targets(tr)
     xc, tc = ca["patches"], D.model_targets(ca)
     log(f"train {D.class_table(tr)}; calib {D.class_table(ca)}")
