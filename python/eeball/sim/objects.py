@@ -86,21 +86,21 @@ def axis_angle(axis: np.ndarray, angle: float) -> np.ndarray:
 
 @dataclass
 class Prim:
-    kind: str                 # "ellipsoid" or "cylinder" (local z axis, no caps)
+    kind: str                 # "ellipsoid", "cylinder" (local z axis, no caps) or "box"
     c: np.ndarray             # centre, field frame
     R: np.ndarray             # local -> field rotation
-    size: np.ndarray          # ellipsoid: semi-axes; cylinder: (radius, radius, half length)
+    size: np.ndarray          # ellipsoid, box: semi-axes; cylinder: (radius, radius, half length)
     colour: np.ndarray        # albedo RGB 0..1
     obj: int                  # object id (robots 1.., goals 100..)
     material: str = "plastic"  # "plastic", "matte", "head"
     extent: float = field(init=False)
 
     def __post_init__(self):
-        self.extent = float(np.max(self.size)) * (1.0 if self.kind == "ellipsoid" else 1.5)
+        self.extent = float(np.max(self.size)) * (1.0 if self.kind == "ellipsoid" else 1.5 if self.kind == "cylinder" else 1.75)
 
     def corners(self) -> np.ndarray:
         s = self.size
-        sx, sy, sz = (s[0], s[1], s[2]) if self.kind == "ellipsoid" else (s[0], s[0], s[2])
+        sx, sy, sz = (s[0], s[0], s[2]) if self.kind == "cylinder" else (s[0], s[1], s[2])
         c = np.array([[a, b, d] for a in (-sx, sx) for b in (-sy, sy) for d in (-sz, sz)])
         return self.c + c @ self.R.T
 
@@ -112,6 +112,8 @@ class Prim:
         lx = dx * np.float32(R[0, 0]) + dy * np.float32(R[1, 0]) + dz * np.float32(R[2, 0])
         ly = dx * np.float32(R[0, 1]) + dy * np.float32(R[1, 1]) + dz * np.float32(R[2, 1])
         lz = dx * np.float32(R[0, 2]) + dy * np.float32(R[1, 2]) + dz * np.float32(R[2, 2])
+        if self.kind == "box":
+            return self._intersect_box(ol, lx, ly, lz)
         if self.kind == "ellipsoid":
             sx, sy, sz = (float(v) for v in self.size)
             ox, oy, oz = ol[0] / sx, ol[1] / sy, ol[2] / sz
@@ -134,9 +136,30 @@ class Prim:
         hit &= t > 0
         return np.where(hit, t, np.float32(np.inf)), (px, py, pz)
 
+    def _intersect_box(self, ol, lx, ly, lz):
+        """Slab test against the box [-size, size] (local frame)."""
+        tn = tf = None
+        with np.errstate(invalid="ignore", divide="ignore"):
+            for o, l, sz in zip(ol, (lx, ly, lz), (float(v) for v in self.size)):
+                inv = np.float32(1.0) / l
+                t1 = (-sz - o) * inv
+                t2 = (sz - o) * inv
+                lo, hi = np.minimum(t1, t2), np.maximum(t1, t2)
+                tn = lo if tn is None else np.maximum(tn, lo)
+                tf = hi if tf is None else np.minimum(tf, hi)
+        hit = (tn <= tf) & (tn > 0)
+        t = np.where(hit, tn, np.float32(np.inf))
+        tt = np.where(hit, tn, np.float32(0))
+        return t, (ol[0] + tt * lx, ol[1] + tt * ly, ol[2] + tt * lz)
+
     def normal(self, p: np.ndarray) -> np.ndarray:
         """Local hit points (N, 3) -> unit normals in the field frame (N, 3)."""
-        if self.kind == "ellipsoid":
+        if self.kind == "box":
+            q = p / self.size.astype(np.float32)
+            k = np.argmax(np.abs(q), axis=1)
+            n = np.zeros_like(p)
+            n[np.arange(len(p)), k] = np.sign(q[np.arange(len(p)), k])
+        elif self.kind == "ellipsoid":
             n = p / (self.size ** 2).astype(np.float32)
         else:
             n = p.copy()

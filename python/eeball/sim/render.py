@@ -15,6 +15,7 @@ from . import hall as H
 from .camera import CameraView, Intrinsics, default_intrinsics, make_view
 from .kinematics import RobotState
 from .objects import ball_pattern, axis_angle, goal_prims, net_planes
+from .ownbody import own_body_prims
 from .scene import Scene
 
 _GOALS = goal_prims()
@@ -82,6 +83,47 @@ def _rect(view: CameraView, pts: np.ndarray, w: int, h: int, pad: int = 1):
     if c0 >= c1 or r0 >= r1:
         return None
     return r0, r1, c0, c1
+
+
+_EDGES = np.array([(i, i ^ b) for i in range(8) for b in (1, 2, 4) if i < i ^ b])
+_NEAR = 0.02
+
+
+def _rects(view: CameraView, corners: np.ndarray, w: int, h: int, pad: int = 1) -> list:
+    """Image rectangles (r0, r1, c0, c1) of K boxes given by their 8 corners (K, 8, 3),
+    in the bit order of Prim.corners (x: 4, y: 2, z: 1), clipped to the image; None where a
+    box is behind the camera or outside the image. A box that crosses the camera's near
+    plane is clipped to it: its rectangle is that of its front corners and of the points
+    where its edges cross the plane (exact for the box, so conservative for its content)."""
+    K = len(corners)
+    pc = view.field_to_cam(corners.reshape(-1, 3)).reshape(K, 8, 3)
+    front = pc[..., 0] > _NEAR
+    a, b = pc[:, _EDGES[:, 0]], pc[:, _EDGES[:, 1]]
+    cross = front[:, _EDGES[:, 0]] != front[:, _EDGES[:, 1]]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        f = (_NEAR - a[..., 0]) / (b[..., 0] - a[..., 0])
+    q = a + np.where(cross, f, 0.0)[..., None] * (b - a)
+    q[..., 0] = np.where(cross, _NEAR, 1.0)
+    uv = view.project_cam(np.concatenate([pc, q], 1))
+    valid = np.concatenate([front, cross], 1)
+    big = 1e9
+    u = np.where(valid, uv[..., 0], np.nan)
+    v = np.where(valid, uv[..., 1], np.nan)
+    out = []
+    anyf = front.any(1)
+    with np.errstate(invalid="ignore"):
+        umin, umax = np.nanmin(np.where(valid, u, big), 1), np.nanmax(np.where(valid, u, -big), 1)
+        vmin, vmax = np.nanmin(np.where(valid, v, big), 1), np.nanmax(np.where(valid, v, -big), 1)
+    for k in range(K):
+        if not anyf[k]:
+            out.append(None)
+            continue
+        c0 = max(int(math.floor(max(umin[k], -big))) - pad, 0)
+        c1 = min(int(math.ceil(min(umax[k], big))) + pad, w)
+        r0 = max(int(math.floor(max(vmin[k], -big))) - pad, 0)
+        r1 = min(int(math.ceil(min(vmax[k], big))) + pad, h)
+        out.append((r0, r1, c0, c1) if c0 < c1 and r0 < r1 else None)
+    return out
 
 
 class Renderer:
@@ -190,6 +232,11 @@ class Renderer:
                     dX, dY, dZ, lig, max_px=60000)
         for robot in scene.robots:
             self._robot(robot, view, img, depth, obj, dX, dY, dZ, lig)
+        for cl in scene.clutter:
+            self._group(cl.prims, view, img, depth, obj, dX, dY, dZ, lig, max_px=20000)
+        if scene.own is not None:       # our own legs, feet, chest, arms (never the head)
+            self._group(own_body_prims(scene.body, scene.own, scene.robot_pose, view.t),
+                        view, img, depth, obj, dX, dY, dZ, lig, max_px=40000)
         for k, (P, A, B) in enumerate(_NETS):
             if not goals_seen[k // 4]:
                 continue
@@ -265,6 +312,14 @@ class Renderer:
         for r in scene.robots:
             c, a, b = r.footprint()
             casters.append((c + off * 0.08, a * 1.25, b * 1.25, lig.shadow_strength, r.theta))
+        if scene.own is not None:
+            x, y, th = scene.robot_pose
+            c = np.array([x + 0.02 * math.cos(th), y + 0.02 * math.sin(th)])
+            casters.append((c + off * 0.08, 0.175, 0.175, lig.shadow_strength, th))
+        for cl in scene.clutter:
+            if cl.kind not in ("disc", "board"):
+                casters.append((np.array([cl.x, cl.y]) + off * 0.1, cl.radius, cl.radius,
+                                lig.shadow_strength * 0.7, 0.0))
         if scene.ball is not None:
             bc = np.array([scene.ball.x, scene.ball.y])
             casters.append((bc, 0.03, 0.03, 0.7, 0.0))
@@ -471,11 +526,14 @@ class Renderer:
         h, w = depth.shape
         if not prims:
             return
-        corners = [p.corners() for p in prims]
-        rect = _rect(view, np.concatenate(corners), w, h)
-        if rect is None:
+        rects = _rects(view, np.stack([p.corners() for p in prims]), w, h)
+        live = [(p, pr) for p, pr in zip(prims, rects) if pr is not None]
+        if not live:
             return
-        r0, r1, c0, c1 = rect
+        r0 = min(pr[0] for _, pr in live)
+        r1 = max(pr[1] for _, pr in live)
+        c0 = min(pr[2] for _, pr in live)
+        c1 = max(pr[3] for _, pr in live)
         s = max(1, int(math.ceil(math.sqrt((r1 - r0) * (c1 - c0) / max_px))))
         o = [float(a) for a in view.t_f]
         if s == 1:
@@ -492,10 +550,7 @@ class Renderer:
             col = np.zeros((hc, wc, 3), np.float32)
             dep = np.full((hc, wc), np.inf, np.float32)
             ob = np.zeros((hc, wc), np.int16)
-        for p, cn in zip(prims, corners):
-            pr = _rect(view, cn, w, h)
-            if pr is None:
-                continue
+        for p, pr in live:
             a0, a1 = (pr[0] - r0) // s, -(-(pr[1] - r0) // s)
             b0, b1 = (pr[2] - c0) // s, -(-(pr[3] - c0) // s)
             sl = (slice(a0, a1), slice(b0, b1))

@@ -11,6 +11,8 @@ from . import field as F
 from . import hall as H
 from .camera import CAMERA_BOTTOM, CAMERA_TOP, BodyPose, make_view, sample_body
 from .objects import BALL_RADIUS, JERSEY_COLOURS, Robot, random_rotation
+from .ownbody import OwnBody, sample_own
+from .clutter import sample_clutter
 
 
 @dataclass
@@ -61,6 +63,8 @@ class Scene:
     ceiling_rgb: tuple = (0.25, 0.25, 0.27)
     scenario: str = "random"
     time: float = 0.0          # seconds since the scenario started
+    own: OwnBody | None = field(default_factory=OwnBody)   # our own body (None: not drawn)
+    clutter: list = field(default_factory=list)            # clutter.Clutter beside the field
 
     # the ball relative to our robot
     def ball_robot(self) -> tuple[list, list]:
@@ -92,8 +96,17 @@ def sample_lighting(rng) -> Lighting:
         spots.append((rng.uniform(-5, 5), rng.uniform(-3.5, 3.5), rng.uniform(0.8, 3.0),
                       rng.uniform(-0.25, 0.35)))
     warm = rng.uniform(-0.08, 0.08)
-    return Lighting(sun, rng.uniform(0.3, 0.6), rng.uniform(0.45, 0.8), rng.uniform(0.8, 1.2),
-                    spots, rng.uniform(0.3, 0.7), (1 + warm, 1.0, 1 - warm))
+    lig = Lighting(sun, rng.uniform(0.3, 0.6), rng.uniform(0.45, 0.8), rng.uniform(0.8, 1.2),
+                   spots, rng.uniform(0.3, 0.7), (1 + warm, 1.0, 1 - warm))
+    r = rng.random()
+    if r < 0.12:          # a dark hall (real halls often are): 45-75 % of the light
+        lig.brightness *= rng.uniform(0.45, 0.75)
+    elif r < 0.17:        # a bright one
+        lig.brightness *= rng.uniform(1.15, 1.35)
+    if rng.random() < 0.08:   # strongly coloured hall light (sodium / LED casts)
+        c = rng.uniform(-0.2, 0.2)
+        lig.tint = (1 + c, 1.0 + rng.uniform(-0.05, 0.05), 1 - c)
+    return lig
 
 
 def ball_in_view_position(rng, body, robot_pose, camera, margin=0.15):
@@ -110,9 +123,22 @@ def ball_in_view_position(rng, body, robot_pose, camera, margin=0.15):
     s = -oz / d[2]
     p = view.t_f + s * d
     dist = math.hypot(p[0] - robot_pose[0], p[1] - robot_pose[1])
+    if _in_own_feet(p, robot_pose):
+        return None
     if dist < 0.12 or dist > 10.5 or abs(p[0]) > F.CARPET_X - 0.1 or abs(p[1]) > F.CARPET_Y - 0.1:
         return None
     return float(p[0]), float(p[1])
+
+
+def _in_own_feet(p, robot_pose) -> bool:
+    """A ball at field point p would overlap our own feet (they cover x -0.06..0.11 m,
+    |y| < 0.1 m in the robot frame, plus a walking stagger)."""
+    x, y, th = robot_pose
+    c, s = math.cos(th), math.sin(th)
+    dx, dy = p[0] - x, p[1] - y
+    fx, fy = c * dx + s * dy, -s * dx + c * dy
+    r = BALL_RADIUS + 0.005
+    return -0.1 - r < fx < 0.14 + r and abs(fy) < 0.1 + r
 
 
 def sample_robots(rng, n, robot_pose, ball, teams, start_obj=1, camera_hint=None, body=None):
@@ -204,4 +230,7 @@ def sample_random_scene(rng: np.random.Generator) -> Scene:
     n = int(rng.choice(10, p=[0.06, 0.1, 0.14, 0.14, 0.14, 0.12, 0.1, 0.08, 0.06, 0.06]))
     teams = list(rng.choice(TEAM_NAMES, 2, replace=False))
     s.robots = sample_robots(rng, n, s.robot_pose, s.ball, teams, camera_hint=target, body=s.body)
+    # drawn last, so that everything above stays as it was for a seed
+    s.own = sample_own(rng, s.body.walking)
+    s.clutter = sample_clutter(rng, s)
     return s
