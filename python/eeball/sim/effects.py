@@ -54,6 +54,23 @@ class EffectParams:
         p.noise_shot = rng.uniform(0.0, 3.0)
         p.noise_c = rng.uniform(0.3, 3.0)
         p.jpeg_quality = int(rng.integers(35, 93)) if rng.random() < 0.3 else 0
+        # the hard minority, as real NAO cameras deliver it (drawn last: the draws above
+        # stay as they were): strong under/over-exposure, colour casts, long head-motion
+        # blur, strong sensor noise
+        r = rng.random()
+        if r < 0.07:
+            p.exposure *= float(np.exp(rng.uniform(-1.0, -0.45)))     # x0.37-0.64
+        elif r < 0.12:
+            p.exposure *= float(np.exp(rng.uniform(0.3, 0.6)))        # x1.35-1.8
+        if rng.random() < 0.1:
+            p.wb = (rng.uniform(0.7, 1.35), rng.uniform(0.92, 1.08), rng.uniform(0.7, 1.4))
+        if rng.random() < 0.07:
+            p.motion_len = rng.uniform(9.0, 20.0)
+            p.motion_angle = rng.uniform(0, math.pi)
+        if rng.random() < 0.1:
+            p.noise_y = rng.uniform(4.5, 9.0)
+            p.noise_shot = rng.uniform(2.0, 6.0)
+            p.noise_c = rng.uniform(3.0, 6.0)
         return p
 
     def to_dict(self) -> dict:

@@ -121,8 +121,8 @@ def own_body_robot(body, own: OwnBody) -> list[tuple[str, np.ndarray, np.ndarray
     for side, (hip, knee, ankle, sole, Rf) in zip("lr", legs):
         out.append(("thigh_" + side, (hip + knee) / 2, _frame_along(hip - knee, fwd),
                     np.array([0.05, 0.046, np.linalg.norm(hip - knee) / 2 + 0.012]), "white", "plastic"))
-        out.append(("knee_" + side, knee + 0.02 * fwd, _frame_along(hip - knee, fwd),
-                    np.array([0.035, 0.04, 0.03]), "grey", "plastic"))
+        out.append(("knee_" + side, knee + 0.005 * fwd, _frame_along(hip - knee, fwd),
+                    np.array([0.03, 0.04, 0.03]), "grey", "plastic"))
         out.append(("shin_" + side, (knee + ankle) / 2, _frame_along(knee - ankle, fwd),
                     np.array([0.048, 0.043, np.linalg.norm(knee - ankle) / 2 + 0.008]), "white", "plastic"))
         out.append(("ankle_" + side, ankle, Rf, np.array([0.035, 0.034, 0.025]), "grey", "plastic"))

@@ -36,6 +36,7 @@ class Frame:
     view: CameraView
     ball_alpha: np.ndarray | None = None   # (H, W) ball coverage (debug / tests)
     robot_state: object = None             # kinematics.RobotState the pose was computed from (scenarios)
+    obj: np.ndarray | None = None          # (H, W) object id per pixel before the ball (debug / tests)
 
 
 _grid_cache: dict = {}
@@ -245,7 +246,7 @@ class Renderer:
 
         rgb, packed = E.apply(img, effects, rng)
         return Frame(rgb, packed, view.image_fields(), gt, effects.to_dict(), view, alpha,
-                     scene.body if isinstance(scene.body, RobotState) else None)
+                     scene.body if isinstance(scene.body, RobotState) else None, obj)
 
     # ------------------------------------------------------------------ parts
     @staticmethod
