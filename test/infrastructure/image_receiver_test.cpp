@@ -110,6 +110,21 @@ void testYuyvWithStride()
   CHECK(img.y(0, 1) == 10 && img.u(1, 1) == 11 && img.y(1, 1) == 12 && img.v(3, 1) == 17);
 }
 
+void testYuyvInPlace()
+{
+  // a YUYV image is the message's own bytes (no copy); after a rejected frame the image holds no
+  // pixels any more, so nothing can read a message that is gone
+  Receiver r;
+  const auto bytes = Receiver::encode(makeImage(1));
+  CHECK(r.feed(bytes).accepted);
+  const Image& img = r.image();
+  CHECK(img.yuyv.data == bytes.data() + (bytes.size() - 64));  // 8x4 YUYV = 64 bytes at the end
+  CHECK(img.y(1, 0) == 2 && img.u(3, 3) == 3 * 16 + 5);
+  CHECK(!r.feed(std::vector<uint8_t>{1, 2, 3}).accepted);
+  CHECK(!img.valid && img.yuyv.empty());
+  CHECK(r.feed(makeImage(2)).accepted && img.valid && img.width() == 8);
+}
+
 void testRgbFormats()
 {
   Receiver r;
@@ -233,7 +248,7 @@ void testPose()
 int main(int argc, char** argv)
 {
   const std::map<std::string, void (*)()> cases = {
-      {"length_fields", testLengthFields}, {"yuyv_stride", testYuyvWithStride}, {"formats", testRgbFormats},
+      {"length_fields", testLengthFields}, {"yuyv_stride", testYuyvWithStride}, {"yuyv_in_place", testYuyvInPlace}, {"formats", testRgbFormats},
       {"checks", testChecks},              {"frame_ids", testFrameIds},         {"pose", testPose}};
   if(argc != 2 || !cases.count(argv[1]))
   {

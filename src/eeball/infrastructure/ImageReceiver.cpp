@@ -41,8 +41,10 @@ bool allFinite(const double* v, int n)
 }
 } // namespace
 
-RejectReason ImageReceiver::decode(const uint8_t* data, std::size_t size, spl::image_t& msg, std::string& detail)
+RejectReason ImageReceiver::decode(const uint8_t* data, std::size_t size, spl::image_t& msg, const uint8_t*& pixels,
+                                   std::string& detail)
 {
+  pixels = nullptr;
   const std::size_t header = headerBytes();
   if(!data || size < header)
   {
@@ -68,11 +70,18 @@ RejectReason ImageReceiver::decode(const uint8_t* data, std::size_t size, spl::i
              " bytes follow the header (truncated or padded message)";
     return RejectReason::decodeFailed;
   }
-  if(msg.decode(data, 0, static_cast<int>(size)) < 0)
+  // LCM's decoder would copy the pixels into msg.data: decode a copy of the header that declares no
+  // pixels instead, and hand the pixels on where they are (the bytes stay valid for the frame).
+  thread_local std::vector<uint8_t> head;
+  head.assign(data, data + header);
+  std::memset(head.data() + header - 4, 0, 4);
+  if(msg.decode(head.data(), 0, static_cast<int>(header)) != static_cast<int>(header))
   {
     detail = "LCM decoding failed";
     return RejectReason::decodeFailed;
   }
+  msg.size = declared;
+  pixels = data + header;
   return RejectReason::none;
 }
 
@@ -110,7 +119,7 @@ RejectReason ImageReceiver::validate(const spl::image_t& m, std::string& detail)
       return RejectReason::badStride;
     }
     const int64_t expected = int64_t(m.row_stride) * m.height;
-    if(int64_t(m.size) != expected || m.data.size() != std::size_t(m.size))
+    if(int64_t(m.size) != expected)
     {
       detail = "size " + std::to_string(m.size) + " != row_stride " + std::to_string(m.row_stride) +
                " * height " + std::to_string(m.height);
@@ -154,32 +163,34 @@ RejectReason ImageReceiver::validate(const spl::image_t& m, std::string& detail)
   return RejectReason::none;
 }
 
-bool ImageReceiver::convertPixels(const spl::image_t& m, std::string& detail)
+bool ImageReceiver::convertPixels(const spl::image_t& m, const uint8_t* px, std::string& detail)
 {
-  const uint8_t* px = m.data.data();
+  if(m.pixel_format == spl::image_t::FORMAT_YUYV)
+  {
+    // the camera's own format: the image is the message's bytes (row stride kept), no copy
+    yuyv_ = cv::Mat(m.height, m.width, CV_8UC2, const_cast<uint8_t*>(px), std::size_t(m.row_stride));
+    return true;
+  }
+  // the other formats are converted into a buffer of our own, reused across frames (yuyv_ may point
+  // into the previous message's bytes: never write through it)
   switch(m.pixel_format)
   {
-    case spl::image_t::FORMAT_YUYV:
-    {
-      yuyv_.create(m.height, m.width, CV_8UC2);
-      for(int r = 0; r < m.height; ++r)
-        std::memcpy(yuyv_.ptr<uint8_t>(r), px + std::size_t(r) * m.row_stride, std::size_t(m.width) * 2);
-      return true;
-    }
     case spl::image_t::FORMAT_RGB8:
     case spl::image_t::FORMAT_BGR8:
     {
       const cv::Mat rgb(m.height, m.width, CV_8UC3, const_cast<uint8_t*>(px), m.row_stride);
       if(m.pixel_format == spl::image_t::FORMAT_BGR8)
-        eeball::bgrToYuyv(rgb, yuyv_);
+        eeball::bgrToYuyv(rgb, owned_);
       else
-        eeball::rgbToYuyv(rgb, yuyv_);
+        eeball::rgbToYuyv(rgb, owned_);
+      yuyv_ = owned_;
       return true;
     }
     case spl::image_t::FORMAT_GRAY8:
     {
       const cv::Mat gray(m.height, m.width, CV_8UC1, const_cast<uint8_t*>(px), m.row_stride);
-      eeball::grayToYuyv(gray, yuyv_);
+      eeball::grayToYuyv(gray, owned_);
+      yuyv_ = owned_;
       return true;
     }
     case spl::image_t::FORMAT_MJPEG:
@@ -201,7 +212,8 @@ bool ImageReceiver::convertPixels(const spl::image_t& m, std::string& detail)
                                         "x" + std::to_string(m.height);
         return false;
       }
-      eeball::bgrToYuyv(scratch_, yuyv_);  // imdecode gives BGR
+      eeball::bgrToYuyv(scratch_, owned_);  // imdecode gives BGR
+      yuyv_ = owned_;
       return true;
     }
   }
@@ -221,7 +233,7 @@ void ImageReceiver::update(ImageStatus& status)
     status.detail = std::to_string(in.size) + " bytes > maxMessageBytes " + std::to_string(maxMessageBytes);
     return;
   }
-  status.reason = decode(in.data, in.size, msg_, status.detail);
+  status.reason = decode(in.data, in.size, msg_, pixels_, status.detail);
   if(status.reason != RejectReason::none)
     return;
   status.frameId = msg_.frame_id;
@@ -250,7 +262,7 @@ void ImageReceiver::update(ImageStatus& status)
     }
     status.frameIdJump = last == INT64_MAX || msg_.frame_id != last + 1;
   }
-  if(!convertPixels(msg_, status.detail))
+  if(!convertPixels(msg_, pixels_, status.detail))
   {
     status.reason = RejectReason::sizeMismatch;
     return;
@@ -263,11 +275,14 @@ void ImageReceiver::update(Image& image)
 {
   image.valid = accepted_;
   if(!accepted_)
-    return;  // keep the previous pixels; valid=false tells every consumer to skip
+  {
+    image.yuyv.release();  // it may point into the previous message's bytes, which are gone
+    return;                // valid=false tells every consumer to skip
+  }
   image.utime = msg_.utime;
   image.frameId = msg_.frame_id;
   image.camera = static_cast<CameraId>(msg_.camera);
-  cv::swap(image.yuyv, yuyv_);  // no copy: the old buffer is reused for the next frame
+  image.yuyv = yuyv_;  // a header: the pixels stay where they are (the message, or owned_)
 }
 
 void ImageReceiver::update(CameraInfo& info)

@@ -37,8 +37,11 @@ public:
   /// Checks a decoded message; returns the reason and fills detail when it is unusable.
   RejectReason validate(const spl::image_t& msg, std::string& detail) const;
   /// Decodes raw bytes without trusting the length fields (LCM's own decoder would
-  /// allocate whatever 'size' says before noticing the buffer is shorter).
-  static RejectReason decode(const uint8_t* data, std::size_t size, spl::image_t& msg, std::string& detail);
+  /// allocate whatever 'size' says before noticing the buffer is shorter). Every field but the
+  /// pixels is decoded into msg (msg.data stays empty, msg.size is the pixel byte count); pixels
+  /// points at the pixel bytes inside data.
+  static RejectReason decode(const uint8_t* data, std::size_t size, spl::image_t& msg, const uint8_t*& pixels,
+                             std::string& detail);
 
 private:
   void init() override;
@@ -47,11 +50,13 @@ private:
   void update(CameraInfo& info) override;
   void update(CameraMatrix& matrix) override;
 
-  bool convertPixels(const spl::image_t& msg, std::string& detail);
+  bool convertPixels(const spl::image_t& msg, const uint8_t* pixels, std::string& detail);
 
-  spl::image_t msg_;          ///< reused: its data vector keeps its capacity
-  cv::Mat yuyv_;              ///< the accepted frame, packed YUYV
-  cv::Mat scratch_;           ///< conversion buffer
+  spl::image_t msg_;          ///< the fields of the current message (no pixels: see decode)
+  const uint8_t* pixels_ = nullptr;  ///< its pixel bytes, inside IncomingImage (valid for the frame)
+  cv::Mat yuyv_;              ///< the accepted frame, packed YUYV: the message's bytes or owned_
+  cv::Mat owned_;             ///< YUYV converted from the other formats, reused across frames
+  cv::Mat scratch_;           ///< conversion buffer (MJPEG decode)
   bool accepted_ = false;
   bool checkPose_ = true;     ///< chosen to provide CameraMatrix (init)
   std::optional<int64_t> lastFrameId_;

@@ -13,7 +13,8 @@ struct Image
   int64_t frameId = -1;   ///< publisher's frame counter (from image_t)
   CameraId camera = CameraId::top;
   bool valid = false;     ///< false when the current frame was rejected
-  cv::Mat yuyv;           ///< CV_8UC2, height x width, continuous: Y0 U Y1 V per pixel pair
+  cv::Mat yuyv;           ///< CV_8UC2, height x width: Y0 U Y1 V per pixel pair; rows may be padded (use
+                          ///< ptr(row) or step[0]); may point into the received message, valid for the frame
 
   int width() const { return yuyv.cols; }
   int height() const { return yuyv.rows; }
