@@ -176,10 +176,20 @@ def sample_clutter(rng, scene, n: int | None = None) -> list[Clutter]:
             yaw = math.atan2(-p[1], -p[0]) if abs(p[0]) > F.FIELD_LENGTH / 2 else (
                 -math.pi / 2 if p[1] > 0 else math.pi / 2)
             yaw += rng.uniform(-0.3, 0.3)
-        Rz = rot_z(yaw)
-        base = np.array([p[0], p[1], 0.0])
-        prims = [Prim(q.kind, base + Rz @ q.c, Rz @ q.R, q.size, q.colour, q.obj, q.material)
-                 for q in local]
         taken.append((p[0], p[1], radius))
-        out.append(Clutter(kind, float(p[0]), float(p[1]), float(yaw), float(radius), prims))
+        out.append(_posed(kind, local, radius, p[0], p[1], yaw))
     return out
+
+
+def _posed(kind, local, radius, x, y, yaw) -> Clutter:
+    Rz = rot_z(yaw)
+    base = np.array([x, y, 0.0])
+    prims = [Prim(q.kind, base + Rz @ q.c, Rz @ q.R, q.size, q.colour, q.obj, q.material)
+             for q in local]
+    return Clutter(kind, float(x), float(y), float(yaw), float(radius), prims)
+
+
+def make_clutter(kind: str, x: float, y: float, yaw: float, rng, obj: int = CLUTTER_OBJ) -> Clutter:
+    """One object of ``kind`` at (x, y) (the mosaic's hand-made scenes, tests)."""
+    local, radius = _build(kind, rng, obj)
+    return _posed(kind, local, radius, x, y, yaw)

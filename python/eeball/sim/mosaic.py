@@ -3,7 +3,10 @@
 frames with their ground truth drawn in, and a strip that shows what each imaging
 effect does.
 
-  eeball-sim-mosaic [--seed S] [--count 12] [--out docs/img]
+  eeball-sim-mosaic [--seed S] [--count 12] [--out docs/img] [--hard-cases-only]
+
+sim_hard_cases.jpg shows the real-hall hard cases (own body, clutter beside the field,
+dark/over-exposed/colour-cast/blurred frames).
 """
 from __future__ import annotations
 
@@ -147,17 +150,96 @@ def effects_strip(seed: int, out: Path):
     cv2.imwrite(str(out / "sim_effects.jpg"), cv2.cvtColor(np.vstack(rows), cv2.COLOR_RGB2BGR), JPEG)
 
 
+def hard_cases(seed: int, out: Path):
+    """docs/img/sim_hard_cases.jpg: the real-hall hard cases, one per tile, ground truth drawn."""
+    from eeball.sim.clutter import make_clutter
+    r = Renderer()
+    tiles = []
+
+    def scene(pose, pitch, yaw=0.0, k=0):
+        rng = np.random.default_rng([seed, 7, k])
+        s = Scene(robot_pose=pose, body=BodyPose(head_pitch=math.radians(pitch), head_yaw=math.radians(yaw)))
+        sample_environment(rng, s)
+        s.lighting.brightness = max(s.lighting.brightness, 0.95)
+        return s, rng
+
+    def at(pose, x, y):
+        c, sn = math.cos(pose[2]), math.sin(pose[2])
+        return pose[0] + c * x - sn * y, pose[1] + sn * x + c * y
+
+    def shot(s, cam, text, eff=None, k=0):
+        rng = np.random.default_rng([seed, 8, k])
+        p = None if eff is None else E.EffectParams(**{**dict(lens_sigma=0.5, noise_y=1.5, noise_c=1.0), **eff})
+        f = r.render(s, cam, rng, effects=p, exposure_time=0.0)
+        t = cv2.resize(f.rgb, TILE, interpolation=cv2.INTER_AREA if cam == CAMERA_TOP else cv2.INTER_LINEAR)
+        draw_gt(t, f.fields, f.gt)
+        label(t, text)
+        tiles.append(t)
+
+    P = (0.5, -1.0, 0.3)
+    s, rng = scene(P, 29.0, 0.0, 1)
+    s.ball = Ball(*at(P, 0.22, 0.04))
+    s.ball.rotation = random_rotation(rng)
+    shot(s, CAMERA_BOTTOM, "own knees/feet, bottom cam, pitch 29", {}, k=1)
+    s, rng = scene(P, 29.0, 40.0, 2)
+    s.ball = Ball(*at(P, 0.1, 0.2))
+    s.ball.rotation = random_rotation(rng)
+    shot(s, CAMERA_BOTTOM, "own arm/leg hides the ball, yaw 40", {}, k=2)
+    s, rng = scene(P, 22.0, -35.0, 3)
+    s.ball = Ball(*at(P, 0.26, -0.18))
+    s.ball.rotation = random_rotation(rng)
+    s.robots = [Robot(*at(P, 0.42, -0.42), 2.3, "red", 1)]
+    shot(s, CAMERA_BOTTOM, "own legs beside the ball, yaw -35", {}, k=3)
+    # beside the touch line: bag, chair, shoes, board with logos
+    P2 = (1.0, -2.2, -math.pi / 2 + 0.1)
+    s, rng = scene(P2, 8.0, 0.0, 4)
+    for kk, (kind, x, y, yaw) in enumerate([("bag", 1.55, -0.55, 0.4), ("chair", 2.1, 0.7, 1.0),
+                                            ("shoes", 1.25, 0.15, 0.2), ("board", 2.3, -0.4, 0.0),
+                                            ("bin", 2.2, -1.3, 0.0)]):
+        fx, fy = at(P2, x, y)
+        if kind == "board":
+            yaw = math.pi / 2
+        s.clutter.append(make_clutter(kind, fx, fy, yaw, rng, 200 + kk))
+    s.ball = Ball(*at(P2, 0.9, -0.2))
+    s.ball.rotation = random_rotation(rng)
+    shot(s, CAMERA_TOP, "bag, chair, shoes, logo board, bin", {}, k=4)
+    # dark round objects on the floor near the line
+    P3 = (-2.0, 2.4, math.pi / 2 - 0.2)
+    s, rng = scene(P3, 18.0, 0.0, 5)
+    for kk, (x, y) in enumerate([(0.95, -0.1), (1.4, 0.55), (1.05, 0.9)]):
+        s.clutter.append(make_clutter("disc", *at(P3, x, y), 0.0, rng, 200 + kk))
+    s.ball = Ball(*at(P3, 0.7, -0.35))
+    s.ball.rotation = random_rotation(rng)
+    shot(s, CAMERA_TOP, "dark discs on the floor by the line", {}, k=5)
+    # imaging: dark hall + under-exposure, over-exposure + colour cast, long blur + noise
+    s = demo_scene(seed)
+    s.lighting.brightness *= 0.55
+    shot(s, CAMERA_TOP, "dark hall, exposure x0.45", dict(exposure=0.45, noise_y=4.0, noise_c=2.5), k=6)
+    s = demo_scene(seed)
+    shot(s, CAMERA_TOP, "exposure x1.7, colour cast", dict(exposure=1.7, wb=(0.75, 1.05, 1.35)), k=7)
+    shot(demo_scene(seed), CAMERA_TOP, "head-motion blur 16 px + noise 8",
+         dict(motion_len=16.0, motion_angle=2.4, noise_y=8.0, noise_shot=5.0, noise_c=5.0), k=8)
+    grid = np.vstack([np.hstack(tiles[i:i + 4]) for i in range(0, 8, 4)])
+    cv2.imwrite(str(out / "sim_hard_cases.jpg"), cv2.cvtColor(grid, cv2.COLOR_RGB2BGR), JPEG)
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__)
     ap.add_argument("--seed", type=int, default=2026)
     ap.add_argument("--count", type=int, default=12)
     ap.add_argument("--out", default=str(paths.root() / "docs" / "img"))
+    ap.add_argument("--hard-cases-only", action="store_true",
+                    help="write only sim_hard_cases.jpg (the real-hall hard cases)")
     args = ap.parse_args(argv)
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
+    hard_cases(args.seed, out)
+    if args.hard_cases_only:
+        print(f"wrote {out}/sim_hard_cases.jpg")
+        return 0
     mosaic(args.seed, args.count, out)
     effects_strip(args.seed, out)
-    print(f"wrote {out}/sim_mosaic.jpg, sim_ground_truth.jpg, sim_effects.jpg")
+    print(f"wrote {out}/sim_mosaic.jpg, sim_ground_truth.jpg, sim_effects.jpg, sim_hard_cases.jpg")
     return 0
 
 
