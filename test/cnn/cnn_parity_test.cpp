@@ -1,7 +1,10 @@
 // Parity with the Keras test vectors: for one level, every stage's outputs within 1e-4 absolute on
 // every exported patch (>= 1,000), every exit and accept decision identical.
 //   cnn_parity_test <level> <stage1.eenn> <stage2.eenn> <test_vectors.bin>
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
+#include <stdexcept>
 #include <cstdio>
 #include <string>
 #include <vector>
@@ -105,6 +108,49 @@ int main(int argc, char** argv)
     near(r.confidence, tv.stage2[i * 3], "stage2(keras features) confidence", i);
     near(r.x, tv.stage2[i * 3 + 1], "stage2(keras features) x", i);
     near(r.y, tv.stage2[i * 3 + 2], "stage2(keras features) y", i);
+  }
+  // the batched path (a frame's candidates at once): batches of 1..37 patches over all test patches;
+  // every exit confidence and stage-2 result bit-identical to the single-patch path, so within the
+  // Keras tolerance and with the same decisions
+  {
+    eeball::cnn::FeatureBatch batch(37);
+    std::vector<const std::uint8_t*> ptrs;
+    int bitDiffs = 0, batchPatches = 0;
+    for(int start = 0, n = 1; start < tv.count; start += n, n = n % 37 + 1)
+    {
+      const int m = std::min(n, tv.count - start);
+      ptrs.clear();
+      for(int k = 0; k < m; ++k)
+        ptrs.push_back(tv.patch(start + k));
+      net.stage1Batch(ptrs.data(), m, batch, other);
+      CHECK(batch.size() == m);
+      for(int k = m - 1; k >= 0; --k)  // stage 2 in any order: each patch keeps its own features
+      {
+        const int i = start + k;
+        const float e = net.stage1(tv.patch(i), scratch);
+        const eeball::cnn::Result single = net.stage2(scratch);
+        const eeball::cnn::Result batched = net.stage2(batch, k, other);
+        near(batch.exitConfidence(k), tv.exitConfidence[i], "batched exit confidence", i);
+        near(batched.confidence, tv.stage2[std::size_t(i) * 3], "batched stage2 confidence", i);
+        bitDiffs += batch.exitConfidence(k) != e || batched.confidence != single.confidence || batched.x != single.x ||
+                    batched.y != single.y;
+        ++batchPatches;
+      }
+    }
+    CHECK(batchPatches == tv.count);
+    CHECK(bitDiffs == 0);
+    bool threw = false;
+    try
+    {
+      net.stage1Batch(ptrs.data(), 38, batch, other);
+    }
+    catch(const std::invalid_argument&)
+    {
+      threw = true;
+    }
+    CHECK(threw);
+    std::printf("level %s: batched path on %d patches, %d differ from the single-patch path\n", argv[1],
+                batchPatches, bitDiffs);
   }
   CHECK(decisionMismatch == 0);
   std::printf("level %s: %d patches, max |diff| %.2e, exits %d (%.1f%%), accepts %d, decision mismatches %d\n",

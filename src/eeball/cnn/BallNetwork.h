@@ -10,8 +10,15 @@
 //     if(net.accepts(r.confidence)) ...         // r.x, r.y: ball centre in patch pixels
 //   }
 //
+// A frame's candidates at once (stage 1 of all, then stage 2 in order until the first ball):
+//   eeball::cnn::FeatureBatch batch(64);                // capacity in patches, allocated once
+//   net.stage1Batch(patchPointers, n, batch, scratch);  // batch.exitConfidence(i), features of each kept
+//   for(int i = 0; i < n; ++i)
+//     if(!net.exitRejects(batch.exitConfidence(i)) && net.accepts(net.stage2(batch, i, scratch).confidence)) break;
+// The batched path runs the very instructions of stage1/stage2 on each patch: same results, bit for bit.
+//
 // A loaded BallNetwork is immutable: share it between threads, give each its own Scratch.
-// No heap allocation happens in stage1/stage2/full.
+// No heap allocation happens in stage1/stage2/full/stage1Batch.
 #include <cstdint>
 #include <memory>
 #include <stdexcept>
@@ -73,6 +80,34 @@ private:
   detail::Buffers* buffers_ = nullptr;
 };
 
+/// Stage-1 features and exit confidences of up to capacity() patches (one stage1Batch call), kept for
+/// stage2(batch, i, ...). Aligned, allocated once; not shareable between concurrent callers.
+class FeatureBatch
+{
+public:
+  explicit FeatureBatch(int capacity = 64);
+  ~FeatureBatch();
+  FeatureBatch(const FeatureBatch&) = delete;
+  FeatureBatch& operator=(const FeatureBatch&) = delete;
+  FeatureBatch(FeatureBatch&&) noexcept;
+  FeatureBatch& operator=(FeatureBatch&&) noexcept;
+
+  int capacity() const { return capacity_; }
+  int size() const { return size_; }                        ///< patches of the last stage1Batch
+  float exitConfidence(int i) const { return exit_[i]; }    ///< 0 <= i < size()
+  const float* features(int i) const { return features_ + std::size_t(i) * kFloatsPerPatch; } ///< internal layout
+
+  static constexpr int kFloatsPerPatch = 16 * 16 * 8;
+
+private:
+  friend class BallNetwork;
+  float* features_ = nullptr;
+  float* exit_ = nullptr;
+  int capacity_ = 0;
+  int size_ = 0;
+  int level_ = -1;  ///< level whose stage1Batch filled it
+};
+
 class BallNetwork
 {
 public:
@@ -91,6 +126,11 @@ public:
   Result stage2(Scratch& scratch) const;
   /// The full CNN in one pass (no exit head), for comparison.
   Result full(const std::uint8_t* patch32x32rgb, Scratch& scratch) const;
+  /// Stage 1 of n patches (n <= batch.capacity(), else std::invalid_argument): their exit confidences
+  /// (batch.exitConfidence(i)) and features, kept in the batch for stage2(batch, i, scratch).
+  void stage1Batch(const std::uint8_t* const* patches32x32rgb, int n, FeatureBatch& batch, Scratch& scratch) const;
+  /// Stage 2 on the features of patch i of the last stage1Batch (scratch: working memory only).
+  Result stage2(const FeatureBatch& batch, int i, Scratch& scratch) const;
   /// Early-exit pipeline: stage1, and stage2 only when the exit does not reject.
   /// Returns false when rejected early (result untouched); exitConfidence is always set.
   bool detect(const std::uint8_t* patch32x32rgb, Scratch& scratch, Result& result,

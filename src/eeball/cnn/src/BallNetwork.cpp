@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <new>
+#include <string>
 
 #include "Layout.h"
 #include "Levels.h"
@@ -323,6 +325,38 @@ Scratch& Scratch::operator=(Scratch&& o) noexcept
   return *this;
 }
 
+// ------------------------------------------------------------------------------------ FeatureBatch
+static_assert(FeatureBatch::kFloatsPerPatch == detail::kFeatureFloats, "FeatureBatch: feature size");
+
+FeatureBatch::FeatureBatch(int capacity) : capacity_(std::max(0, capacity))
+{
+  const std::size_t n = std::size_t(capacity_) * kFloatsPerPatch;
+  features_ = static_cast<float*>(::operator new[](std::max<std::size_t>(1, n) * sizeof(float), std::align_val_t(64)));
+  exit_ = new float[std::max(1, capacity_)]();
+}
+FeatureBatch::~FeatureBatch()
+{
+  ::operator delete[](features_, std::align_val_t(64));
+  delete[] exit_;
+}
+FeatureBatch::FeatureBatch(FeatureBatch&& o) noexcept
+    : features_(o.features_), exit_(o.exit_), capacity_(o.capacity_), size_(o.size_), level_(o.level_)
+{
+  o.features_ = nullptr;
+  o.exit_ = nullptr;
+  o.capacity_ = o.size_ = 0;
+  o.level_ = -1;
+}
+FeatureBatch& FeatureBatch::operator=(FeatureBatch&& o) noexcept
+{
+  std::swap(features_, o.features_);
+  std::swap(exit_, o.exit_);
+  std::swap(capacity_, o.capacity_);
+  std::swap(size_, o.size_);
+  std::swap(level_, o.level_);
+  return *this;
+}
+
 // ------------------------------------------------------------------------------------ BallNetwork
 BallNetwork BallNetwork::load(const std::string& stage1Path, const std::string& stage2Path, Level level)
 {
@@ -389,6 +423,42 @@ Result BallNetwork::full(const std::uint8_t* patch, Scratch& scratch) const
     return {sigmoid(b.out[0]), b.out[1], b.out[2]};
   }
   ref::full(*folded_, patch, b.fRef, b.out);
+  return {b.out[0], b.out[1], b.out[2]};
+}
+
+void BallNetwork::stage1Batch(const std::uint8_t* const* patches, int n, FeatureBatch& batch, Scratch& scratch) const
+{
+  if(n < 0 || n > batch.capacity_)
+    throw std::invalid_argument("eeball::cnn::BallNetwork::stage1Batch: " + std::to_string(n) +
+                                " patches for a batch of capacity " + std::to_string(batch.capacity_));
+  batch.size_ = n;
+  batch.level_ = int(level_);
+  if(const auto* fns = levelFns(level_))
+  {
+    fns->stage1Batch(*packed_, patches, n, scratch.buffers(), batch.features_, batch.exit_);
+    for(int i = 0; i < n; ++i)
+      batch.exit_[i] = sigmoid(batch.exit_[i]);
+    return;
+  }
+  for(int i = 0; i < n; ++i)
+    batch.exit_[i] = ref::stage1(*folded_, patches[i], batch.features_ + std::size_t(i) * FeatureBatch::kFloatsPerPatch);
+}
+
+Result BallNetwork::stage2(const FeatureBatch& batch, int i, Scratch& scratch) const
+{
+  if(batch.level_ != int(level_))
+    throw std::logic_error(batch.level_ < 0 ? "eeball::cnn::BallNetwork::stage2: no stage1Batch() in this batch"
+                                            : "eeball::cnn::BallNetwork::stage2: the batch comes from another level");
+  if(i < 0 || i >= batch.size_)
+    throw std::out_of_range("eeball::cnn::BallNetwork::stage2: patch " + std::to_string(i) + " of a batch of " +
+                            std::to_string(batch.size_));
+  detail::Buffers& b = scratch.buffers();
+  if(const auto* fns = levelFns(level_))
+  {
+    fns->stage2From(*packed_, batch.features(i), b, b.out);
+    return {sigmoid(b.out[0]), b.out[1], b.out[2]};
+  }
+  ref::stage2(*folded_, batch.features(i), b.out);
   return {b.out[0], b.out[1], b.out[2]};
 }
 

@@ -611,8 +611,10 @@ EEB_INLINE void denseHead(const float* in, const float* w, const float* b, float
 // ---------------------------------------------------------------- the network
 /// Stage 1's features into B.f; with EXIT, then the exit logit. (The exit rows interleaved into the
 /// row loop, each pooled row once its two feature rows exist, measured slower: docs/cnn.md.)
+/// f: where the features go (the scratch's own buffer for one patch, a slot of a batch otherwise; 32-byte
+/// aligned, kFeatureFloats floats).
 template <class V, class V4, bool EXIT>
-EEB_INLINE float features(const detail::Packed& P, const std::uint8_t* patch, detail::Buffers& B)
+EEB_INLINE float features(const detail::Packed& P, const std::uint8_t* patch, detail::Buffers& B, float* f)
 {
   // Row-interleaved so the shuffle-port-bound conversion overlaps the FMA-bound convolution. The rows a
   // row pair converts are first read two row pairs later (no store-forwarding stalls on the unaligned
@@ -632,19 +634,20 @@ EEB_INLINE float features(const detail::Packed& P, const std::uint8_t* patch, de
         convertRowPart<V>(patch, B.x, r, k % 2);
     };
     depthwiseInputRows<V>(B.x, &P.l1dw[0][0], B.t1, y, fill);
-    pointwiseInputPlanarRow<V>(B.t1, &P.l1pwB[0][0], B.f, y, [&](int k) { fill(3 + k); });
-    pointwiseInputPlanarRow<V>(B.t1, &P.l1pwB[0][0], B.f, y + 1, [&](int k) { fill(5 + k); });
+    pointwiseInputPlanarRow<V>(B.t1, &P.l1pwB[0][0], f, y, [&](int k) { fill(3 + k); });
+    pointwiseInputPlanarRow<V>(B.t1, &P.l1pwB[0][0], f, y + 1, [&](int k) { fill(5 + k); });
     fill(7);
   }
   if constexpr(EXIT)
-    return exitLogitPlanar<V>(B.f, V::W == 8 ? P.ew8 : P.ew4, P.alpha, P.exitBias);
+    return exitLogitPlanar<V>(f, V::W == 8 ? P.ew8 : P.ew4, P.alpha, P.exitBias);
   return 0.f;
 }
 
+/// f: the features stage 1 left (the scratch's own buffer or a batch slot).
 template <class V, class V4>
-EEB_INLINE void stage2(const detail::Packed& P, detail::Buffers& B, float* out4)
+EEB_INLINE void stage2(const detail::Packed& P, const float* f, detail::Buffers& B, float* out4)
 {
-  conv1Planar<V>(B.f, &P.c1wB[0][0], P.alpha, B.g);
+  conv1Planar<V>(f, &P.c1wB[0][0], P.alpha, B.g);
   depthwise<V, 16, 4, 4, 2>(B.g, &P.s2dw[0][0], B.t2);
   pointwise<V, 64, 8, 8, 8, 16, 16, 16, 8>(B.t2, &P.s2pw[0][0], P.s2b, P.alpha, B.h);
   pointwise<V, 64, 8, 16, 16, 8, 8, 8, 9>(B.h, &P.c2w[0][0], P.c2b, P.alpha, B.c3);

@@ -17,6 +17,7 @@ namespace eeball::cnn::detail
 // [E: 24 (even cols 0,2..30, then zeros: E[16] is the right 'same' padding) | O: 16 (odd cols)].
 constexpr int kXPlaneE = 0, kXPlaneO = 24, kXPlane = 40, kXRowStride = 3 * kXPlane;
 constexpr int kXSize = 33 * kXRowStride;
+constexpr int kFeatureFloats = 16 * 16 * 8; // stage-1 features of one patch (either layout)
 
 struct alignas(64) Buffers
 {
