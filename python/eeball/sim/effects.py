@@ -64,8 +64,8 @@ class EffectParams:
             p.exposure *= float(np.exp(rng.uniform(0.3, 0.6)))        # x1.35-1.8
         if rng.random() < 0.1:
             p.wb = (rng.uniform(0.7, 1.35), rng.uniform(0.92, 1.08), rng.uniform(0.7, 1.4))
-        if rng.random() < 0.07:
-            p.motion_len = rng.uniform(9.0, 20.0)
+        if rng.random() < 0.06:
+            p.motion_len = rng.uniform(9.0, 16.0)
             p.motion_angle = rng.uniform(0, math.pi)
         if rng.random() < 0.1:
             p.noise_y = rng.uniform(4.5, 9.0)

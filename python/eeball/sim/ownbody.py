@@ -38,12 +38,38 @@ class OwnBody:
 def _frame_along(axis: np.ndarray, forward: np.ndarray) -> np.ndarray:
     """Rotation whose z column is along ``axis`` and whose x column is as close to
     ``forward`` as possible."""
-    z = axis / max(np.linalg.norm(axis), 1e-9)
+    z = axis / max(math.sqrt(axis @ axis), 1e-9)
     x = forward - z * (forward @ z)
-    if np.linalg.norm(x) < 1e-6:
+    n = math.sqrt(x @ x)
+    if n < 1e-6:
         x = np.array([0.0, 0.0, 1.0]) - z * z[2]
-    x /= np.linalg.norm(x)
-    return np.stack([x, np.cross(z, x), z], 1)
+        n = math.sqrt(x @ x)
+    x = x / n
+    y = np.array([z[1] * x[2] - z[2] * x[1], z[2] * x[0] - z[0] * x[2], z[0] * x[1] - z[1] * x[0]])
+    return np.stack([x, y, z], 1)
+
+
+# boxes that hold the whole body (robot frame): the legs below the hip, and the upper body
+# in the torso frame; when neither is in a camera's view the parts are not built at all
+_LOWER_BOX = (np.array([-0.2, -0.2, 0.0]), np.array([0.25, 0.2, 0.0]))   # z top: the hip
+_UPPER_BOX = (np.array([-0.1, -0.2, -0.13]), np.array([0.11, 0.2, 0.115]))
+
+
+def body_boxes(body) -> np.ndarray:
+    """Corners (2, 8, 3), robot frame, in Prim.corners order, of two boxes holding the body."""
+    if isinstance(body, K.RobotState):
+        Rt, tt = K.torso_to_ground(body)
+    else:
+        Rt = rot_x(body.torso_roll) @ rot_y(body.torso_pitch)
+        tt = np.array([body.torso_dx, body.torso_dy, body.torso_height])
+    sg = np.array([[a, b, c] for a in (0, 1) for b in (0, 1) for c in (0, 1)], float)
+    lo, hi = _LOWER_BOX
+    hi = hi.copy()
+    hi[2] = tt[2] - HIP_Z + 0.06
+    lower = lo + sg * (hi - lo)
+    lo, hi = _UPPER_BOX
+    upper = tt + (lo + sg * (hi - lo)) @ Rt.T
+    return np.stack([lower, upper])
 
 
 def _knee_ik(hip: np.ndarray, ankle: np.ndarray, forward: np.ndarray) -> np.ndarray:

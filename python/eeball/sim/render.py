@@ -15,7 +15,8 @@ from . import hall as H
 from .camera import CameraView, Intrinsics, default_intrinsics, make_view
 from .kinematics import RobotState
 from .objects import ball_pattern, axis_angle, goal_prims, net_planes
-from .ownbody import own_body_prims
+from .camera import rot_z
+from .ownbody import body_boxes, own_body_prims
 from .scene import Scene
 
 _GOALS = goal_prims()
@@ -107,24 +108,16 @@ def _rects(view: CameraView, corners: np.ndarray, w: int, h: int, pad: int = 1) 
     q[..., 0] = np.where(cross, _NEAR, 1.0)
     uv = view.project_cam(np.concatenate([pc, q], 1))
     valid = np.concatenate([front, cross], 1)
-    big = 1e9
-    u = np.where(valid, uv[..., 0], np.nan)
-    v = np.where(valid, uv[..., 1], np.nan)
-    out = []
-    anyf = front.any(1)
+    big = 1e7
     with np.errstate(invalid="ignore"):
-        umin, umax = np.nanmin(np.where(valid, u, big), 1), np.nanmax(np.where(valid, u, -big), 1)
-        vmin, vmax = np.nanmin(np.where(valid, v, big), 1), np.nanmax(np.where(valid, v, -big), 1)
-    for k in range(K):
-        if not anyf[k]:
-            out.append(None)
-            continue
-        c0 = max(int(math.floor(max(umin[k], -big))) - pad, 0)
-        c1 = min(int(math.ceil(min(umax[k], big))) + pad, w)
-        r0 = max(int(math.floor(max(vmin[k], -big))) - pad, 0)
-        r1 = min(int(math.ceil(min(vmax[k], big))) + pad, h)
-        out.append((r0, r1, c0, c1) if c0 < c1 and r0 < r1 else None)
-    return out
+        u = uv[..., 0]
+        v = uv[..., 1]
+        c0 = np.maximum(np.floor(np.where(valid, u, big).min(1)) - pad, 0)
+        c1 = np.minimum(np.ceil(np.where(valid, u, -big).max(1)) + pad, w)
+        r0 = np.maximum(np.floor(np.where(valid, v, big).min(1)) - pad, 0)
+        r1 = np.minimum(np.ceil(np.where(valid, v, -big).max(1)) + pad, h)
+    ok = front.any(1) & (c0 < c1) & (r0 < r1)
+    return [(int(r0[k]), int(r1[k]), int(c0[k]), int(c1[k])) if ok[k] else None for k in range(K)]
 
 
 class Renderer:
@@ -236,8 +229,7 @@ class Renderer:
         for cl in scene.clutter:
             self._group(cl.prims, view, img, depth, obj, dX, dY, dZ, lig, max_px=20000)
         if scene.own is not None:       # our own legs, feet, chest, arms (never the head)
-            self._group(own_body_prims(scene.body, scene.own, scene.robot_pose, view.t),
-                        view, img, depth, obj, dX, dY, dZ, lig, max_px=40000)
+            self._own_body(scene, view, img, depth, obj, dX, dY, dZ, lig)
         for k, (P, A, B) in enumerate(_NETS):
             if not goals_seen[k // 4]:
                 continue
@@ -249,6 +241,88 @@ class Renderer:
                      scene.body if isinstance(scene.body, RobotState) else None, obj)
 
     # ------------------------------------------------------------------ parts
+    def _own_body(self, scene, view, img, depth, obj, dX, dY, dZ, lig, max_px=8000):
+        """Our own body: only built when one of its two bounding boxes is in view; all its
+        ellipsoids (each with its own rotation) intersected at once on a coarse grid (it
+        is close to the lens and out of focus anyway), nearest hit kept, shaded once."""
+        h, w = depth.shape
+        x, y, th = scene.robot_pose
+        boxes = body_boxes(scene.body) @ rot_z(th).T + np.array([x, y, 0.0])
+        if all(r is None for r in _rects(view, boxes, w, h)):
+            return
+        prims = own_body_prims(scene.body, scene.own, scene.robot_pose, view.t)
+        rects = _rects(view, np.stack([p.corners() for p in prims]), w, h)
+        live = [k for k, r in enumerate(rects) if r is not None]
+        if not live:
+            return
+        prims = [prims[k] for k in live]
+        r0 = min(rects[k][0] for k in live)
+        r1 = max(rects[k][1] for k in live)
+        c0 = min(rects[k][2] for k in live)
+        c1 = max(rects[k][3] for k in live)
+        s = max(1, int(math.ceil(math.sqrt((r1 - r0) * (c1 - c0) / max_px))))
+        intr = view.intr
+        if s == 1:
+            DX, DY, DZ = dX[r0:r1, c0:c1], dY[r0:r1, c0:c1], dZ[r0:r1, c0:c1]
+        else:
+            hc, wc = -(-(r1 - r0) // s), -(-(c1 - c0) // s)
+            u = c0 + (np.arange(wc) + 0.5) * s
+            v = r0 + (np.arange(hc) + 0.5) * s
+            DX, DY, DZ = _dirs(view.R_f, (-(u - intr.cx) / intr.fx).astype(np.float32),
+                               (-(v - intr.cy) / intr.fy).astype(np.float32))
+        gh, gw = DX.shape
+        o = view.t_f
+        Rs = np.stack([p.R for p in prims])                      # (K, 3, 3) local -> field
+        S = np.stack([p.size for p in prims])
+        C = np.stack([p.c for p in prims])
+        Rsc = (Rs / S[:, None, :]).astype(np.float32)           # field dir -> unit-sphere frame
+        D = np.stack([DX.ravel(), DY.ravel(), DZ.ravel()], 1)   # (N, 3)
+        L = np.matmul(D, Rsc)                                    # (K, N, 3)
+        O = (np.matmul((o[None, :] - C)[:, None, :], Rs)[:, 0] / S).astype(np.float32)
+        L2 = L * L
+        a = L2[..., 0] + L2[..., 1] + L2[..., 2]
+        b = np.matmul(L, O[:, :, None])[..., 0]
+        cc = (O * O).sum(1) - 1
+        disc = b * b - cc[:, None] * a
+        with np.errstate(invalid="ignore"):
+            t = (-b - np.sqrt(disc)) / a
+        t[~((disc >= 0) & (t > 0))] = np.inf
+        kb = np.argmin(t, axis=0)
+        ar = np.arange(t.shape[1])
+        tb = t[kb, ar]
+        hit = np.isfinite(tb)
+        if s == 1:
+            hit &= tb < depth[r0:r1, c0:c1].ravel()
+        if not hit.any():
+            return
+        idx = np.nonzero(hit)[0]
+        kk = kb[idx]
+        tm = tb[idx]
+        pu = O[kk] + tm[:, None] * L[kk, idx]                    # hit, unit-sphere frame
+        n = np.matmul(Rs[kk].astype(np.float32), (pu / S[kk].astype(np.float32))[:, :, None])[..., 0]
+        n /= np.maximum(np.linalg.norm(n, axis=1, keepdims=True), 1e-9)
+        dd = D[idx]
+        alb = np.stack([p.colour for p in prims]).astype(np.float32)[kk]
+        ks = np.array([0.06 if p.material == "matte" else 0.35 for p in prims], np.float32)[kk]
+        col = self._shade(n, dd, alb, ks, float(o[2]) + tm * dd[:, 2], lig)
+        oid = np.int16(prims[0].obj)
+        if s == 1:
+            sub = img[r0:r1, c0:c1].reshape(-1, 3)
+            sub[idx] = col
+            img[r0:r1, c0:c1] = sub.reshape(r1 - r0, c1 - c0, 3)
+            dsub = depth[r0:r1, c0:c1].ravel()
+            dsub[idx] = tm
+            depth[r0:r1, c0:c1] = dsub.reshape(r1 - r0, c1 - c0)
+            osub = obj[r0:r1, c0:c1].ravel()
+            osub[idx] = oid
+            obj[r0:r1, c0:c1] = osub.reshape(r1 - r0, c1 - c0)
+            return
+        cg = np.zeros((gh * gw, 3), np.float32)
+        cg[idx] = col
+        dep = np.where(hit, tb, np.float32(np.inf)).reshape(gh, gw).astype(np.float32)
+        self._composite_coarse(img, depth, obj, r0, r1, c0, c1, cg.reshape(gh, gw, 3), dep,
+                               np.where(hit, oid, np.int16(0)).reshape(gh, gw), s)
+
     @staticmethod
     def _ground_matrix(scene) -> np.ndarray:
         """Texture channels (grass*(1-line), line, carpet) -> RGB (0..1)."""
@@ -319,8 +393,8 @@ class Renderer:
             casters.append((c + off * 0.08, 0.175, 0.175, lig.shadow_strength, th))
         for cl in scene.clutter:
             if cl.kind not in ("disc", "board"):
-                casters.append((np.array([cl.x, cl.y]) + off * 0.1, cl.radius, cl.radius,
-                                lig.shadow_strength * 0.7, 0.0))
+                casters.append((np.array([cl.x, cl.y]) + off * 0.1, 0.7 * cl.radius, 0.7 * cl.radius,
+                                lig.shadow_strength * 0.6, 0.0))
         if scene.ball is not None:
             bc = np.array([scene.ball.x, scene.ball.y])
             casters.append((bc, 0.03, 0.03, 0.7, 0.0))
