@@ -105,7 +105,10 @@ void defaults()
   compare("ScanLinesProvider", fields(ScanLineParams{}));
   compare("FieldBoundaryProvider", fields(FieldBoundaryParams{}));
   compare("BallCandidateProvider", fields(BallCandidateParams{}));
-  compare("BallPatchProvider", fields(PatchParams{}));
+  // the provider's own switch beside the extractor's struct
+  auto patchFields = fields(PatchParams{});
+  patchFields["lazy"] = Expected{"true"};
+  compare("BallPatchProvider", patchFields);
   // the struct's range is enforced when a config sets the field
   bool rejected = false;
   try
@@ -152,7 +155,7 @@ void sameResults()
   for(size_t i = 0; i < std::min(bc.candidates.size(), p.candidates.candidates.size()); ++i)
   {
     CHECK(bc.candidates[i].x == p.candidates.candidates[i].x && bc.candidates[i].y == p.candidates.candidates[i].y);
-    CHECK(std::memcmp(bp.patches[i].data(), p.ballPatches.patches[i].data(), 32 * 32 * 3) == 0);
+    CHECK(std::memcmp(bp.pixels(i).data(), p.ballPatches.patches[i].data(), 32 * 32 * 3) == 0);  // lazily cut
   }
   CHECK(limited.blackboard().get<BallCandidates>("BallCandidates").candidates.size() == 1);
   const auto order = manager.order();

@@ -27,8 +27,13 @@ eeball_module_library(perception
           BallCandidateProvider.cpp BallPatchProvider.cpp EarlyExitBallDetector.cpp
   LINKS eeball_representations eeball_perception_core eeball_kinematics eeball_cnn ${OpenCV_LIBS} Eigen3::Eigen)
 
+# the simulator's frames.jsonl reader the three tools share, compiled once (an object library)
+add_library(eeball_sim_frames OBJECT tools/SimFrames.cpp)
+target_link_libraries(eeball_sim_frames PUBLIC eeball_representations eeball_image ${OpenCV_LIBS})
+target_include_directories(eeball_sim_frames PUBLIC ${PROJECT_SOURCE_DIR}/src)
+
 # runs the modules themselves through the framework's ModuleManager
-eeball_binary(extract_candidates SOURCES tools/ExtractCandidates.cpp tools/SimFrames.cpp LINKS eeball_perception ${OpenCV_LIBS})
-eeball_binary(run_perception SOURCES tools/RunPerception.cpp tools/SimFrames.cpp LINKS eeball_perception ${OpenCV_LIBS})
+eeball_binary(extract_candidates SOURCES tools/ExtractCandidates.cpp LINKS eeball_sim_frames eeball_perception ${OpenCV_LIBS})
+eeball_binary(run_perception SOURCES tools/RunPerception.cpp LINKS eeball_sim_frames eeball_perception ${OpenCV_LIBS})
 # the perception process's graph from the raw image_t bytes, per frame and module (eeball-bench-frame)
-eeball_binary(frame_bench SOURCES tools/FrameBench.cpp tools/SimFrames.cpp LINKS eeball_infrastructure eeball_perception eeball_process ${OpenCV_LIBS})
+eeball_binary(frame_bench SOURCES tools/FrameBench.cpp LINKS eeball_sim_frames eeball_infrastructure eeball_perception eeball_process ${OpenCV_LIBS})

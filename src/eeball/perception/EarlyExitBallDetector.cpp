@@ -1,5 +1,6 @@
 #include "eeball/perception/EarlyExitBallDetector.h"
 
+#include <algorithm>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -48,7 +49,7 @@ void EarlyExitBallDetector::update(BallPercept& percept)
   percept.frameId = theImage.frameId;
   percept.camera = theImage.camera;
   const auto& candidates = theBallCandidates.candidates;
-  const auto& patches = theBallPatches.patches;
+  const BallPatches& patches = theBallPatches;
   decisions_.decisions.assign(candidates.size(), BallCandidateDecision{});
 
   eeball::geometry::CameraModel camera;
@@ -60,45 +61,62 @@ void EarlyExitBallDetector::update(BallPercept& percept)
   percept.candidates = static_cast<int>(candidates.size());
   percept.status = candidates.empty() ? BallPercept::Status::noCandidates : BallPercept::Status::allRejected;
   const std::size_t n = std::min(candidates.size(), patches.size());
-  for(std::size_t i = 0; i < n; ++i)
+  // Stage 1 runs on batches of candidates (1, 2, 4, ... up to maxBatch: the first candidates are the likeliest
+  // balls, so little is spent behind an early accept), stage 2 in candidate order until the first ball.
+  // The decisions are those of one candidate at a time: the batched path computes the same numbers.
+  const int maxBatch = useEarlyExit ? std::clamp(stage1Batch, 1, batch_.capacity()) : 1;
+  std::size_t next = 0;
+  for(int size = 1; next < n; size = std::min(2 * size, maxBatch))
   {
-    const BallPatch& patch = patches[i];
-    BallCandidateDecision& d = decisions_.decisions[i];
-    ++percept.candidatesTried;
-    eeball::cnn::Result r;
+    const int m = static_cast<int>(std::min<std::size_t>(static_cast<std::size_t>(size), n - next));
     if(useEarlyExit)
     {
-      d.exitConfidence = network_->stage1(patch.data(), scratch_);
-      if(!(d.exitConfidence >= exit_))  // a NaN exit confidence exits too
-      {
-        d.decision = Decision::earlyExit;
-        ++percept.earlyExits;
-        continue;
-      }
-      r = network_->stage2(scratch_);
+      for(int k = 0; k < m; ++k)
+        batchPatches_[k] = patches.pixels(next + k).data();
+      network_->stage1Batch(batchPatches_.data(), m, batch_, scratch_);
     }
-    else
-      r = network_->full(patch.data(), scratch_);
-    d.confidence = r.confidence;
-    d.ballX = patch.toImageX(r.x);
-    d.ballY = patch.toImageY(r.y);
-    percept.confidence = std::max(percept.confidence, r.confidence);
-    d.decision = Decision::rejected;
-    if(!(r.confidence >= accept_))  // also rejects a NaN confidence
-      continue;
-    // A ball must lie on the ground in front of the camera: above the horizon it cannot be one.
-    const auto onGround = camera.imageToPlane(d.ballX, d.ballY, ballRadius);
-    if(!onGround)
-      continue;
-    const auto radius = camera.sphereRadiusInImage(*onGround, ballRadius);
-    d.decision = Decision::accepted;
-    percept.seen = true;
-    percept.status = BallPercept::Status::seen;
-    percept.confidence = r.confidence;
-    percept.positionInImage = {d.ballX, d.ballY};
-    percept.radiusInImage = radius ? static_cast<float>(*radius) : candidates[i].radius;
-    percept.positionOnField = onGround->head<2>();
-    break;  // one ball per frame
+    for(int k = 0; k < m; ++k)
+    {
+      const std::size_t i = next + k;
+      const BallPatch& patch = patches.patches[i];
+      BallCandidateDecision& d = decisions_.decisions[i];
+      ++percept.candidatesTried;
+      eeball::cnn::Result r;
+      if(useEarlyExit)
+      {
+        d.exitConfidence = batch_.exitConfidence(k);
+        if(!(d.exitConfidence >= exit_))  // a NaN exit confidence exits too
+        {
+          d.decision = Decision::earlyExit;
+          ++percept.earlyExits;
+          continue;
+        }
+        r = network_->stage2(batch_, k, scratch_);
+      }
+      else
+        r = network_->full(patches.pixels(i).data(), scratch_);
+      d.confidence = r.confidence;
+      d.ballX = patch.toImageX(r.x);
+      d.ballY = patch.toImageY(r.y);
+      percept.confidence = std::max(percept.confidence, r.confidence);
+      d.decision = Decision::rejected;
+      if(!(r.confidence >= accept_))  // also rejects a NaN confidence
+        continue;
+      // A ball must lie on the ground in front of the camera: above the horizon it cannot be one.
+      const auto onGround = camera.imageToPlane(d.ballX, d.ballY, ballRadius);
+      if(!onGround)
+        continue;
+      const auto radius = camera.sphereRadiusInImage(*onGround, ballRadius);
+      d.decision = Decision::accepted;
+      percept.seen = true;
+      percept.status = BallPercept::Status::seen;
+      percept.confidence = r.confidence;
+      percept.positionInImage = {d.ballX, d.ballY};
+      percept.radiusInImage = radius ? static_cast<float>(*radius) : candidates[i].radius;
+      percept.positionOnField = onGround->head<2>();
+      return;  // one ball per frame
+    }
+    next += static_cast<std::size_t>(m);
   }
 }
 

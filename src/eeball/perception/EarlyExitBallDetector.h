@@ -2,10 +2,13 @@
 // Classifies the ball candidates' patches with the early-exit CNN, in
 // candidate order, and stops at the first accepted ball (the paper's rule: one
 // ball per frame, so a high-precision accept ends the search). Stage 1 runs on
-// every candidate; stage 2 only where the exit does not reject. The network's
+// every candidate (in growing batches, stage1Batch); stage 2 only where the exit does
+// not reject. Patches are asked for (BallPatches::pixels) only as far as the search goes. The network's
 // ball centre is mapped back through the patch transform, the radius comes
 // from the camera geometry at that position, and the ball is projected onto
 // the plane z = ballRadius to give its position relative to the robot.
+#include <array>
+#include <cstdint>
 #include <memory>
 
 #include "eeball/cnn/BallNetwork.h"
@@ -30,6 +33,7 @@ MODULE(EarlyExitBallDetector,
   PARAMETER(std::string, stage2Model, "config/models/ball_stage2.eenn"),
   PARAMETER(std::string, level, "auto"),                // auto | scalar | sse42 | avx2
   PARAMETER(bool, useEarlyExit, true),                  // false: the full CNN on every candidate
+  PARAMETER(int, stage1Batch, 8, 1, 64),                // largest stage-1 batch (1: one candidate at a time)
   PARAMETER(double, acceptThreshold, -1.0, -1.0, 1.0),  // < 0: the threshold stored in the model file
   PARAMETER(double, exitThreshold, -1.0, -1.0, 1.0),    // < 0: the threshold stored in the model file
   PARAMETER(double, ballRadius, 0.05, 0.01, 1.0));      // m (SPL ball: 100 mm diameter)
@@ -47,6 +51,8 @@ private:
 
   std::shared_ptr<const eeball::cnn::BallNetwork> network_;
   eeball::cnn::Scratch scratch_;  ///< per module instance, i.e. per camera
+  eeball::cnn::FeatureBatch batch_{64};  ///< stage-1 features of the current batch
+  std::array<const uint8_t*, 64> batchPatches_{};
   float accept_ = 0.5f;
   float exit_ = 0.5f;
   BallCandidateDecisions decisions_;  ///< filled during update(BallPercept&), handed over after

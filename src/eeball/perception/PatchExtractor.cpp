@@ -308,22 +308,39 @@ void PatchExtractor::extractBoxReference(const Image& image, int x0, int y0, int
   }
 }
 
-void PatchExtractor::extract(const Image& image, const BallCandidates& candidates, BallPatches& out)
+void PatchExtractor::boxes(const BallCandidates& candidates, BallPatches& out) const
 {
   out.patches.resize(candidates.candidates.size());
-  const bool reference = useReference();
   for(size_t i = 0; i < candidates.candidates.size(); ++i)
   {
     const BallCandidate& c = candidates.candidates[i];
     const float side = 2.f * params.patchScale * (std::isfinite(c.radius) ? c.radius : 0.f);
     const int s = std::clamp(static_cast<int>(std::lround(side)), std::max(2, params.minBoxSize), 4096);
-    const int x0 = static_cast<int>(std::lround(c.x - 0.5f * s));
-    const int y0 = static_cast<int>(std::lround(c.y - 0.5f * s));
-    if(reference)
-      extractBoxReference(image, x0, y0, s, out.patches[i]);
-    else
-      extractBox(image, x0, y0, s, out.patches[i]);
-    out.patches[i].candidateIndex = static_cast<int>(i);
+    BallPatch& p = out.patches[i];
+    p.originX = static_cast<float>(std::lround(c.x - 0.5f * s));
+    p.originY = static_cast<float>(std::lround(c.y - 0.5f * s));
+    p.size = static_cast<float>(s);
+    p.candidateIndex = static_cast<int>(i);
   }
+}
+
+void PatchExtractor::cut(const Image& image, BallPatch& patch)
+{
+  // the box is integer (boxes()): origin and side convert back exactly
+  const int x0 = static_cast<int>(patch.originX), y0 = static_cast<int>(patch.originY), s = static_cast<int>(patch.size);
+  if(useReference())
+    extractBoxReference(image, x0, y0, s, patch);
+  else
+    extractBox(image, x0, y0, s, patch);
+}
+
+void PatchExtractor::extract(const Image& image, const BallCandidates& candidates, BallPatches& out)
+{
+  boxes(candidates, out);
+  out.cutPixels = nullptr;
+  out.hasPixels.clear();
+  out.cutCount = 0;
+  for(BallPatch& p : out.patches)
+    cut(image, p);
 }
 }  // namespace eeball

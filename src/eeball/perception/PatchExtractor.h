@@ -41,7 +41,12 @@ class PatchExtractor
 {
 public:
   PatchParams params;
+  /// Every candidate's box and pixels (out.cutPixels cleared).
   void extract(const Image& image, const BallCandidates& candidates, BallPatches& out);
+  /// The boxes alone: side = round(2 * patchScale * radius) (>= minBoxSize), origin = round(centre - side / 2).
+  void boxes(const BallCandidates& candidates, BallPatches& out) const;
+  /// The pixels of one patch whose box is set (boxes()).
+  void cut(const Image& image, BallPatch& patch);
   /// One patch for a box (origin x0, y0, side s in px), also used by tests.
   void extractBox(const Image& image, int x0, int y0, int s, BallPatch& patch);
   /// The former implementation (box buffer, cv::resize, cv::cvtColor): the same bytes, slower.

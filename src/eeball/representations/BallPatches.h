@@ -3,8 +3,14 @@
 // Patch coordinates (px, py) in 0..32 (pixel i covers [i, i+1), its centre at
 // i + 0.5) map to continuous image coordinates by
 //   imageX = originX + px * size / 32,  imageY = originY + py * size / 32.
+//
+// Every patch's box is set by the provider; its pixels may be cut lazily, on first use through
+// pixels(i): the detector stops at the first accepted ball, so the patches behind it are never cut
+// (BallPatchProvider.lazy). A representation filled by hand (tests) has no cutter and holds
+// every patch's pixels.
 #include <array>
 #include <cstdint>
+#include <functional>
 #include <vector>
 
 struct BallPatch
@@ -28,5 +34,33 @@ static_assert(sizeof(BallPatch) % 32 == 0, "patches must stay 32-byte aligned in
 
 struct BallPatches
 {
-  std::vector<BallPatch> patches;  ///< same order as BallCandidates; capacity reused across frames
+  /// Same order as BallCandidates; capacity reused across frames. The boxes are always set, the pixels
+  /// only where cut (use pixels(i)). Mutable: pixels(i) fills a patch in on first use.
+  mutable std::vector<BallPatch> patches;
+  /// Set by a lazy provider for this frame: cuts the pixels of one patch (its box is set). Empty: every
+  /// patch already holds its pixels.
+  std::function<void(BallPatch&)> cutPixels;
+  mutable std::vector<uint8_t> hasPixels;  ///< per patch, while cutPixels is set
+  mutable int cutCount = 0;                ///< patches cut lazily this frame
+
+  std::size_t size() const { return patches.size(); }
+
+  /// Patch i with its pixels (cut now if not yet). Not for concurrent callers on one frame.
+  const BallPatch& pixels(std::size_t i) const
+  {
+    BallPatch& p = patches[i];
+    if(cutPixels && i < hasPixels.size() && !hasPixels[i])
+    {
+      cutPixels(p);
+      hasPixels[i] = 1;
+      ++cutCount;
+    }
+    return p;
+  }
+  /// Every patch with its pixels (tools that write all patches).
+  void cutAll() const
+  {
+    for(std::size_t i = 0; i < patches.size(); ++i)
+      pixels(i);
+  }
 };

@@ -201,17 +201,22 @@ int main(int argc, char** argv)
       providers.insert(m[0], m[1]);
     config.insert("providers", providers);
     std::string configName = "extract_candidates (built-in graph)";
+    toml::table params;
     if(!configFile.empty())
     {
       toml::table file = eeball::framework::parseConfigFile(configFile);
-      toml::table params;
       if(const toml::table* p = file["parameters"].as_table())
         for(auto& m : kModules)
           if(const toml::table* own = (*p)[m[1]].as_table())
             params.insert(m[1], *own);
-      config.insert("parameters", params);
       configName = configFile;
     }
+    // every patch is written (and timed with the patch module): cut them all there, not lazily
+    toml::table* patchParams = params.get_as<toml::table>("BallPatchProvider");
+    if(!patchParams)
+      patchParams = params.insert("BallPatchProvider", toml::table{}).first->second.as_table();
+    patchParams->insert_or_assign("lazy", false);
+    config.insert("parameters", params);
     eeball::framework::ModuleManager manager(configName, config, {"Image", "CameraInfo", "CameraMatrix", "BallPrediction"});
     eeball::framework::Blackboard& bb = manager.blackboard();
     Image& image = bb.get<Image>("Image");
@@ -219,7 +224,7 @@ int main(int argc, char** argv)
     CameraMatrix& matrix = bb.get<CameraMatrix>("CameraMatrix");
     bb.get<BallPrediction>("BallPrediction").valid = false;
     const BallCandidates& candidates = bb.get<BallCandidates>("BallCandidates");
-    const BallPatches& patches = bb.get<BallPatches>("BallPatches");
+    const BallPatches& patches = bb.get<BallPatches>("BallPatches");  // pixels via pixels(i)
     const FieldColor& fieldColor = bb.get<FieldColor>("FieldColor");
     const FieldBoundary& boundary = bb.get<FieldBoundary>("FieldBoundary");
     const FrameTiming& timing = manager.timing();
@@ -306,7 +311,7 @@ int main(int argc, char** argv)
         jsonl << line.dump() << "\n";
         if(writePatches)
           for(int i = 0; i < n; ++i)
-            patchFile.write(reinterpret_cast<const char*>(patches.patches[i].data()), BallPatch::side * BallPatch::side * 3);
+            patchFile.write(reinterpret_cast<const char*>(patches.pixels(i).data()), BallPatch::side * BallPatch::side * 3);
       }
       if(writePatches)
         patchCount += n;

@@ -191,8 +191,8 @@ bool samePatches(const BallPatches& a, const BallPatches& b)
 {
   if(a.patches.size() != b.patches.size())
     return false;
-  for(size_t i = 0; i < a.patches.size(); ++i)
-    if(a.patches[i].rgb != b.patches[i].rgb || a.patches[i].originX != b.patches[i].originX ||
+  for(size_t i = 0; i < a.patches.size(); ++i)  // pixels(i): the lazily cut ones too (after the timing)
+    if(a.pixels(i).rgb != b.pixels(i).rgb || a.patches[i].originX != b.patches[i].originX ||
        a.patches[i].originY != b.patches[i].originY || a.patches[i].size != b.patches[i].size)
       return false;
   return true;
