@@ -241,7 +241,7 @@ class Renderer:
                      scene.body if isinstance(scene.body, RobotState) else None, obj)
 
     # ------------------------------------------------------------------ parts
-    def _own_body(self, scene, view, img, depth, obj, dX, dY, dZ, lig, max_px=8000):
+    def _own_body(self, scene, view, img, depth, obj, dX, dY, dZ, lig, max_px=5000):
         """Our own body: only built when one of its two bounding boxes is in view; all its
         ellipsoids (each with its own rotation) intersected at once on a coarse grid (it
         is close to the lens and out of focus anyway), nearest hit kept, shaded once."""
