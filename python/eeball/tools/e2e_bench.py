@@ -9,7 +9,9 @@ frames the pool holds and how many of them were replayed, percept precision and 
 against ground truth by the shared rule of eeball.evaluation.matching (a ball under 25 %
 visible or 3 px is neither a hit nor a miss: uncounted_accepts / uncounted_misses; every
 count is over sent frames, so a pool frame sent k times counts k times), latency from image
-publish to percept receipt, perception CPU time per frame, and the ball-model error.
+publish to percept receipt, the perception process's own receive -> publish time (from its
+timing_t records: queue wait, modules and encoding, so the publisher's and the network's jitter
+can be told apart), perception CPU time per frame, and the ball-model error.
 
     eeball-e2e-bench [--frames N] [--rate HZ] [--pool TICKS] [--json]
 """
@@ -106,6 +108,8 @@ def main(argv=None) -> int:
         pairs = [(p, truth[k]) for k, (p, _) in percepts.items() if k in truth]
         latencies = [(t - sent_at[k]) * 1000 for k, (p, t) in percepts.items() if k in sent_at]
         top_us = [t.total_us for t in timings if t.camera == 0 and t.frames_processed > 0]
+        # the perception process's own receive -> publish time (its queue wait, modules and encoding)
+        in_process_us = [t.receive_to_publish_us for t in timings if t.receive_to_publish_us >= 0]
         errors = []
         for m in models:
             g = truth.get((m.camera, m.frame_id))
@@ -129,6 +133,8 @@ def main(argv=None) -> int:
         "uncounted_accepts": c["uncounted_accepts"], "uncounted_misses": c["uncounted_misses"],
         "latency_ms_median": percentile(latencies, 50), "latency_ms_p99": percentile(latencies, 99),
         "latency_ms_max": max(latencies) if latencies else math.nan,
+        "process_receive_to_publish_ms_median": percentile(in_process_us, 50) / 1000 if in_process_us else math.nan,
+        "process_receive_to_publish_ms_p99": percentile(in_process_us, 99) / 1000 if in_process_us else math.nan,
         "perception_cpu_ms_per_frame": 1000 * cpu / processed if processed else math.nan,
         "perception_top_frame_ms_median": statistics.median(top_us) / 1000 if top_us else math.nan,
         "perception_top_frame_ms_p99": percentile(top_us, 99) / 1000 if top_us else math.nan,

@@ -36,6 +36,7 @@ spl::timing_t makeTiming(const std::string& process, int64_t frameId, CameraId c
   t.candidates = static_cast<int16_t>(work.candidates);
   t.early_exits = static_cast<int16_t>(work.earlyExits);
   t.full_runs = static_cast<int16_t>(work.fullRuns);
+  t.receive_to_publish_us = work.receiveToPublishUs;
   t.robot_states_received = counters.robotStatesReceived;
   t.robot_states_rejected = counters.robotStatesRejected;
   return t;

@@ -16,6 +16,7 @@ struct FrameWork  ///< detector work of one frame
   int candidates = 0;
   int earlyExits = 0;
   int fullRuns = 0;
+  int receiveToPublishUs = -1;  ///< image arrival (receive thread) -> percept published; -1: none published
 };
 
 spl::timing_t makeTiming(const std::string& process, int64_t frameId, CameraId camera, const FrameTiming& timing,

@@ -6,8 +6,10 @@
 //
 // Exits 2 with one message naming the file and line when the configuration or a
 // model file is unusable, before subscribing to anything. SIGINT/SIGTERM stop it.
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
+#include <climits>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
@@ -215,7 +217,10 @@ int main(int argc, char** argv)
         {
           const spl::ball_percept_t percept = eeball::infrastructure::toMessage(*p.percept);
           lcm.publish(perceptChannel, &percept);
-          work = {p.percept->candidates, p.percept->earlyExits, p.percept->candidatesTried - p.percept->earlyExits};
+          // the process's own latency, apart from the publisher's and the network's
+          const int64_t latency = eeball::framework::wallMicros() - frame.receiveUtime;
+          work = {p.percept->candidates, p.percept->earlyExits, p.percept->candidatesTried - p.percept->earlyExits,
+                  static_cast<int>(std::clamp<int64_t>(latency, 0, INT32_MAX))};
           if(publishCandidates && p.candidates)
           {
             const spl::ball_candidates_t debug =
