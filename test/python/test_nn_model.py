@@ -139,3 +139,11 @@ def test_bench_script_smoke():
     assert d["onnxruntime"]["full_us_median"] > 0 and d["opencv"]["full_us_median"] > 0
     for peer in ("litert", "onnxruntime", "opencv"):
         assert d[peer]["max_abs_diff_vs_keras"] < 1e-4
+
+
+def test_bench_cnn_reports_every_runtime_from_its_median_round():
+    from eeball.tools.bench_cnn import median_round
+    rounds = [{"full": 3.0}, {"full": 1.0}, {"full": 2.0}, {"full": 9.0}]
+    assert median_round(rounds, lambda r: r["full"])["full"] == 2.0   # lower middle of 1, 2, 3, 9
+    assert median_round(rounds[:3], lambda r: r["full"])["full"] == 2.0
+    assert median_round(rounds[1:2], lambda r: r["full"])["full"] == 1.0

@@ -10,8 +10,9 @@ in Python around the runtime call only (inputs set outside the timed region); th
 Python timing overhead is measured and reported separately (python_overhead_us) and
 subtracted for the speed-up figures (speedup_* use the peer's median minus that overhead).
 Shared machines are noisy, so everything is measured in --rounds interleaved rounds (ours, then
-each peer, per round); every runtime, ours included, is reported from its round with the fastest
-full-pass median (all the same rule), and the per-round medians are listed (*_per_round).
+each peer, per round); every runtime, ours included, is reported from its median round (the round
+whose full-pass median is the median of the rounds' - the lower middle one for an even count; all
+the same rule, never the fastest), and the per-round medians are listed (*_per_round).
 
 Early-exit mean (ee_mean_us): ours is the measured mean per patch of the full pipeline
 (stage 1, stage 2 only when the exit does not reject) over the test-vector patches (each patch
@@ -40,8 +41,10 @@ through the same path). Input preparation: our engine takes the uint8 patch and 
 its call; litert_c's main figures include the same uint8 -> float conversion (into LiteRT's input
 buffer) inside the timed call, *_run_only convert outside and time the run alone; the Python peers
 (litert, onnxruntime, opencv) get a ready float tensor set outside the timed call, as before. The
-same litert_bench process times our engine at batch 30: the engine has no batch call yet, so it is
-30 consecutive full passes per call (ours.<level>.batch30_us_per_patch_median = that / 30).
+same litert_bench process times our engine at batch 30 through its batch call (stage1Batch of the
+30 patches, then stage2 of each: the full CNN of 30 patches; ours.<level>.batch30_us_per_patch_median
+= that / 30) and, for comparison, as 30 consecutive full passes
+(ours.<level>.batch30_consecutive_us_per_patch_median).
 """
 import argparse
 import json
@@ -289,6 +292,13 @@ def candidate_patches(frames: int, seed: int, folder: Path):
                      "candidates_per_frame": float(len(patches) / max(1, frames)), "extractor": str(exe)}
 
 
+def median_round(rounds: list, key):
+    """The round whose key is the median of the rounds' (the lower middle one for an even count): the
+    rule every runtime is reported by, so no runtime is shown from its luckiest round."""
+    ordered = sorted(rounds, key=key)
+    return ordered[(len(ordered) - 1) // 2]
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--json", action="store_true", help="print one JSON object on stdout")
@@ -410,7 +420,7 @@ def main(argv=None):
             if not ok:
                 out[name] = {"error": rs[0]["error"]}
                 continue
-            r = min(ok, key=lambda r: r["full"]["median"])
+            r = median_round(ok, lambda r: r["full"]["median"])
             out[name] = {
                 "full_us_median": r["full"]["median"], "stage1_us_median": r["stage1"]["median"],
                 "stage2_us_median": r["stage2"]["median"],
@@ -430,7 +440,7 @@ def main(argv=None):
     lt_ok = [r for r in lt_runs if "error" not in r]
     if lt_error is None and not lt_ok:
         lt_error = lt_runs[0]["error"] if lt_runs else "no run"
-    lt_best = min(lt_ok, key=lambda r: r["full"]["median"]) if lt_ok else None
+    lt_best = median_round(lt_ok, lambda r: r["full"]["median"]) if lt_ok else None
     if lt_best is None:
         out["litert_c"] = {"error": lt_error}
     else:
@@ -468,7 +478,7 @@ def main(argv=None):
     out["rounds"] = args.rounds
     out["ours_full_us_median_per_round"] = [r[best]["full_us_median"] for r in runs]
     out["ours_stage1_us_median_per_round"] = [r[best]["stage1_us_median"] for r in runs]
-    ours = min(runs, key=lambda r: r[best]["full_us_median"])
+    ours = median_round(runs, lambda r: r[best]["full_us_median"])
     for lvl, v in ours.items():
         c = cand["levels"].get(lvl) if cand and "levels" in cand else None
         if c is not None:
@@ -490,7 +500,11 @@ def main(argv=None):
                                        + (f" ({cand['error']})" if cand and "error" in cand else ""))
         if lt_best is not None and lvl in lt_best.get("ours_batch30_per_patch", {}):
             v["batch30_us_per_patch_median"] = lt_best["ours_batch30_per_patch"][lvl]["median"]
-            v["batch30_note"] = "30 consecutive full passes per call (no batch call in the engine yet), / 30"
+            v["batch30_note"] = ("the engine's batch call (stage1Batch of 30 patches, then stage2 of each) per "
+                                 "call, / 30")
+        if lt_best is not None and lvl in lt_best.get("ours_batch30_consecutive_per_patch", {}):
+            v["batch30_consecutive_us_per_patch_median"] = \
+                lt_best["ours_batch30_consecutive_per_patch"][lvl]["median"]
     out["ours"] = ours
     out["input_preparation"] = {
         "ours": "uint8 patch, converted inside the timed call",
@@ -530,7 +544,7 @@ def main(argv=None):
 
 def print_human(o):
     print(f"CPU: {o['cpu']}; {o['measurements']} measurements per row; one thread, one patch per call; "
-          f"{o['rounds']} interleaved rounds, each runtime from its fastest round (full pass)")
+          f"{o['rounds']} interleaved rounds, each runtime from its median round (full pass)")
     print(f"exit rate {o['exit_rate']:.3f} ({o['exit_rate_source']})")
     print(f"python timing overhead per call: {o['python_overhead_us']:.3f} us "
           f"(included in the peers' raw figures); C++ timer overhead {o['ours_timer_overhead_us']:.3f} us\n")

@@ -245,8 +245,8 @@ int main(int argc, char** argv)
       std::printf("usage: litert_bench --full F.tflite [--batch30 F.tflite] [--trivial F.tflite] [--vectors F]\n"
                   "                    [--stage1 F.eenn --stage2 F.eenn] [--measurements N] [--threads N]\n"
                   "  LiteRT CompiledModel C API, CPU (XNNPACK), N threads (default 1), per-call steady clock;\n"
-                  "  with --batch30 and --stage1/--stage2 also this engine at batch 30 (30 consecutive full passes per\n"
-                  "  call), interleaved with LiteRT's batch-30 calls.\n");
+                  "  with --batch30 and --stage1/--stage2 also this engine at batch 30 (its batch call: stage1Batch of 30 and\n"
+                  "  stage2 of each; and 30 consecutive full passes per call), interleaved with LiteRT's batch-30 calls.\n");
       return 0;
     }
     if(i + 1 >= argc)
@@ -337,8 +337,11 @@ int main(int argc, char** argv)
       {
         eeball::cnn::Level level;
         eeball::cnn::BallNetwork net;
-        std::vector<double> t;
+        std::vector<double> t;   ///< 30 consecutive full() calls
+        std::vector<double> tb;  ///< the batch call: stage1Batch of 30, then stage2 of each (the full CNN of 30)
       };
+      eeball::cnn::FeatureBatch featureBatch(30);
+      std::vector<const std::uint8_t*> batchPtrs(30);
       std::vector<Ours> ours;
       eeball::cnn::Scratch scratch;
       if(!s1.empty() && !s2.empty())
@@ -346,7 +349,7 @@ int main(int argc, char** argv)
         const auto base = eeball::cnn::BallNetwork::load(s1, s2);
         for(auto l : {eeball::cnn::Level::scalar, eeball::cnn::Level::sse42, eeball::cnn::Level::avx2})
           if(eeball::cnn::levelSupported(l))
-            ours.push_back({l, base.withLevel(l), {}});
+            ours.push_back({l, base.withLevel(l), {}, {}});
       }
       // interleaved blocks (LiteRT with conversion, LiteRT run only, ours per level), so that the
       // load of a shared machine falls on all of them alike
@@ -383,29 +386,49 @@ int main(int argc, char** argv)
           sink = acc;
         };
       };
+      auto oursBatch = [&](Ours& o) {
+        return [&](int i) {
+          const std::uint8_t* g = group(i);
+          for(int j = 0; j < 30; ++j)
+            batchPtrs[j] = g + std::size_t(j) * 3072;
+          o.net.stage1Batch(batchPtrs.data(), 30, featureBatch, scratch);
+          float acc = 0;
+          for(int j = 0; j < 30; ++j)
+            acc += o.net.stage2(featureBatch, j, scratch).x;
+          sink = acc;
+        };
+      };
       for(int blk = -1; blk < blocks; ++blk) // block -1: warm-up
       {
         const bool keep = blk >= 0;
         timed(tConv, perBlock, none, ltConv, keep);
         timed(tRun, perBlock, ltPrep, ltRun, keep);
         for(auto& o : ours)
-          timed(o.t, o.level == eeball::cnn::Level::scalar ? std::max(2, perBlock / 10) : perBlock, none, oursCall(o),
-                keep);
+        {
+          const int calls = o.level == eeball::cnn::Level::scalar ? std::max(2, perBlock / 10) : perBlock;
+          timed(o.t, calls, none, oursCall(o), keep);
+          timed(o.tb, calls, none, oursBatch(o), keep);
+        }
       }
       print("batch30_per_patch", stats(tConv), 1.0 / 30);
       print("batch30_per_patch_run_only", stats(tRun), 1.0 / 30);
       std::printf("\"batch30_calls\": %d, \"batch30_blocks\": %d, ", int(tConv.size()), blocks);
       if(!ours.empty())
       {
-        std::printf("\"ours_batch30_per_patch\": {");
-        for(std::size_t k = 0; k < ours.size(); ++k)
+        for(const auto& [key, batched] : {std::pair{"ours_batch30_per_patch", true},
+                                          std::pair{"ours_batch30_consecutive_per_patch", false}})
         {
-          const Stats st = stats(ours[k].t);
-          std::printf("%s\"%s\": {\"median\": %.4f, \"mean\": %.4f, \"min\": %.4f, \"max\": %.4f, \"calls\": %d}",
-                      k ? ", " : "", eeball::cnn::levelName(ours[k].level), st.median / 30, st.mean / 30, st.min / 30,
-                      st.max / 30, int(ours[k].t.size()));
+          std::printf("\"%s\": {", key);
+          for(std::size_t k = 0; k < ours.size(); ++k)
+          {
+            const std::vector<double>& t = batched ? ours[k].tb : ours[k].t;
+            const Stats st = stats(t);
+            std::printf("%s\"%s\": {\"median\": %.4f, \"mean\": %.4f, \"min\": %.4f, \"max\": %.4f, \"calls\": %d}",
+                        k ? ", " : "", eeball::cnn::levelName(ours[k].level), st.median / 30, st.mean / 30,
+                        st.min / 30, st.max / 30, int(t.size()));
+          }
+          std::printf("}, ");
         }
-        std::printf("}, ");
       }
     }
     if(!trivial.empty())
