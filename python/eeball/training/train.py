@@ -172,13 +172,21 @@ def repeat_real_positives(d: dict, k: int) -> dict:
 
 
 def load_cnn(path):
-    """A saved CNN of the paper's architecture (train.py checkpoint or cnn.keras)."""
+    """A saved CNN of the paper's architecture (train.py checkpoint or cnn.keras), or the base of a saved
+    EE-CNN (ball_ee_cnn.keras of an export)."""
     import keras
     from eeball.nn import model as M  # noqa: F401 - registers the custom layers
-    cnn = keras.models.load_model(path, compile=False)
-    if cnn.count_params() != 6686:
-        sys.exit(f"{path}: not the paper's CNN ({cnn.count_params()} parameters, expected 6686)")
-    return cnn
+    saved = keras.models.load_model(path, compile=False)
+    if saved.count_params() == 6686 + 513 and "exit_dense" in [layer.name for layer in saved.layers]:
+        # an exported EE-CNN (e.g. config/models/ball_ee_cnn.keras): its base, layer by layer
+        cnn = M.build_cnn()
+        for layer in cnn.layers:
+            layer.set_weights(saved.get_layer(layer.name).get_weights())
+        return cnn
+    if saved.count_params() != 6686:
+        sys.exit(f"{path}: not the paper's CNN or EE-CNN ({saved.count_params()} parameters, expected 6686 "
+                 "or 6686 + 513)")
+    return saved
 
 
 def main(argv=None):
