@@ -68,6 +68,22 @@ def _dirs(Rf, ry, rz):
     return out
 
 
+def _grid_rays(view: CameraView, dX, dY, dZ, rect, max_px: int):
+    """Ray directions over an image rectangle (r0, r1, c0, c1): the full-resolution ones when it has at
+    most max_px pixels, else on a coarse grid of step s (cell centres). Returns (s, DX, DY, DZ)."""
+    r0, r1, c0, c1 = rect
+    s = max(1, int(math.ceil(math.sqrt((r1 - r0) * (c1 - c0) / max_px))))
+    if s == 1:
+        return s, dX[r0:r1, c0:c1], dY[r0:r1, c0:c1], dZ[r0:r1, c0:c1]
+    intr = view.intr
+    hc, wc = -(-(r1 - r0) // s), -(-(c1 - c0) // s)
+    u = c0 + (np.arange(wc) + 0.5) * s
+    v = r0 + (np.arange(hc) + 0.5) * s
+    DX, DY, DZ = _dirs(view.R_f, (-(u - intr.cx) / intr.fx).astype(np.float32),
+                       (-(v - intr.cy) / intr.fy).astype(np.float32))
+    return s, DX, DY, DZ
+
+
 def _rect(view: CameraView, pts: np.ndarray, w: int, h: int, pad: int = 1):
     """Image rectangle (r0, r1, c0, c1) covering field points, clipped; None when behind."""
     pc = view.field_to_cam(pts)
@@ -260,16 +276,7 @@ class Renderer:
         r1 = max(rects[k][1] for k in live)
         c0 = min(rects[k][2] for k in live)
         c1 = max(rects[k][3] for k in live)
-        s = max(1, int(math.ceil(math.sqrt((r1 - r0) * (c1 - c0) / max_px))))
-        intr = view.intr
-        if s == 1:
-            DX, DY, DZ = dX[r0:r1, c0:c1], dY[r0:r1, c0:c1], dZ[r0:r1, c0:c1]
-        else:
-            hc, wc = -(-(r1 - r0) // s), -(-(c1 - c0) // s)
-            u = c0 + (np.arange(wc) + 0.5) * s
-            v = r0 + (np.arange(hc) + 0.5) * s
-            DX, DY, DZ = _dirs(view.R_f, (-(u - intr.cx) / intr.fx).astype(np.float32),
-                               (-(v - intr.cy) / intr.fy).astype(np.float32))
+        s, DX, DY, DZ = _grid_rays(view, dX, dY, dZ, (r0, r1, c0, c1), max_px)
         gh, gw = DX.shape
         o = view.t_f
         Rs = np.stack([p.R for p in prims])                      # (K, 3, 3) local -> field
@@ -440,16 +447,7 @@ class Renderer:
         r0, r1, c0, c1 = rect
         Rb, C, S, alb_k, ks_k, head_k = robot.part_arrays()
         K = len(C)
-        s = max(1, int(math.ceil(math.sqrt((r1 - r0) * (c1 - c0) / max_px))))
-        intr = view.intr
-        if s == 1:
-            DX, DY, DZ = dX[r0:r1, c0:c1], dY[r0:r1, c0:c1], dZ[r0:r1, c0:c1]
-        else:
-            hc, wc = -(-(r1 - r0) // s), -(-(c1 - c0) // s)
-            u = c0 + (np.arange(wc) + 0.5) * s
-            v = r0 + (np.arange(hc) + 0.5) * s
-            DX, DY, DZ = _dirs(view.R_f, (-(u - intr.cx) / intr.fx).astype(np.float32),
-                               (-(v - intr.cy) / intr.fy).astype(np.float32))
+        s, DX, DY, DZ = _grid_rays(view, dX, dY, dZ, (r0, r1, c0, c1), max_px)
         gh, gw = DX.shape
         o = view.t_f
         Rf = Rb.astype(np.float32)
