@@ -28,8 +28,13 @@ set(CMAKE_POSITION_INDEPENDENT_CODE ON)  # the static libraries can go into a te
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
+# Sanitized code compiles at -O1 with line tables only (-g1) whatever the build type: about half the
+# compile time of RelWithDebInfo's -O2 -g, reports still name file:line, and -O1 is what the ASan
+# documentation recommends (the CNN engine drops its usual -O3 there, src/eeball/cnn/CMakeLists.txt).
+set(EEBALL_SANITIZE_CODEGEN "-O1;-g1" CACHE STRING "Optimisation and debug-info flags of EEBALL_SANITIZE builds")
 if(EEBALL_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+                      ${EEBALL_SANITIZE_CODEGEN})
   add_link_options(-fsanitize=address,undefined)
 endif()
 

@@ -6,6 +6,7 @@
 #   ./scripts/setup.sh            # default build (Release; every CNN level, chosen at run time)
 #   BUILD_DIR=build-asan CMAKE_ARGS="-DEEBALL_SANITIZE=ON" ./scripts/setup.sh
 #   BUILD_DIR=build-nao CMAKE_ARGS="--toolchain cmake/nao-v6.cmake" ./scripts/setup.sh   # NAO V6, no AVX
+#   SETUP_BUILD=0 ./scripts/setup.sh   # packages and .venv only (scripts/fuzz.sh: its own build)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 ROOT=$PWD
@@ -62,6 +63,11 @@ if [ "$(cat .venv/.eeball.sha256 2>/dev/null || true)" != "$PKG_HASH" ] || [ "$P
   echo "$PKG_HASH" > .venv/.eeball.sha256
 else
   log "eeball package: up to date"
+fi
+
+if [ "${SETUP_BUILD:-1}" = 0 ]; then
+  log "done: packages and .venv (SETUP_BUILD=0: no build)"
+  exit 0
 fi
 
 # --- 3. Configure and build ---------------------------------------------------

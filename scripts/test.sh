@@ -3,8 +3,9 @@
 # ctest suite (C++ tests and the Python LCM integration tests, those using udpm
 # inside their own network namespace), pytest for the Python package (test/python),
 # the installed package with an out-of-tree consumer (test/consumer), the NAO V6
-# build (no AVX anywhere) with its ctest suite, the ctest suite built with
-# ASan + UBSan, and a short run of every fuzzer.
+# build (no AVX anywhere) built with ASan + UBSan and the whole ctest suite on it,
+# the AVX2 CNN and patch kernels' tests under ASan + UBSan in the clang fuzzer
+# build, and a short run of every fuzzer (in that same build). Three builds in all.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -29,14 +30,11 @@ ninja -C "$WORK/consumer" | { grep -vE '^\[[0-9]+/[0-9]+\]|^ninja: Entering' || 
 (cd / && "$WORK/prefix/bin/perception" --print-graph > "$WORK/graph.txt")
 grep "module graph from $WORK/prefix/share/eeball/config/" "$WORK/graph.txt"
 
-echo "== NAO V6 build (cmake/nao-v6.cmake: Silvermont, CNN levels scalar + sse42) and its ctest suite (build-nao/)"
-BUILD_DIR=build-nao CMAKE_ARGS="--toolchain cmake/nao-v6.cmake" ./scripts/setup.sh
-ctest --test-dir build-nao --output-on-failure -j"$(nproc)"
-
-echo "== ctest under ASan + UBSan (build-asan/)"
-BUILD_DIR=build-asan CMAKE_ARGS="-DEEBALL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo" ./scripts/setup.sh
+echo "== NAO V6 build under ASan + UBSan (build-nao-asan/: cmake/nao-v6.cmake, Silvermont, CNN levels scalar + sse42, -O1 -g1) and the whole ctest suite on it, build.no_avx included"
+BUILD_DIR=build-nao-asan CMAKE_ARGS="--toolchain cmake/nao-v6.cmake -DEEBALL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo" \
+  ./scripts/setup.sh
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
-  ctest --test-dir build-asan --output-on-failure -j"$(nproc)"
+  ctest --test-dir build-nao-asan --output-on-failure -j"$(nproc)"
 
-echo "== fuzzers, ${EEBALL_FUZZ_SECONDS:-10} s each (./scripts/fuzz.sh for longer runs)"
-./scripts/fuzz.sh "${EEBALL_FUZZ_SECONDS:-10}"
+echo "== clang ASan + UBSan build with every CNN level (build-fuzz/): the AVX2 kernels' tests, then every fuzzer ${EEBALL_FUZZ_SECONDS:-10} s (./scripts/fuzz.sh for longer runs)"
+./scripts/fuzz.sh --with-kernel-tests "${EEBALL_FUZZ_SECONDS:-10}"

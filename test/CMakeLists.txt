@@ -9,6 +9,17 @@ find_program(EEBALL_OBJDUMP objdump REQUIRED)
 if(NOT EEBALL_CNN_MAX_LEVEL STREQUAL "avx2")
   add_test(NAME build.no_avx COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_no_avx_binaries.sh ${EEBALL_OBJDUMP}
                                      ${CMAKE_BINARY_DIR})
+  # Its negative control, with this build's flags (also the sanitizer ones where set): the same check
+  # on a folder laid out like a build, holding one program with AVX2 code (avx_probe, outside bin/),
+  # must name that program.
+  set(probe_dir ${CMAKE_CURRENT_BINARY_DIR}/avx_probe)
+  file(MAKE_DIRECTORY ${probe_dir}/src)
+  add_executable(avx_probe avx_probe.cpp)
+  target_compile_options(avx_probe PRIVATE -mavx2)
+  set_target_properties(avx_probe PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${probe_dir}/bin)
+  add_test(NAME build.no_avx.detects_avx COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_no_avx_binaries.sh ${EEBALL_OBJDUMP}
+                                                 ${probe_dir})
+  set_tests_properties(build.no_avx.detects_avx PROPERTIES PASS_REGULAR_EXPRESSION "bin/avx_probe: AVX instructions")
 endif()
 
 # Every installed program answers --help with its usage and exit code 0.
