@@ -36,8 +36,15 @@ struct Receiver
     mm.runFrame();
     return mm.blackboard().get<ImageStatus>("ImageStatus");
   }
-  const ImageStatus& feed(const spl::image_t& m, CameraId channel = CameraId::top) { return feed(encode(m), channel); }
+  /// Encodes and feeds a message; its bytes are kept until the next one, as the process keeps a message for
+  /// its frame (a YUYV image points into them).
+  const ImageStatus& feed(const spl::image_t& m, CameraId channel = CameraId::top)
+  {
+    bytes_ = encode(m);
+    return feed(bytes_, channel);
+  }
   const Image& image() { return mm.blackboard().get<Image>("Image"); }
+  std::vector<uint8_t> bytes_;  ///< the last message fed by feed(spl::image_t)
   static std::vector<uint8_t> encode(const spl::image_t& m)
   {
     std::vector<uint8_t> b(static_cast<std::size_t>(m.getEncodedSize()));
