@@ -230,7 +230,7 @@ def main(argv=None):
     ap.add_argument("--splits", default="training,validation")
     ap.add_argument("--plots", help="folder for the PNG plots (default: none)")
     ap.add_argument("--report", help="write the markdown tables to this file")
-    ap.add_argument("--repeat", type=int, default=25, help="engine timing passes over 4,000 patches (best kept)")
+    ap.add_argument("--repeat", type=int, default=25, help="engine timing passes over 4,000 patches (the median pass reported)")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
     model = Path(a.model)
@@ -244,7 +244,7 @@ def main(argv=None):
                       if list(Path(a.dataset).glob(f"{s}-*.npz"))])
         if a.backend == "engine":
             e, out, _ = infer_engine(model, d["patches"])
-            # stage times: best of --repeat passes over 4,000 patches (robust to a shared machine)
+            # stage times: the median of --repeat passes over 4,000 patches (never the fastest)
             timing = timing or infer_engine(model, d["patches"][:4000], repeat=a.repeat)[2]
         else:
             e, out = infer_keras(model, d["patches"])

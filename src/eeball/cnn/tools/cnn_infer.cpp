@@ -5,7 +5,7 @@
 // PATCHES.u8: N x 32 x 32 x 3 uint8 RGB. OUT.f32: N x 4 float32 rows
 // [exit confidence, stage-2 confidence, x, y] (stage 2 is run on every patch, so both of the
 // paper's tables can be computed). Prints one JSON line: n, level, thresholds and the mean
-// microseconds per patch of stage1, stage2 and full (best of K passes).
+// microseconds per patch of stage1, stage2 and full (the median of K passes).
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -21,7 +21,7 @@ int main(int argc, char** argv)
   const char* usage =
       "usage: cnn_infer STAGE1.eenn STAGE2.eenn PATCHES.u8 OUT.f32 [--level scalar|sse42|avx2] [--repeat K]\n"
       "  PATCHES.u8: N x 32 x 32 x 3 uint8 RGB; OUT.f32: N rows of [exit confidence, stage-2 confidence, x, y].\n"
-      "  Prints one JSON line: n, level, thresholds, mean us per patch of stage1, stage2, full (best of K).\n";
+      "  Prints one JSON line: n, level, thresholds, mean us per patch of stage1, stage2, full (median of K passes).\n";
   if(argc == 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h"))
   {
     std::cout << usage;
@@ -65,7 +65,7 @@ int main(int argc, char** argv)
     std::vector<float> out(n * 4);
     eeball::cnn::Scratch scratch;
     using clk = std::chrono::steady_clock;
-    double best1 = 1e300, best2 = 1e300, bestFull = 1e300;
+    std::vector<double> pass1, pass2, passFull;  // per pass: mean us per patch
     volatile float sink = 0.f;
     for(int k = 0; k < repeat; ++k)
     {
@@ -90,19 +90,26 @@ int main(int argc, char** argv)
       const double tf = std::chrono::duration<double, std::micro>(clk::now() - a).count();
       if(n)
       {
-        best1 = std::min(best1, t1 / n);
-        best2 = std::min(best2, t2 / n);
-        bestFull = std::min(bestFull, tf / n);
+        pass1.push_back(t1 / n);
+        pass2.push_back(t2 / n);
+        passFull.push_back(tf / n);
       }
     }
+    // the median pass (lower middle for an even count), never the fastest
+    auto median = [](std::vector<double> v) {
+      if(v.empty())
+        return 0.0;
+      std::sort(v.begin(), v.end());
+      return v[(v.size() - 1) / 2];
+    };
     std::ofstream o(argv[4], std::ios::binary);
     o.write(reinterpret_cast<const char*>(out.data()), static_cast<std::streamsize>(out.size() * sizeof(float)));
     if(!o)
       throw std::runtime_error("cannot write output");
     std::printf("{\"n\": %zu, \"level\": \"%s\", \"exit_threshold\": %.9g, \"accept_threshold\": %.9g, "
                 "\"stage1_us\": %.4f, \"stage2_us\": %.4f, \"full_us\": %.4f, \"repeat\": %d}\n",
-                n, eeball::cnn::levelName(net.level()), net.exitThreshold(), net.acceptThreshold(), n ? best1 : 0.0,
-                n ? best2 : 0.0, n ? bestFull : 0.0, repeat);
+                n, eeball::cnn::levelName(net.level()), net.exitThreshold(), net.acceptThreshold(), median(pass1),
+                median(pass2), median(passFull), repeat);
   }
   catch(const std::exception& e)
   {
