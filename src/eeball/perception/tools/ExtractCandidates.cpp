@@ -61,7 +61,7 @@ void usage()
     "  --out DIR       write DIR/candidates.jsonl, DIR/patches.u8 (N x 32 x 32 x 3 RGB), DIR/summary.json\n"
     "  --config FILE   take [parameters.<Module>] of the candidate modules from this TOML file\n"
     "  --limit N       only the first N frames\n"
-    "  --repeat K      run every frame K times, report the fastest run (timing only)\n"
+    "  --repeat K      run every frame K times, report each module's median run (timing only)\n"
     "  --no-patches    do not write patches.u8 (patches are still extracted and timed)\n"
     "  --json          one JSON summary on stdout\n"
     "  --debug DIR     also write DIR/<image>_debug.png: scan-line colour classes, field boundary, candidates\n"
@@ -257,14 +257,19 @@ int main(int argc, char** argv)
       }
       eeball::tools::fillRepresentations(f, bgr, image, info, matrix);
 
-      std::vector<double> best(timing.moduleMicros.size(), 1e300);
-      double bestTotal = 1e300;
+      // --repeat K: every module's median run of the K (the lower middle one for an even K), never the fastest
+      std::vector<std::vector<double>> runs(timing.moduleMicros.size());
       for(int k = 0; k < repeat; ++k)
       {
         manager.runFrame();
-        for(size_t m = 0; m < best.size(); ++m)
-          best[m] = std::min(best[m], timing.moduleMicros[m]);
-        bestTotal = std::min(bestTotal, timing.totalMicros);
+        for(size_t m = 0; m < runs.size(); ++m)
+          runs[m].push_back(timing.moduleMicros[m]);
+      }
+      std::vector<double> best(runs.size());
+      for(size_t m = 0; m < runs.size(); ++m)
+      {
+        std::sort(runs[m].begin(), runs[m].end());
+        best[m] = runs[m][(runs[m].size() - 1) / 2];
       }
       ++processed;
       double stage = 0, patchUs = 0;
