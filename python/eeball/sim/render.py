@@ -84,6 +84,21 @@ def _grid_rays(view: CameraView, dX, dY, dZ, rect, max_px: int):
     return s, DX, DY, DZ
 
 
+def _write_hits(img, depth, obj, rect, idx, col, tm, oid):
+    """Writes full-resolution hits into an image rectangle: colour, depth and object id of the pixels idx
+    (flat indices within the rectangle)."""
+    r0, r1, c0, c1 = rect
+    sub = img[r0:r1, c0:c1].reshape(-1, 3)
+    sub[idx] = col
+    img[r0:r1, c0:c1] = sub.reshape(r1 - r0, c1 - c0, 3)
+    dsub = depth[r0:r1, c0:c1].ravel()
+    dsub[idx] = tm
+    depth[r0:r1, c0:c1] = dsub.reshape(r1 - r0, c1 - c0)
+    osub = obj[r0:r1, c0:c1].ravel()
+    osub[idx] = oid
+    obj[r0:r1, c0:c1] = osub.reshape(r1 - r0, c1 - c0)
+
+
 def _rect(view: CameraView, pts: np.ndarray, w: int, h: int, pad: int = 1):
     """Image rectangle (r0, r1, c0, c1) covering field points, clipped; None when behind."""
     pc = view.field_to_cam(pts)
@@ -314,15 +329,7 @@ class Renderer:
         col = self._shade(n, dd, alb, ks, float(o[2]) + tm * dd[:, 2], lig)
         oid = np.int16(prims[0].obj)
         if s == 1:
-            sub = img[r0:r1, c0:c1].reshape(-1, 3)
-            sub[idx] = col
-            img[r0:r1, c0:c1] = sub.reshape(r1 - r0, c1 - c0, 3)
-            dsub = depth[r0:r1, c0:c1].ravel()
-            dsub[idx] = tm
-            depth[r0:r1, c0:c1] = dsub.reshape(r1 - r0, c1 - c0)
-            osub = obj[r0:r1, c0:c1].ravel()
-            osub[idx] = oid
-            obj[r0:r1, c0:c1] = osub.reshape(r1 - r0, c1 - c0)
+            _write_hits(img, depth, obj, (r0, r1, c0, c1), idx, col, tm, oid)
             return
         cg = np.zeros((gh * gw, 3), np.float32)
         cg[idx] = col
@@ -526,15 +533,7 @@ class Renderer:
             alb[hm] = ah
         col = self._shade(n, dd, alb, ks_k[kk], float(o[2]) + tm * dd[:, 2], lig)
         if s == 1:
-            sub = img[r0:r1, c0:c1].reshape(-1, 3)
-            sub[idx] = col
-            img[r0:r1, c0:c1] = sub.reshape(r1 - r0, c1 - c0, 3)
-            dsub = depth[r0:r1, c0:c1].ravel()
-            dsub[idx] = tm
-            depth[r0:r1, c0:c1] = dsub.reshape(r1 - r0, c1 - c0)
-            osub = obj[r0:r1, c0:c1].ravel()
-            osub[idx] = robot.obj
-            obj[r0:r1, c0:c1] = osub.reshape(r1 - r0, c1 - c0)
+            _write_hits(img, depth, obj, (r0, r1, c0, c1), idx, col, tm, robot.obj)
             return
         cg = np.zeros((gh * gw, 3), np.float32)
         cg[idx] = col
