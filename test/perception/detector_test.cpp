@@ -175,7 +175,7 @@ public:
     mm_.runFrame();
   }
   const BallPercept& percept() { return mm_.blackboard().get<BallPercept>("BallPercept"); }
-  int patchesCut() { return mm_.blackboard().get<BallPatches>("BallPatches").cutCount; }
+  int patchesCut() { return mm_.blackboard().get<BallPatches>("BallPatches").cutCount(); }
   const std::vector<BallCandidateDecision>& decisions()
   {
     return mm_.blackboard().get<BallCandidateDecisions>("BallCandidateDecisions").decisions;

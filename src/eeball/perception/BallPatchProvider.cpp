@@ -12,7 +12,6 @@ void BallPatchProvider::update(BallPatches& ballPatches)
   // boxes now, pixels when a consumer asks (BallPatches::pixels); the image stays valid for the frame
   extractor.boxes(theBallCandidates, ballPatches);
   ballPatches.hasPixels.assign(ballPatches.patches.size(), 0);
-  ballPatches.cutCount = 0;
   if(!ballPatches.cutPixels)
     ballPatches.cutPixels = [this](BallPatch& p) { extractor.cut(theImage, p); };
 }

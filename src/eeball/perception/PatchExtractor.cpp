@@ -339,7 +339,6 @@ void PatchExtractor::extract(const Image& image, const BallCandidates& candidate
   boxes(candidates, out);
   out.cutPixels = nullptr;
   out.hasPixels.clear();
-  out.cutCount = 0;
   for(BallPatch& p : out.patches)
     cut(image, p);
 }

@@ -8,6 +8,7 @@
 // pixels(i): the detector stops at the first accepted ball, so the patches behind it are never cut
 // (BallPatchProvider.lazy). A representation filled by hand (tests) has no cutter and holds
 // every patch's pixels.
+#include <algorithm>
 #include <array>
 #include <cstdint>
 #include <functional>
@@ -41,9 +42,10 @@ struct BallPatches
   /// patch already holds its pixels.
   std::function<void(BallPatch&)> cutPixels;
   mutable std::vector<uint8_t> hasPixels;  ///< per patch, while cutPixels is set
-  mutable int cutCount = 0;                ///< patches cut lazily this frame
 
   std::size_t size() const { return patches.size(); }
+  /// Patches cut lazily this frame.
+  int cutCount() const { return static_cast<int>(std::count(hasPixels.begin(), hasPixels.end(), uint8_t(1))); }
 
   /// Patch i with its pixels (cut now if not yet). Not for concurrent callers on one frame.
   const BallPatch& pixels(std::size_t i) const
@@ -53,7 +55,6 @@ struct BallPatches
     {
       cutPixels(p);
       hasPixels[i] = 1;
-      ++cutCount;
     }
     return p;
   }
