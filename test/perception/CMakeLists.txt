@@ -1,7 +1,7 @@
 # Perception tests (issue 4): plain executables, non-zero exit on failure.
 add_executable(perception_geometry_test geometry_test.cpp)
 target_link_libraries(perception_geometry_test PRIVATE eeball_perception_core)
-foreach(c round_trip radius horizon invalid)
+foreach(c round_trip radius column_radius horizon invalid)
   add_test(NAME perception.geometry.${c} COMMAND perception_geometry_test ${c})
 endforeach()
 

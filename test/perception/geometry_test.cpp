@@ -2,6 +2,7 @@
 // hand-computed values.
 #include <cmath>
 #include <cstring>
+#include <random>
 
 #include "../common/Check.h"
 #include "SyntheticScene.h"
@@ -104,6 +105,65 @@ static void expectedRadius()
     CHECK_NEAR(*rs, 560 * 0.05 / std::sqrt(9.0 - 0.0025), 1e-9);
 }
 
+// expectedBallRadius (and ColumnRadius, through which it is computed) against the two public steps
+// it stands for, imageToPlane at ball-centre height then sphereRadiusInImage: the same value bit for
+// bit, or none on both sides, over random poses (rotations up to the 1e-3 that set() tolerates off
+// orthonormal), intrinsics and image points, in and outside the image.
+static void columnRadius()
+{
+  std::mt19937 rng(20261217);
+  std::uniform_real_distribution<double> unit(-1.0, 1.0);
+  int compared = 0, some = 0, none = 0;
+  for(int pose = 0; pose < 400; ++pose)
+  {
+    CameraInfo ci = synthetic::info();
+    ci.fx = 300 + 300 * (unit(rng) + 1);
+    ci.fy = ci.fx * (1 + 0.01 * unit(rng));
+    ci.cx = 320 + 20 * unit(rng);
+    ci.cy = 240 + 20 * unit(rng);
+    CameraMatrix m = synthetic::pose(0.3 + 0.3 * (unit(rng) + 1), 0.9 * unit(rng), M_PI * unit(rng), 0.3 * unit(rng));
+    m.cameraToRobot.linear() += Eigen::Matrix3d::Random() * 2e-4;
+    m.cameraToRobot.translation().x() = unit(rng);
+    m.cameraToRobot.translation().y() = unit(rng);
+    CameraModel cam;
+    if(!cam.set(ci, m))
+      continue;
+    const double ballRadius = 0.05 + 0.05 * (unit(rng) + 1);
+    for(int k = 0; k < 200; ++k)
+    {
+      const double u = 320 + 500 * unit(rng), v = 240 + 400 * unit(rng);
+      std::optional<double> expected;
+      if(auto p = cam.imageToPlane(u, v, ballRadius))
+        expected = cam.sphereRadiusInImage(*p, ballRadius);
+      const auto got = cam.expectedBallRadius(u, v, ballRadius);
+      const auto column = eeball::geometry::ColumnRadius(cam, u, ballRadius).at(v);
+      ++compared;
+      CHECK(got.has_value() == expected.has_value());
+      CHECK(column.has_value() == expected.has_value());
+      if(expected && got && column)
+      {
+        ++some;
+        // bit for bit where nothing contracts a * b + c into one rounding (no FMA in the build);
+        // a build with FMA may round differently in the last place
+#ifdef __FMA__
+        CHECK_NEAR(*got, *expected, 1e-12 * *expected);
+        CHECK_NEAR(*column, *expected, 1e-12 * *expected);
+#else
+        CHECK(*got == *expected);
+        CHECK(*column == *expected);
+#endif
+      }
+      else
+        ++none;
+    }
+  }
+  CHECK(compared > 60000);
+  CHECK(some > 20000 && none > 5000);  // both outcomes were exercised
+  // an invalid model has no radius anywhere
+  CameraModel invalid;
+  CHECK(!eeball::geometry::ColumnRadius(invalid, 320, 0.05).at(240).has_value());
+}
+
 static void horizon()
 {
   CameraModel cam;
@@ -185,6 +245,8 @@ int main(int argc, char** argv)
     roundTrip();
   if(want("radius"))
     expectedRadius();
+  if(want("column_radius"))
+    columnRadius();
   if(want("horizon"))
     horizon();
   if(want("invalid"))

@@ -277,14 +277,15 @@ void BallCandidateDetector::detect(const Image& img, const geometry::CameraModel
     {
       const float u = line.x + 0.5f;
       const float by = fb.yAt(u);
-      const auto rb = cam.expectedBallRadius(u, std::max(by, static_cast<float>(line.yTop)) + 0.5f, params.ballRadius);
+      const geometry::ColumnRadius radiusAt(cam, u, params.ballRadius);  // == cam.expectedBallRadius(u, ...)
+      const auto rb = radiusAt.at(std::max(by, static_cast<float>(line.yTop)) + 0.5f);
       const float yLim = by - params.boundaryMarginRatio * (rb ? static_cast<float>(*rb) : 0.f);
       int runStart = -1, runEnd = -1;
       auto closeRun = [&](int y0, int y1) {
         TRACE("run x %d [%d, %d)\n", line.x, y0, y1);
         const bool cutBottom = y1 >= h;
         const float mid = 0.5f * (y0 + y1);
-        const auto rm = cam.expectedBallRadius(u, mid, params.ballRadius);
+        const auto rm = radiusAt.at(mid);
         if(!rm)
           return;
         const float r = static_cast<float>(*rm);
@@ -314,7 +315,7 @@ void BallCandidateDetector::detect(const Image& img, const geometry::CameraModel
         float yc = static_cast<float>(y1);
         for(int k = 0; k < params.maxTriesPerRun; ++k)
         {
-          const auto rr = cam.expectedBallRadius(u, std::min(yc, h - 1.f), params.ballRadius);
+          const auto rr = radiusAt.at(std::min(yc, h - 1.f));
           if(!rr)
             break;
           yc -= static_cast<float>(*rr);
@@ -340,7 +341,7 @@ void BallCandidateDetector::detect(const Image& img, const geometry::CameraModel
           bool bridge = false;
           if(gap <= 16 && s + 1 < line.segmentCount)
           {
-            const auto rg = cam.expectedBallRadius(u, seg.yStart + 0.5f, params.ballRadius);
+            const auto rg = radiusAt.at(seg.yStart + 0.5f);
             bridge = rg && gap <= std::max(1.f, params.maxGapRatio * static_cast<float>(*rg));
           }
           if(!bridge)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace eeball
 {
@@ -64,16 +65,24 @@ void ScanLineScanner::scan(const Image& image, const geometry::CameraModel& came
     int yEnd = h;
     uint8_t current = 255;
     int segStart = y;
+    // The radius at the next check row is computed as soon as that row is known (the step does
+    // not change in between): its divisions and square root then run alongside the samples up
+    // to it instead of stalling the walk there. Same rows, same values as computing it there.
+    const geometry::ColumnRadius radiusAt(camera, u, params.ballRadius);
+    std::optional<double> nextRadius = radiusAt.at(y + 0.5);
     while(y < yEnd)
     {
       if(y >= nextCheck)
       {
-        const auto r = camera.expectedBallRadius(u, y + 0.5, params.ballRadius);
-        const float rr = r ? static_cast<float>(*r) : 0.f;
+        const float rr = nextRadius ? static_cast<float>(*nextRadius) : 0.f;
         if(rr >= rStop && yEnd == h)
           yEnd = clampedInt(y + std::ceil(rStop) + 1.0, y + 1, h);  // finish the ball just crossing
         yStep = clampedInt(params.yStepPerRadius * rr, 1, std::max(1, params.maxYStep));
         nextCheck = y + 16;
+        // the first sample row at or after nextCheck
+        const int checkRow = y + (16 + yStep - 1) / yStep * yStep;
+        if(checkRow < yEnd)
+          nextRadius = radiusAt.at(checkRow + 0.5);
       }
       const size_t off = static_cast<size_t>(y) * rowStep;
       const uint8_t c = static_cast<uint8_t>(color.classify(col[off], chroma[off], chroma[off + 2]));

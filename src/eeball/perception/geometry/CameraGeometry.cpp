@@ -63,7 +63,8 @@ std::optional<double> CameraModel::sphereRadiusInImage(const Eigen::Vector3d& p,
 {
   if(!valid)
     return std::nullopt;
-  const double d2 = (p - t).squaredNorm();
+  const Eigen::Vector3d e = p - t;
+  const double d2 = e.x() * e.x() + e.y() * e.y() + e.z() * e.z();  // in this order (ColumnRadius)
   if(!(d2 > r * r * 1.0001))
     return std::nullopt;
   const double radius = fx * r / std::sqrt(d2 - r * r);
@@ -74,10 +75,53 @@ std::optional<double> CameraModel::sphereRadiusInImage(const Eigen::Vector3d& p,
 
 std::optional<double> CameraModel::expectedBallRadius(double u, double v, double ballRadius) const
 {
-  const auto p = imageToPlane(u, v, ballRadius);
-  if(!p)
+  return ColumnRadius(*this, u, ballRadius).at(v);
+}
+
+ColumnRadius::ColumnRadius(const CameraModel& camera, double u, double ballRadius)
+{
+  valid = camera.valid;
+  // rayDirection is (R.col(0) + R.col(1) * a) + R.col(2) * b: the first part does not depend on the row
+  const double a = (camera.cx - u) / camera.fx;
+  const Eigen::Matrix3d& R = camera.R;
+  c0x = R(0, 0) + R(0, 1) * a;
+  c0y = R(1, 0) + R(1, 1) * a;
+  c0z = R(2, 0) + R(2, 1) * a;
+  r02 = R(0, 2);
+  r12 = R(1, 2);
+  r22 = R(2, 2);
+  tx = camera.t.x();
+  ty = camera.t.y();
+  tz = camera.t.z();
+  cy = camera.cy;
+  fy = camera.fy;
+  fx = camera.fx;
+  radius = ballRadius;
+  dh = ballRadius - tz;
+}
+
+std::optional<double> ColumnRadius::at(double v) const
+{
+  if(!valid)
     return std::nullopt;
-  return sphereRadiusInImage(*p, ballRadius);
+  // imageToPlane(u, v, radius)
+  const double b = (cy - v) / fy;
+  const double dx = c0x + r02 * b, dy = c0y + r12 * b, dz = c0z + r22 * b;
+  if(std::abs(dz) < 1e-12 || dh / dz <= 0.0)
+    return std::nullopt;
+  const double s = dh / dz;
+  const double px = tx + dx * s, py = ty + dy * s, pz = tz + dz * s;
+  if(!(std::isfinite(px) && std::isfinite(py) && std::isfinite(pz)))
+    return std::nullopt;
+  // sphereRadiusInImage(p, radius)
+  const double ex = px - tx, ey = py - ty, ez = pz - tz;
+  const double d2 = ex * ex + ey * ey + ez * ez;
+  if(!(d2 > radius * radius * 1.0001))
+    return std::nullopt;
+  const double r = fx * radius / std::sqrt(d2 - radius * radius);
+  if(!std::isfinite(r))  // overflow for extreme poses or radii: no usable estimate
+    return std::nullopt;
+  return r;
 }
 
 bool CameraModel::horizonRow(double u, double& v) const

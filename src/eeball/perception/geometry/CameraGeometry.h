@@ -28,10 +28,13 @@ struct CameraModel
   /// camera that is not above the ground.
   bool set(const CameraInfo& info, const CameraMatrix& matrix);
 
-  /// Ray direction (not normalised) through image point (u, v), in robot coordinates.
+  /// Ray direction (not normalised) through image point (u, v), in robot coordinates:
+  /// R * (1, (cx - u) / fx, (cy - v) / fy), written as a sum of columns so that every coefficient
+  /// is (R(i,0) + R(i,1) * a) + R(i,2) * b whatever Eigen's product kernels do (ColumnRadius
+  /// keeps the first part per column and gets the same bits).
   Eigen::Vector3d rayDirection(double u, double v) const
   {
-    return R * Eigen::Vector3d(1.0, (cx - u) / fx, (cy - v) / fy);
+    return R.col(0) + R.col(1) * ((cx - u) / fx) + R.col(2) * ((cy - v) / fy);
   }
 
   /// Intersection of the ray through (u, v) with the horizontal plane z = height,
@@ -65,5 +68,25 @@ struct CameraModel
   /// First row (continuous) at column u that is below the horizon, clamped to
   /// [0, height]; height when the whole column is above the horizon.
   double firstRowBelowHorizon(double u) const;
+};
+
+/// CameraModel::expectedBallRadius along one image column u, with the column's part of the ray
+/// (everything but the row's term) computed once. The same operations in the same order as
+/// imageToPlane + sphereRadiusInImage, so the same results bit for bit (ctest
+/// perception.geometry.column_radius); expectedBallRadius itself is computed through it.
+class ColumnRadius
+{
+public:
+  ColumnRadius(const CameraModel& camera, double u, double ballRadius);
+  /// == camera.expectedBallRadius(u, v, ballRadius)
+  std::optional<double> at(double v) const;
+
+private:
+  double c0x = 0, c0y = 0, c0z = 0;  ///< R.col(0) + R.col(1) * (cx - u) / fx
+  double r02 = 0, r12 = 0, r22 = 0;  ///< R's last column: the row's term is R.col(2) * (cy - v) / fy
+  double tx = 0, ty = 0, tz = 0;
+  double cy = 0, fy = 1, fx = 0;
+  double radius = 0, dh = 0;
+  bool valid = false;
 };
 }  // namespace eeball::geometry
