@@ -9,18 +9,23 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+# every stage's heading, with the minutes since the start (where CI's time goes)
+stage() { printf '== %s [%dm%02ds]\n' "$*" $((SECONDS / 60)) $((SECONDS % 60)); }
+trap 'printf "== done [%dm%02ds]\n" $((SECONDS / 60)) $((SECONDS % 60))' EXIT
+
+stage "set-up: packages, .venv, the default build (build/)"
 ./scripts/setup.sh
 
-echo "== ctest (build/)"
+stage "ctest (build/)"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
 
-echo "== pytest (test/python)"
-.venv/bin/python -m pytest -q -p no:cacheprovider test/python
+stage "pytest (test/python)"
+.venv/bin/python -m pytest -q -p no:cacheprovider --durations=10 test/python
 
-echo "== cmake --install and the out-of-tree consumer (test/consumer) on the installed prefix"
+stage "cmake --install and the out-of-tree consumer (test/consumer) on the installed prefix"
 SITE=$(.venv/bin/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
 WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"' EXIT
+trap 'rm -rf "$WORK"; printf "== done [%dm%02ds]\n" $((SECONDS / 60)) $((SECONDS % 60))' EXIT
 cmake --install build --prefix "$WORK/prefix" >/dev/null
 cmake -S test/consumer -B "$WORK/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$WORK/prefix;$SITE" >/dev/null
 ninja -C "$WORK/consumer" | { grep -vE '^\[[0-9]+/[0-9]+\]|^ninja: Entering' || true; }
@@ -30,11 +35,11 @@ ninja -C "$WORK/consumer" | { grep -vE '^\[[0-9]+/[0-9]+\]|^ninja: Entering' || 
 (cd / && "$WORK/prefix/bin/perception" --print-graph > "$WORK/graph.txt")
 grep "module graph from $WORK/prefix/share/eeball/config/" "$WORK/graph.txt"
 
-echo "== NAO V6 build under ASan + UBSan (build-nao-asan/: cmake/nao-v6.cmake, Silvermont, CNN levels scalar + sse42, -O1 -g1) and the whole ctest suite on it, build.no_avx included"
+stage "NAO V6 build under ASan + UBSan (build-nao-asan/: cmake/nao-v6.cmake, Silvermont, CNN levels scalar + sse42, -O1 -g1) and the whole ctest suite on it, build.no_avx included"
 BUILD_DIR=build-nao-asan CMAKE_ARGS="--toolchain cmake/nao-v6.cmake -DEEBALL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo" \
   ./scripts/setup.sh
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   ctest --test-dir build-nao-asan --output-on-failure -j"$(nproc)"
 
-echo "== clang ASan + UBSan build with every CNN level (build-fuzz/): the AVX2 kernels' tests, then every fuzzer ${EEBALL_FUZZ_SECONDS:-10} s (./scripts/fuzz.sh for longer runs)"
+stage "clang ASan + UBSan build with every CNN level (build-fuzz/): the AVX2 kernels' tests, then every fuzzer ${EEBALL_FUZZ_SECONDS:-10} s (./scripts/fuzz.sh for longer runs)"
 ./scripts/fuzz.sh --with-kernel-tests "${EEBALL_FUZZ_SECONDS:-10}"
