@@ -60,6 +60,7 @@ find_package(Java 11 COMPONENTS Development)
 find_path(TOMLPP_INCLUDE_DIR toml++/toml.h REQUIRED)
 
 include(cmake/EeballTargets.cmake)
+include(cmake/EeballPch.cmake)
 
 # ---------------------------------------------------------------------------
 # Messages: C++ headers (eeball::messages), Python package and a Java jar for lcm-spy
@@ -133,3 +134,4 @@ endif()
 if(EEBALL_FUZZ)
   add_subdirectory(fuzz)
 endif()
+eeball_use_pch(${PROJECT_SOURCE_DIR})

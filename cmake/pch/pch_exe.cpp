@@ -1,0 +1,2 @@
+// The precompiled headers' donor for programs (cmake/EeballPch.cmake).
+int main() { return 0; }

@@ -1,0 +1,1 @@
+// The precompiled headers' donor for libraries (cmake/EeballPch.cmake).
