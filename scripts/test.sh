@@ -20,7 +20,7 @@ stage "ctest (build/)"
 ctest --test-dir build --output-on-failure -j"$(nproc)"
 
 stage "pytest (test/python)"
-.venv/bin/python -m pytest -q -p no:cacheprovider --durations=10 test/python
+.venv/bin/python -m pytest -q -p no:cacheprovider -n 2 --dist loadfile --durations=10 test/python
 
 stage "cmake --install and the out-of-tree consumer (test/consumer) on the installed prefix"
 SITE=$(.venv/bin/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
