@@ -11,7 +11,9 @@ build/bin/cnn_infer (the engine's cnn_infer tool, built by ./scripts/setup.sh).
 Tables for "training" (train + calib splits: all training frames) and "validation" (val split):
 TP, FP, TN, FN, precision, recall for the CNN alone and for the EE-CNN, number and share of early
 exits, centre error (Euclidean, px, on true positives), expected mean time per patch from the
-measured stage times and the exit share. Plots (PNG): precision-recall curve, exit threshold vs
+measured stage times and the exit share; `at_equal_fp`: the recall (all positives and the robot's
+own candidates) at the lowest acceptance threshold letting at most 0, 1, 3, 10 negatives of the
+split through, so that networks can be compared at the same false positives. Plots (PNG): precision-recall curve, exit threshold vs
 exit share and recall loss, centre-error histogram.
 """
 from __future__ import annotations
@@ -99,6 +101,32 @@ def keras_timing(model_dir: Path, n: int = 300) -> dict:
     return {"stage1_us": a, "stage2_us": b, "full_us": a + b, "level": "keras eager batch 1"}
 
 
+FP_BUDGETS = (0, 1, 3, 10)
+
+
+def at_equal_fp(label, score, passed_exit, source, budgets=FP_BUDGETS) -> dict:
+    """Recall of the EE-CNN (its exit as it is) at the lowest acceptance threshold that lets at most k
+    negatives through, for each k of `budgets`: networks compared at the same number of false
+    positives on one split, not each at the operating point its own calibration chose.
+    -> {str(k): {"threshold", "fp", "recall", "recall_candidates"}}."""
+    label = np.asarray(label).astype(int)
+    passed_exit = np.asarray(passed_exit, bool)
+    score = np.where(passed_exit, np.asarray(score, np.float64), -np.inf)  # an exited patch is never accepted
+    neg = np.sort(score[label == 0])[::-1]
+    pos = label == 1
+    cand = pos & (np.asarray(source) == D.SOURCE_CANDIDATE)
+    res = {}
+    for k in budgets:
+        # accepted: score >= threshold; the threshold just above the (k+1)-th highest negative
+        kth = neg[k] if k < len(neg) else -np.inf
+        t = float(np.nextafter(kth, np.inf)) if np.isfinite(kth) else float("-inf")
+        acc = passed_exit & (score >= t)
+        res[str(k)] = {"threshold": t, "fp": int((acc & (label == 0)).sum()),
+                       "recall": float(acc[pos].mean()) if pos.any() else None,
+                       "recall_candidates": float(acc[cand].mean()) if cand.any() else None}
+    return res
+
+
 def evaluate_split(d: dict, exit_conf, out, exit_t, accept, timing) -> dict:
     label = d["label"].astype(int)
     res = MET.tables(label, out[:, 0], out[:, 1:3], np.nan_to_num(d["center"]), exit_conf, accept, exit_t)
@@ -124,7 +152,8 @@ def evaluate_split(d: dict, exit_conf, out, exit_t, accept, timing) -> dict:
          "early_exit_rate": ee["early_exit_rate"], "recall_cost_points": ee["recall_cost_points"],
          "center_error_px_mean": cnn["center_error_px_mean"], "center_error_px_std": cnn["center_error_px_std"],
          "patches": int(len(label)), "positives": int(label.sum()), "negatives": int((label == 0).sum()),
-         "cnn": cnn, "ee_cnn": ee, "by_source": by_source, "recall_by_visibility": by_vis}
+         "cnn": cnn, "ee_cnn": ee, "by_source": by_source, "recall_by_visibility": by_vis,
+         "at_equal_fp": at_equal_fp(label, out[:, 0], exit_conf >= exit_t, d["source"])}
     if t1 is not None:
         mean = MET.expected_time(ee["early_exit_rate"], t1, t2)
         r["time_us"] = {"stage1": t1, "stage2": t2, "full_cnn": tf_, "ee_full": t1 + t2, "expected_mean": mean,

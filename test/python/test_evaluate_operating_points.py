@@ -1,0 +1,33 @@
+"""eeball-evaluate's equal-false-positive comparison (evaluate.at_equal_fp) on hand-made scores."""
+import numpy as np
+
+from eeball.evaluation import evaluate as ev
+from eeball.training import dataset as D
+
+
+def test_recall_at_each_fp_budget():
+    # negatives score 0.9, 0.8, 0.7 (one of them exited: never accepted), positives 0.95, 0.85, 0.75, 0.6
+    label = np.array([0, 0, 0, 0, 1, 1, 1, 1])
+    score = np.array([0.9, 0.8, 0.7, 0.99, 0.95, 0.85, 0.75, 0.6])
+    passed = np.array([True, True, True, False, True, True, True, True])
+    source = np.array([D.SOURCE_CANDIDATE] * 4 + [D.SOURCE_CANDIDATE, D.SOURCE_JITTER, D.SOURCE_CANDIDATE,
+                                                  D.SOURCE_JITTER])
+    r = ev.at_equal_fp(label, score, passed, source, budgets=(0, 1, 2, 3, 10))
+    # 0 FP: threshold just above 0.9 -> only 0.95 accepted
+    assert r["0"]["fp"] == 0 and r["0"]["recall"] == 0.25 and r["0"]["recall_candidates"] == 0.5
+    assert 0.9 < r["0"]["threshold"] < 0.9 + 1e-12
+    # 1 FP: just above 0.8 -> 0.95, 0.85 accepted, and the 0.9 negative
+    assert r["1"]["fp"] == 1 and r["1"]["recall"] == 0.5 and r["1"]["recall_candidates"] == 0.5
+    assert r["2"]["fp"] == 2 and r["2"]["recall"] == 0.75 and r["2"]["recall_candidates"] == 1.0
+    # only three negatives can pass the exit: from 3 on, everything that passed is accepted
+    for k in ("3", "10"):
+        assert r[k]["fp"] == 3 and r[k]["recall"] == 1.0
+
+
+def test_an_exited_positive_is_never_recalled():
+    label = np.array([0, 1, 1])
+    score = np.array([0.1, 0.99, 0.5])
+    passed = np.array([True, False, True])
+    source = np.full(3, D.SOURCE_JITTER)
+    r = ev.at_equal_fp(label, score, passed, source, budgets=(0,))
+    assert r["0"]["recall"] == 0.5 and r["0"]["recall_candidates"] is None
