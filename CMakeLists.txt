@@ -37,6 +37,16 @@ if(EEBALL_SANITIZE)
                       ${EEBALL_SANITIZE_CODEGEN})
   add_link_options(-fsanitize=address,undefined)
 endif()
+# The CNN engine's sources and its kernel test instantiate thousands of intrinsics; clang's
+# pointer-overflow and object-size checks (and the others listed, which such code cannot trip: no
+# virtual calls, no VLAs, no nonnull attributes) blew them up to ~9 CPU minutes per source under
+# ASan + UBSan (ASan alone: 24 s; ASan + the UBSan checks that remain: 34-47 s). They keep ASan and
+# the rest of UBSan; the GCC NAO build runs the same kernels' templates with all of UBSan.
+set(EEBALL_SANITIZE_SIMD_OPTIONS "")
+if(EEBALL_SANITIZE AND CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+  set(EEBALL_SANITIZE_SIMD_OPTIONS
+      -fno-sanitize=pointer-overflow,object-size,vptr,function,nonnull-attribute,returns-nonnull-attribute,vla-bound)
+endif()
 
 include(GNUInstallDirs)
 # Installed binaries find config/ and the models here (src/eeball/framework/DataPaths.h).

@@ -14,7 +14,7 @@ endforeach()
 # Kernels vs the scalar reference; the level sources get the level's flags (SSE4.2: -march=silvermont),
 # at -O2 except in sanitizer builds (EEBALL_SANITIZE_CODEGEN's -O1 there: ASan at -O2 took minutes per source).
 if(EEBALL_SANITIZE)
-  set(CNN_KERNEL_TEST_OPT "")
+  set(CNN_KERNEL_TEST_OPT ${EEBALL_SANITIZE_SIMD_OPTIONS})
 else()
   set(CNN_KERNEL_TEST_OPT -O2)
 endif()

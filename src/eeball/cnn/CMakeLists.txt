@@ -9,7 +9,7 @@ set(EEBALL_CNN_AVX2_FLAGS -mavx2 -mfma -mtune=sapphirerapids CACHE STRING "Flags
 # -O3 for the engine, except in sanitizer builds: there EEBALL_SANITIZE_CODEGEN (-O1) applies, as everywhere
 # else (ASan at -O3 took 2-7 CPU minutes per level source and for BallNetwork.cpp; the kernels are intrinsics)
 if(EEBALL_SANITIZE)
-  set(EEBALL_CNN_OPT "")
+  set(EEBALL_CNN_OPT ${EEBALL_SANITIZE_SIMD_OPTIONS})
 else()
   set(EEBALL_CNN_OPT -O3)
 endif()
