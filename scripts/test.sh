@@ -11,7 +11,7 @@ cd "$(dirname "$0")/.."
 
 # every stage's heading, with the minutes since the start (where CI's time goes)
 stage() { printf '== %s [%dm%02ds]\n' "$*" $((SECONDS / 60)) $((SECONDS % 60)); }
-trap 'printf "== done [%dm%02ds]\n" $((SECONDS / 60)) $((SECONDS % 60))' EXIT
+trap 'stage done' EXIT
 
 stage "set-up: packages, .venv, the default build (build/)"
 ./scripts/setup.sh
@@ -25,7 +25,7 @@ stage "pytest (test/python)"
 stage "cmake --install and the out-of-tree consumer (test/consumer) on the installed prefix"
 SITE=$(.venv/bin/python -c 'import sysconfig; print(sysconfig.get_paths()["purelib"])')
 WORK=$(mktemp -d)
-trap 'rm -rf "$WORK"; printf "== done [%dm%02ds]\n" $((SECONDS / 60)) $((SECONDS % 60))' EXIT
+trap 'rm -rf "$WORK"; stage done' EXIT
 cmake --install build --prefix "$WORK/prefix" >/dev/null
 cmake -S test/consumer -B "$WORK/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$WORK/prefix;$SITE" >/dev/null
 ninja -C "$WORK/consumer" | { grep -vE '^\[[0-9]+/[0-9]+\]|^ninja: Entering' || true; }

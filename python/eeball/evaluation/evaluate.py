@@ -110,16 +110,15 @@ def at_equal_fp(label, score, passed_exit, source, budgets=FP_BUDGETS) -> dict:
     positives on one split, not each at the operating point its own calibration chose.
     -> {str(k): {"threshold", "fp", "recall", "recall_candidates"}}."""
     label = np.asarray(label).astype(int)
-    passed_exit = np.asarray(passed_exit, bool)
-    score = np.where(passed_exit, np.asarray(score, np.float64), -np.inf)  # an exited patch is never accepted
-    neg = np.sort(score[label == 0])[::-1]
+    passed_exit = np.asarray(passed_exit, bool)  # an exited patch is never accepted
+    score = np.asarray(score, np.float64)
+    neg = np.sort(score[(label == 0) & passed_exit])[::-1]
     pos = label == 1
     cand = pos & (np.asarray(source) == D.SOURCE_CANDIDATE)
     res = {}
     for k in budgets:
-        # accepted: score >= threshold; the threshold just above the (k+1)-th highest negative
-        kth = neg[k] if k < len(neg) else -np.inf
-        t = float(np.nextafter(kth, np.inf)) if np.isfinite(kth) else float("-inf")
+        # accepted: score >= threshold, just above the (k+1)-th highest negative that passed the exit
+        t = float(np.nextafter(neg[k], np.inf)) if k < len(neg) else float("-inf")
         acc = passed_exit & (score >= t)
         res[str(k)] = {"threshold": t, "fp": int((acc & (label == 0)).sum()),
                        "recall": float(acc[pos].mean()) if pos.any() else None,

@@ -5,6 +5,37 @@
 
 namespace eeball::geometry
 {
+namespace
+{
+/// Where the ray t + s * d (s > 0) meets the plane z = h; none when it does not go towards it.
+/// One implementation for imageToPlane and ColumnRadius, so both give the same bits.
+std::optional<Eigen::Vector3d> planeHit(const Eigen::Vector3d& t, const Eigen::Vector3d& d, double h)
+{
+  const double dz = d.z();
+  const double dh = h - t.z();
+  if(std::abs(dz) < 1e-12 || dh / dz <= 0.0)
+    return std::nullopt;
+  const Eigen::Vector3d p = t + d * (dh / dz);
+  if(!p.allFinite())
+    return std::nullopt;
+  return p;
+}
+
+/// fx * r / sqrt(d^2 - r^2) for a sphere at p seen from t; one implementation for
+/// sphereRadiusInImage and ColumnRadius.
+std::optional<double> sphereRadius(double fx, const Eigen::Vector3d& t, const Eigen::Vector3d& p, double r)
+{
+  const Eigen::Vector3d e = p - t;
+  const double d2 = e.x() * e.x() + e.y() * e.y() + e.z() * e.z();
+  if(!(d2 > r * r * 1.0001))
+    return std::nullopt;
+  const double radius = fx * r / std::sqrt(d2 - r * r);
+  if(!std::isfinite(radius))  // overflow for extreme poses or radii: no usable estimate
+    return std::nullopt;
+  return radius;
+}
+}  // namespace
+
 bool CameraModel::set(const CameraInfo& info, const CameraMatrix& matrix)
 {
   valid = false;
@@ -37,16 +68,7 @@ std::optional<Eigen::Vector3d> CameraModel::imageToPlane(double u, double v, dou
 {
   if(!valid)
     return std::nullopt;
-  const Eigen::Vector3d d = rayDirection(u, v);
-  const double dz = d.z();
-  const double dh = h - t.z();
-  // must go towards the plane
-  if(std::abs(dz) < 1e-12 || dh / dz <= 0.0)
-    return std::nullopt;
-  const Eigen::Vector3d p = t + d * (dh / dz);
-  if(!p.allFinite())
-    return std::nullopt;
-  return p;
+  return planeHit(t, rayDirection(u, v), h);
 }
 
 std::optional<Eigen::Vector2d> CameraModel::robotToImage(const Eigen::Vector3d& p) const
@@ -63,14 +85,7 @@ std::optional<double> CameraModel::sphereRadiusInImage(const Eigen::Vector3d& p,
 {
   if(!valid)
     return std::nullopt;
-  const Eigen::Vector3d e = p - t;
-  const double d2 = e.x() * e.x() + e.y() * e.y() + e.z() * e.z();  // in this order (ColumnRadius)
-  if(!(d2 > r * r * 1.0001))
-    return std::nullopt;
-  const double radius = fx * r / std::sqrt(d2 - r * r);
-  if(!std::isfinite(radius))  // overflow for extreme poses or radii: no usable estimate
-    return std::nullopt;
-  return radius;
+  return sphereRadius(fx, t, p, r);
 }
 
 std::optional<double> CameraModel::expectedBallRadius(double u, double v, double ballRadius) const
@@ -79,49 +94,21 @@ std::optional<double> CameraModel::expectedBallRadius(double u, double v, double
 }
 
 ColumnRadius::ColumnRadius(const CameraModel& camera, double u, double ballRadius)
+    : rowTerm(camera.R.col(2)), t(camera.t), cy(camera.cy), fy(camera.fy), fx(camera.fx), radius(ballRadius),
+      valid(camera.valid)
 {
-  valid = camera.valid;
   // rayDirection is (R.col(0) + R.col(1) * a) + R.col(2) * b: the first part does not depend on the row
-  const double a = (camera.cx - u) / camera.fx;
-  const Eigen::Matrix3d& R = camera.R;
-  c0x = R(0, 0) + R(0, 1) * a;
-  c0y = R(1, 0) + R(1, 1) * a;
-  c0z = R(2, 0) + R(2, 1) * a;
-  r02 = R(0, 2);
-  r12 = R(1, 2);
-  r22 = R(2, 2);
-  tx = camera.t.x();
-  ty = camera.t.y();
-  tz = camera.t.z();
-  cy = camera.cy;
-  fy = camera.fy;
-  fx = camera.fx;
-  radius = ballRadius;
-  dh = ballRadius - tz;
+  columnTerm = camera.R.col(0) + camera.R.col(1) * ((camera.cx - u) / camera.fx);
 }
 
 std::optional<double> ColumnRadius::at(double v) const
 {
   if(!valid)
     return std::nullopt;
-  // imageToPlane(u, v, radius)
-  const double b = (cy - v) / fy;
-  const double dx = c0x + r02 * b, dy = c0y + r12 * b, dz = c0z + r22 * b;
-  if(std::abs(dz) < 1e-12 || dh / dz <= 0.0)
+  const auto p = planeHit(t, columnTerm + rowTerm * ((cy - v) / fy), radius);
+  if(!p)
     return std::nullopt;
-  const double s = dh / dz;
-  const double px = tx + dx * s, py = ty + dy * s, pz = tz + dz * s;
-  if(!(std::isfinite(px) && std::isfinite(py) && std::isfinite(pz)))
-    return std::nullopt;
-  // sphereRadiusInImage(p, radius)
-  const double ex = px - tx, ey = py - ty, ez = pz - tz;
-  const double d2 = ex * ex + ey * ey + ez * ez;
-  if(!(d2 > radius * radius * 1.0001))
-    return std::nullopt;
-  const double r = fx * radius / std::sqrt(d2 - radius * radius);
-  if(!std::isfinite(r))  // overflow for extreme poses or radii: no usable estimate
-    return std::nullopt;
-  return r;
+  return sphereRadius(fx, t, *p, radius);
 }
 
 bool CameraModel::horizonRow(double u, double& v) const

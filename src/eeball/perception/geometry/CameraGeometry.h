@@ -71,9 +71,9 @@ struct CameraModel
 };
 
 /// CameraModel::expectedBallRadius along one image column u, with the column's part of the ray
-/// (everything but the row's term) computed once. The same operations in the same order as
-/// imageToPlane + sphereRadiusInImage, so the same results bit for bit (ctest
-/// perception.geometry.column_radius); expectedBallRadius itself is computed through it.
+/// (everything but the row's term) computed once; the plane hit and the sphere radius are the same
+/// functions imageToPlane and sphereRadiusInImage use, so the results are the same bit for bit
+/// (ctest perception.geometry.column_radius); expectedBallRadius itself is computed through it.
 class ColumnRadius
 {
 public:
@@ -82,11 +82,10 @@ public:
   std::optional<double> at(double v) const;
 
 private:
-  double c0x = 0, c0y = 0, c0z = 0;  ///< R.col(0) + R.col(1) * (cx - u) / fx
-  double r02 = 0, r12 = 0, r22 = 0;  ///< R's last column: the row's term is R.col(2) * (cy - v) / fy
-  double tx = 0, ty = 0, tz = 0;
-  double cy = 0, fy = 1, fx = 0;
-  double radius = 0, dh = 0;
-  bool valid = false;
+  Eigen::Vector3d columnTerm;  ///< R.col(0) + R.col(1) * (cx - u) / fx
+  Eigen::Vector3d rowTerm;     ///< R.col(2): the row adds rowTerm * (cy - v) / fy
+  Eigen::Vector3d t;
+  double cy, fy, fx, radius;
+  bool valid;
 };
 }  // namespace eeball::geometry
