@@ -229,6 +229,10 @@ def main(argv=None):
     ap.add_argument("--real-positive-repeat", type=int, default=1,
                     help="repeat every real ball candidate of the train split K times (the robot's own "
                          "positives, scarce beside the jittered ones; calibration is never repeated)")
+    ap.add_argument("--stage2-width", type=int, default=1,
+                    help="capacity experiment: filters of the blocks after the exit times K (eeball.nn.model); "
+                         "with --init the loaded CNN is embedded unchanged (widen_stage2). The C++ engine runs "
+                         "only K = 1, so K > 1 excludes --export")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--progress", action="store_true", help="Keras progress bar even without a terminal")
     ap.add_argument("--quiet", action="store_true")
@@ -236,6 +240,9 @@ def main(argv=None):
     args = ap.parse_args(argv)
     if args.init and args.cnn:
         ap.error("--init and --cnn exclude each other (--cnn skips the phase --init starts)")
+    if args.stage2_width != 1 and (args.export or args.cnn):
+        ap.error("--stage2-width K > 1 is a Keras-only experiment: no --export (the engine runs the paper's "
+                 "network) and no --cnn")
     real_stdout = sys.stdout
     if args.json:  # Keras progress bars print to stdout: keep stdout for the one JSON line
         sys.stdout = sys.stderr
@@ -270,10 +277,13 @@ def main(argv=None):
     else:
         if args.init:
             cnn = load_cnn(args.init)
+            if args.stage2_width != 1:
+                cnn = M.widen_stage2(cnn, args.stage2_width, seed=args.seed)
+                log(f"cnn: widened stage 2 x{args.stage2_width} ({cnn.count_params()} parameters, same function)")
             aug0 = full_aug_epoch  # the augmentation the loaded CNN ended with
             log(f"cnn: starting from {args.init}")
         else:
-            cnn = M.build_cnn()
+            cnn = M.build_cnn(stage2_width=args.stage2_width)
             w, b = cnn.get_layer("dense").get_weights()
             cnn.get_layer("dense").set_weights([w, np.array([0.0, 16.0, 16.0], np.float32)])  # start at the centre
             aug0 = 0
