@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <optional>
 
 namespace eeball
@@ -10,6 +11,9 @@ namespace
 {
 /// v rounded toward zero into [lo, hi]; NaN gives lo. Horizon rows and expected radii come from
 /// the camera pose and can be inf or NaN for extreme (fuzzed) matrices: casting those is UB.
+/// samples between two looks at the expected radius: 16 rows at step 1
+constexpr int kChunk = 16;
+
 int clampedInt(double v, int lo, int hi)
 {
   if(!(v > lo))
@@ -57,11 +61,10 @@ void ScanLineScanner::scan(const Image& image, const geometry::CameraModel& came
     line.level = static_cast<uint8_t>(level);
     line.firstSegment = static_cast<uint32_t>(out.segments.size());
 
-    const uint8_t* col = base + 2 * x;                 // Y of pixel x
-    const uint8_t* chroma = base + 4 * (x / 2) + 1;    // U of the pair; V at +2
+    // the sample at (x, y) is the 32-bit word at base + y * rowStep + 2 * x: Y of pixel x (x is even),
+    // U, Y of pixel x + 1, V
+    const uint8_t* col = base + 2 * x;
     int y = yTop;
-    int yStep = 1;
-    int nextCheck = y;  // row at which the expected radius is looked at again
     int yEnd = h;
     uint8_t current = 255;
     int segStart = y;
@@ -72,28 +75,37 @@ void ScanLineScanner::scan(const Image& image, const geometry::CameraModel& came
     std::optional<double> nextRadius = radiusAt.at(y + 0.5);
     while(y < yEnd)
     {
-      if(y >= nextCheck)
-      {
-        const float rr = nextRadius ? static_cast<float>(*nextRadius) : 0.f;
-        if(rr >= rStop && yEnd == h)
-          yEnd = clampedInt(y + std::ceil(rStop) + 1.0, y + 1, h);  // finish the ball just crossing
-        yStep = clampedInt(params.yStepPerRadius * rr, 1, std::max(1, params.maxYStep));
-        nextCheck = y + 16;
-        // the first sample row at or after nextCheck
-        const int checkRow = y + (16 + yStep - 1) / yStep * yStep;
-        if(checkRow < yEnd)
-          nextRadius = radiusAt.at(checkRow + 0.5);
-      }
-      const size_t off = static_cast<size_t>(y) * rowStep;
-      const uint8_t c = static_cast<uint8_t>(color.classify(col[off], chroma[off], chroma[off + 2]));
-      if(c != current)
-      {
-        if(current != 255)
-          out.segments.push_back({static_cast<int16_t>(segStart), static_cast<int16_t>(y), static_cast<ColorClass>(current)});
-        current = c;
-        segStart = y;
-      }
-      y += yStep;
+      // y is a check row: the step, and where the line ends, from the expected radius
+      const float rr = nextRadius ? static_cast<float>(*nextRadius) : 0.f;
+      if(rr >= rStop && yEnd == h)
+        yEnd = clampedInt(y + std::ceil(rStop) + 1.0, y + 1, h);  // finish the ball just crossing
+      const int yStep = clampedInt(params.yStepPerRadius * rr, 1, std::max(1, params.maxYStep));
+      // the rows up to the next check row (16 rows on), sampled at this step: their loads first, all independent
+      // (the frame is read by columns, so each may wait on memory), then classified in one loop that
+      // vectorises, then run-length encoded
+      const int count = std::min((kChunk + yStep - 1) / yStep, (yEnd - y + yStep - 1) / yStep);
+      const int checkRow = y + count * yStep;  // the first sample row at or after nextCheck, or yEnd's
+      if(checkRow < yEnd)
+        nextRadius = radiusAt.at(checkRow + 0.5);
+      uint32_t words[kChunk];
+      for(int k = 0; k < kChunk; ++k)
+        std::memcpy(&words[k], col + static_cast<size_t>(y + std::min(k, count - 1) * yStep) * rowStep, 4);
+      uint8_t classes[kChunk];
+      for(int k = 0; k < kChunk; ++k)
+        classes[k] = static_cast<uint8_t>(color.classify(static_cast<int>(words[k] & 0xff),
+                                                         static_cast<int>((words[k] >> 8) & 0xff),
+                                                         static_cast<int>(words[k] >> 24)));
+      for(int k = 0; k < count; ++k)
+        if(classes[k] != current)
+        {
+          const int row = y + k * yStep;
+          if(current != 255)
+            out.segments.push_back({static_cast<int16_t>(segStart), static_cast<int16_t>(row),
+                                    static_cast<ColorClass>(current)});
+          current = classes[k];
+          segStart = row;
+        }
+      y = checkRow;
     }
     const int stop = std::min(y, yEnd);
     if(current != 255)

@@ -19,6 +19,10 @@
 #include <string>
 #include <vector>
 
+#if defined(__x86_64__) || defined(__i386__)
+#include <emmintrin.h>
+#endif
+
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utility.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -28,6 +32,7 @@
 #include "SimFrames.h"
 #include "eeball/framework/Config.h"
 #include "eeball/framework/ModuleManager.h"
+#include "eeball/image/ReadThrough.h"
 #include "eeball/image/YuyvConversion.h"
 #include "eeball/perception/PatchExtractor.h"
 #include "eeball/representations/BallPatches.h"
@@ -46,12 +51,20 @@ namespace
 void usage()
 {
   std::cerr <<
-    "usage: frame_bench --sim DIR [--config FILE] [--levels LIST] [--limit N] [--ab] [--json]\n"
+    "usage: frame_bench --sim DIR [--config FILE] [--levels LIST] [--limit N] [--passes N] [--cache cold|warm]\n"
+    "                   [--ab] [--read-through-ab] [--json]\n"
     "  --sim DIR      simulator output (eeball-simulate --out DIR): DIR/frames.jsonl, both cameras\n"
     "  --config FILE  the perception process's modules file (default\n"
     "                 config/perception.pose_in_image.modules.toml: the pose comes with each image)\n"
     "  --levels LIST  CNN levels, comma separated (default: every supported level but scalar; 'all')\n"
     "  --limit N      only the first N records of frames.jsonl\n"
+    "  --passes N     run the frames N times (frame ids renumbered, so none is stale), the timings pooled:\n"
+    "                 for profilers, where the frame loop must outweigh reading the images (default 1)\n"
+    "  --cache MODE   the frame's bytes before each run (and the reference conversion's input before\n"
+    "                 it), outside the timing: cold (default) flushed from every cache, as a camera's\n"
+    "                 DMA buffer or a frame that waited leaves them; warm: read once, as LCM's copy of\n"
+    "                 a message it has just received leaves them\n"
+    "  --read-through-ab  every level also with ImageReceiver's readThrough off (levels_no_read_through)\n"
     "  --ab           also run every level with the former patch extraction (PatchExtractor's\n"
     "                 reference path) and check that percepts and patches are identical\n"
     "  --json         one JSON object on stdout instead of the table\n"
@@ -60,6 +73,22 @@ void usage()
 }
 
 double median(std::vector<double> v);
+
+/// puts [p, p + n) out of every cache level (clflush); elsewhere reads 64 MiB of other memory
+void evict(const uint8_t* p, size_t n)
+{
+#if defined(__x86_64__) || defined(__i386__)
+  const uintptr_t first = reinterpret_cast<uintptr_t>(p) & ~uintptr_t(63);
+  for(uintptr_t a = first; a < reinterpret_cast<uintptr_t>(p) + n; a += 64)
+    _mm_clflush(reinterpret_cast<const void*>(a));
+  _mm_mfence();
+#else
+  static std::vector<uint8_t> other(64u << 20, 1);
+  eeball::readThrough(other.data(), other.size());
+  (void)p, (void)n;
+#endif
+}
+void prepare(bool warm, const uint8_t* p, size_t n) { warm ? eeball::readThrough(p, n) : evict(p, n); }
 
 /// PatchExtractor::extractBox against extractBoxReference (the former OpenCV path), byte for byte.
 int checkPatches()
@@ -171,13 +200,17 @@ struct Variant
 {
   std::string level;
   bool reference = false;  ///< the former patch extraction
+  bool noReadThrough = false;  ///< ImageReceiver's readThrough off
   std::unique_ptr<eeball::framework::ModuleManager> graphs[2];
   IncomingImage* incoming[2] = {nullptr, nullptr};
   const BallPercept* percept[2] = {nullptr, nullptr};
   const BallPatches* patches[2] = {nullptr, nullptr};
   const ImageStatus* status[2] = {nullptr, nullptr};
   CameraStats stats[2];
-  std::string name() const { return reference ? level + "/reference-patches" : level; }
+  std::string name() const
+  {
+    return reference ? level + "/reference-patches" : noReadThrough ? level + "/no-read-through" : level;
+  }
 };
 
 bool samePercept(const BallPercept& a, const BallPercept& b)
@@ -202,8 +235,8 @@ bool samePatches(const BallPatches& a, const BallPatches& b)
 int main(int argc, char** argv)
 {
   std::string simDir, configFile = "config/perception.pose_in_image.modules.toml", levelsArg;
-  long limit = -1;
-  bool jsonOut = false, ab = false;
+  long limit = -1, passes = 1;
+  bool jsonOut = false, ab = false, warm = false, readThroughAb = false;
   for(int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -229,8 +262,22 @@ int main(int argc, char** argv)
       levelsArg = next();
     else if(a == "--limit")
       limit = std::atol(next().c_str());
+    else if(a == "--passes")
+      passes = std::atol(next().c_str());
+    else if(a == "--cache")
+    {
+      const std::string mode = next();
+      if(mode != "cold" && mode != "warm")
+      {
+        std::cerr << "frame_bench: --cache is cold or warm, not " << mode << "\n";
+        return 2;
+      }
+      warm = mode == "warm";
+    }
     else if(a == "--ab")
       ab = true;
+    else if(a == "--read-through-ab")
+      readThroughAb = true;
     else if(a == "--json")
       jsonOut = true;
     else if(a == "--check-patches")
@@ -313,12 +360,20 @@ int main(int argc, char** argv)
     // one graph pair per variant, from the process's config with the level set
     const toml::table base = eeball::framework::parseConfigFile(configFile);
     std::vector<std::unique_ptr<Variant>> variants;
+    // per level a group: the build as configured, then its twins (former patches, no read-through)
+    std::vector<int> kinds = {0};
+    if(ab)
+      kinds.push_back(1);
+    if(readThroughAb)
+      kinds.push_back(2);
+    const size_t group = kinds.size();
     for(const std::string& level : levels)
-      for(int r = 0; r < (ab ? 2 : 1); ++r)
+      for(const int kind : kinds)
       {
         auto v = std::make_unique<Variant>();
         v->level = level;
-        v->reference = r == 1;
+        v->reference = kind == 1;
+        v->noReadThrough = kind == 2;
         toml::table config = base;
         if(!config.contains("parameters"))
           config.insert("parameters", toml::table{});
@@ -326,6 +381,12 @@ int main(int argc, char** argv)
         if(!params.contains("EarlyExitBallDetector"))
           params.insert("EarlyExitBallDetector", toml::table{});
         params["EarlyExitBallDetector"].as_table()->insert_or_assign("level", level);
+        if(v->noReadThrough)
+        {
+          if(!params.contains("ImageReceiver"))
+            params.insert("ImageReceiver", toml::table{});
+          params["ImageReceiver"].as_table()->insert_or_assign("readThrough", false);
+        }
         for(int c = 0; c < 2; ++c)
         {
           v->graphs[c] = std::make_unique<eeball::framework::ModuleManager>(configFile, config,
@@ -345,15 +406,30 @@ int main(int argc, char** argv)
     std::vector<double> reference;
     cv::Mat rgb;
     long rejected = 0, perceptMismatches = 0, patchMismatches = 0, seen[2] = {0, 0}, processed[2] = {0, 0};
-    for(size_t f = 0; f < messages.size(); ++f)
+    if(passes < 1)
+      throw std::runtime_error("--passes must be at least 1");
+    for(size_t step = 0; step < static_cast<size_t>(passes) * messages.size(); ++step)
     {
-      const Message& m = messages[f];
+      const size_t f = step % messages.size();
+      const size_t pass = step / messages.size();
+      Message& m = messages[f];
+      if(pass > 0 && f == 0)  // the next pass continues each camera's frame ids (outside the timing)
+        for(Message& r : messages)
+        {
+          spl::image_t msg;
+          if(msg.decode(r.bytes.data(), 0, static_cast<int>(r.bytes.size())) < 0)
+            throw std::runtime_error("image_t decoding failed");
+          msg.frame_id = ++frameIds[r.camera];
+          if(msg.encode(r.bytes.data(), 0, static_cast<int>(r.bytes.size())) < 0)
+            throw std::runtime_error("image_t encoding failed");
+        }
       for(size_t k = 0; k < variants.size(); ++k)
       {
         Variant& v = *variants[(f + k) % variants.size()];
         *v.incoming[m.camera] = IncomingImage{m.bytes.data(), m.bytes.size(),
                                               m.camera ? CameraId::bottom : CameraId::top, 0};
         eeball::PatchExtractor::setUseReference(v.reference);
+        prepare(warm, m.bytes.data(), m.bytes.size());
         const auto t0 = Clock::now();
         v.graphs[m.camera]->runFrame();
         const auto t1 = Clock::now();
@@ -371,16 +447,18 @@ int main(int argc, char** argv)
         for(size_t i = 0; i < timing.moduleNames.size(); ++i)
           s.modules[timing.moduleNames[i]].push_back(timing.moduleMicros[i]);
       }
-      // identical results: each level's reference-patch twin
-      for(size_t k = 0; ab && k + 1 < variants.size(); k += 2)
+      // identical results: each level's twins against the build as configured
+      for(size_t k = 0; k < variants.size(); ++k)
       {
-        const Variant &a = *variants[k], &b = *variants[k + 1];
+        if(k % group == 0)
+          continue;
+        const Variant &a = *variants[k - k % group], &b = *variants[k];
         if(a.percept[m.camera] && !samePercept(*a.percept[m.camera], *b.percept[m.camera]))
           ++perceptMismatches;
         if(a.patches[m.camera] && !samePatches(*a.patches[m.camera], *b.patches[m.camera]))
           ++patchMismatches;
       }
-      if(variants[0]->percept[m.camera] && variants[0]->status[m.camera]->accepted)
+      if(pass == 0 && variants[0]->percept[m.camera] && variants[0]->status[m.camera]->accepted)
       {
         ++processed[m.camera];
         seen[m.camera] += variants[0]->percept[m.camera]->seen ? 1 : 0;
@@ -388,6 +466,7 @@ int main(int argc, char** argv)
       if(m.camera == 0)
       {
         const cv::Mat& src = topYuyv[f % topYuyv.size()];
+        prepare(warm, src.data, src.total() * src.elemSize());
         const auto t0 = Clock::now();
         cv::cvtColor(src, rgb, cv::COLOR_YUV2RGB_YUYV);
         const auto t1 = Clock::now();
@@ -398,15 +477,17 @@ int main(int argc, char** argv)
     json out = {{"reference_us_median", median(reference)},
                 {"reference", "cv::cvtColor(COLOR_YUV2RGB_YUYV), 640x480, one call, same process"},
                 {"messages", messages.size()},
+                {"passes", passes},
+                {"cache", warm ? "warm" : "cold"},
                 {"frames_top", processed[0]},
                 {"frames_bottom", processed[1]},
                 {"balls_seen_top", seen[0]},
                 {"balls_seen_bottom", seen[1]},
                 {"rejected", rejected},
                 {"config", configFile}};
-    if(ab)
+    if(group > 1)
       out["ab"] = {{"percept_mismatches", perceptMismatches}, {"patch_mismatches", patchMismatches}};
-    json lv = json::object(), refLv = json::object();
+    json lv = json::object(), refLv = json::object(), noRtLv = json::object();
     for(const auto& v : variants)
     {
       json cams = json::object();
@@ -422,11 +503,13 @@ int main(int argc, char** argv)
                                       {"modules_us_median", mods},
                                       {"module_order", s.order}};
       }
-      (v->reference ? refLv : lv)[v->level] = cams;
+      (v->reference ? refLv : v->noReadThrough ? noRtLv : lv)[v->level] = cams;
     }
     out["levels"] = lv;
     if(ab)
       out["levels_reference_patches"] = refLv;
+    if(readThroughAb)
+      out["levels_no_read_through"] = noRtLv;
 
     if(jsonOut)
     {
@@ -446,7 +529,7 @@ int main(int argc, char** argv)
           std::printf(" %s %.1f", name.c_str(), median(s.modules.at(name)));
         std::printf("\n");
       }
-    if(ab)
+    if(group > 1)
       std::printf("A/B check: %ld percept mismatches, %ld patch mismatches\n", perceptMismatches, patchMismatches);
     return perceptMismatches || patchMismatches ? 1 : 0;
   }
