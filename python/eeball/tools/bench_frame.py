@@ -9,6 +9,11 @@ reference: one OpenCV ``cvtColor(COLOR_YUV2RGB_YUYV)`` of a 640x480 frame, timed
 process. See docs/frame-cost.md.
 
   eeball-bench-frame [--frames N] [--seed S] [--json] [--levels avx2,sse42[,scalar]] [--ab]
+                     [--cache cold|warm] [--read-through-ab]
+
+--cache: the frame's bytes before each run, outside the timing (and the reference's input alike):
+cold (default) flushed from every cache, as a camera's DMA buffer leaves them; warm read once, as
+LCM's copy of a just-received message leaves them.
 """
 from __future__ import annotations
 
@@ -55,10 +60,13 @@ def table(res: dict) -> str:
              f"command: {res['command']}",
              f"seed {res['seed']}, {res['frames']} scenes ({res['frames_top']} top 640x480, "
              f"{res['frames_bottom']} bottom 320x240 frames)",
-             f"reference: cvtColor(YUYV->RGB) 640x480, median {ref:.1f} us", ""]
+             f"reference: cvtColor(YUYV->RGB) 640x480, median {ref:.1f} us; frame bytes {res.get('cache', 'cold')} "
+             "before each run", ""]
     groups = [("", res["levels"])]
     if "levels_reference_patches" in res:
         groups.append(("(former patches) ", res["levels_reference_patches"]))
+    if "levels_no_read_through" in res:
+        groups.append(("(no read-through) ", res["levels_no_read_through"]))
     order = None
     for _, levels in groups:
         for cams in levels.values():
@@ -74,7 +82,7 @@ def table(res: dict) -> str:
                              f"{c['frame_us_p99']:>9.1f} | {mods}")
     if "ab" in res:
         lines.append("")
-        lines.append(f"A/B check (same percepts and patch bytes): {res['ab']['percept_mismatches']} percept, "
+        lines.append(f"A/B check (same percepts and patch bytes as the build as configured): {res['ab']['percept_mismatches']} percept, "
                      f"{res['ab']['patch_mismatches']} patch mismatches")
     lines.append("(us; medians per module; frame = ModuleManager::runFrame from the image_t bytes)")
     return "\n".join(lines)
@@ -87,6 +95,10 @@ def main(argv=None):
     ap.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     ap.add_argument("--levels", help="CNN levels, comma separated, or 'all' (default: every supported but scalar)")
     ap.add_argument("--ab", action="store_true", help="also run the former patch extraction, check identical results")
+    ap.add_argument("--cache", choices=["cold", "warm"], default="cold",
+                    help="frame bytes flushed from the caches (cold) or read once (warm) before each run")
+    ap.add_argument("--read-through-ab", action="store_true",
+                    help="also run every level with ImageReceiver's readThrough off (same results checked)")
     ap.add_argument("--config", help="perception modules file (default: the pose-in-image config)")
     ap.add_argument("--bench-exe", help="the frame_bench binary (default: build*/bin/frame_bench)")
     ap.add_argument("--taskset", default="", help="pin to this CPU list (taskset -c), e.g. 0")
@@ -95,11 +107,13 @@ def main(argv=None):
     exe = find_exe(args.bench_exe)
     sim = render(args.seed, args.frames)
     config = args.config or str(paths.pose_in_image_config())
-    cmd = [str(exe), "--sim", str(sim), "--config", config, "--json"]
+    cmd = [str(exe), "--sim", str(sim), "--config", config, "--json", "--cache", args.cache]
     if args.levels:
         cmd += ["--levels", args.levels]
     if args.ab:
         cmd.append("--ab")
+    if args.read_through_ab:
+        cmd.append("--read-through-ab")
     if args.taskset:
         cmd = ["taskset", "-c", args.taskset] + cmd
     proc = subprocess.run(cmd, capture_output=True, text=True, cwd=paths.data_root())
