@@ -31,3 +31,18 @@ def test_an_exited_positive_is_never_recalled():
     source = np.full(3, D.SOURCE_JITTER)
     r = ev.at_equal_fp(label, score, passed, source, budgets=(0,))
     assert r["0"]["recall"] == 0.5 and r["0"]["recall_candidates"] is None
+
+
+def test_the_markdown_report_has_the_equal_fp_table():
+    label = np.array([0, 0, 1, 1])
+    score = np.array([0.9, 0.3, 0.95, 0.5])
+    passed = np.ones(4, bool)
+    source = np.full(4, D.SOURCE_CANDIDATE)
+    split = {"cnn": {}, "ee_cnn": {}, "center_error_px_mean": 0.0, "center_error_px_std": 0.0,
+             "at_equal_fp": ev.at_equal_fp(label, score, passed, source, budgets=(0, 1))}
+    for k in ("tp", "fp", "tn", "fn", "precision", "recall", "early_exits", "early_exit_rate"):
+        split["cnn"][k] = split["ee_cnn"][k] = 0
+    md = ev.markdown({"validation": split})
+    assert "at equal false positives" in md
+    assert "| 0 | 0.9000 | 0 | 50.00% | 50.00% |" in md  # only 0.95 above the 0.9 negative
+    assert "| 1 | 0.3000 | 1 | 100.00% | 100.00% |" in md

@@ -247,6 +247,15 @@ def markdown(res: dict) -> str:
                 lines.append(f"- {split}: stage 1 {t['stage1']:.2f} us, stage 2 {t['stage2']:.2f} us, full CNN "
                              f"{t['full_cnn']:.2f} us -> expected mean {t['expected_mean']:.2f} us per patch "
                              f"({-100 * t['saving_vs_full_cnn']:+.1f} % vs. the full CNN; {t['measured_on']})")
+    for split in ("training", "validation"):
+        if split in res and res[split].get("at_equal_fp"):
+            lines += ["", f"{split}: at equal false positives (the lowest threshold letting at most k negatives "
+                          "through, the exit as it is):", "",
+                      "| k | threshold | FP | recall | recall on the robot's candidates |", "|---:|---:|---:|---:|---:|"]
+            for k, r in res[split]["at_equal_fp"].items():
+                cand = "-" if r["recall_candidates"] is None else pct(r["recall_candidates"])
+                rec = "-" if r["recall"] is None else pct(r["recall"])
+                lines.append(f"| {k} | {r['threshold']:.4f} | {r['fp']} | {rec} | {cand} |")
     return "\n".join(lines) + "\n"
 
 
