@@ -31,12 +31,21 @@ from eeball.bus.netns import ensure_private_network
 URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608"
 
 
+def _read(path: Path) -> str:
+    try:
+        return path.read_text(errors="replace")
+    except OSError:
+        return ""
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--frames", type=int, default=10_000, help="frames to send (both cameras together)")
     ap.add_argument("--rate", type=float, default=60.0, help="frames per second, both cameras together")
     ap.add_argument("--pool", type=int, default=150, help="scenario ticks rendered ahead (2 frames each)")
     ap.add_argument("--scenario", default="rolling")
+    ap.add_argument("--realtime-priority", type=int, default=0,
+                    help="perception's processing thread under SCHED_FIFO at this priority (0: normal)")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
     ensure_private_network("eeball.tools.e2e_bench", argv)
@@ -75,7 +84,8 @@ def main(argv=None) -> int:
     report = paths.reports_dir() / "e2e"
     report.mkdir(parents=True, exist_ok=True)
     # the frame pool's images carry their pose
-    perception = Process([binary("perception"), "--config", str(paths.pose_in_image_config()), "--url", URL],
+    perception = Process([binary("perception"), "--config", str(paths.pose_in_image_config()), "--url", URL,
+                          "--realtime-priority", str(args.realtime_priority)],
                          log_path=report / "perception.log")
     localization = Process([binary("localization"), "--url", URL], log_path=report / "localization.log")
     sent_at, truth = {}, {}
@@ -122,6 +132,9 @@ def main(argv=None) -> int:
         "distinct_frames": min(args.frames, len(pool)),
         "pool_frames": len(pool),
         "rate_hz": args.rate,
+        # asked for, and what the process said it got (SCHED_FIFO needs CAP_SYS_NICE or an rtprio limit)
+        "realtime_priority": args.realtime_priority,
+        "realtime_applied": args.realtime_priority > 0 and "SCHED_FIFO" in _read(report / "perception.log"),
         "frames_received": last.frames_received if last else 0,
         "frames_processed": processed,
         "frames_dropped": last.frames_dropped if last else 0,

@@ -1,5 +1,11 @@
 #include "eeball/processes/ProcessMain.h"
 
+#include <pthread.h>
+#include <sched.h>
+
+#include <cstring>
+#include <string>
+
 #include "eeball/framework/DataPaths.h"
 
 namespace eeball::processes
@@ -82,4 +88,14 @@ void installStopHandlers()
 
 bool stopRequested() { return stopFlag; }
 void requestStop() { stopFlag = true; }
+
+std::string setRealtimePriority(int priority)
+{
+  if(priority < 1 || priority > 99)
+    return "priority " + std::to_string(priority) + " outside 1..99";
+  sched_param param{};
+  param.sched_priority = priority;
+  const int err = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
+  return err ? std::string(std::strerror(err)) : std::string();
+}
 } // namespace eeball::processes

@@ -32,4 +32,9 @@ Options parseOptions(int argc, char** argv, const std::string& process, const st
 void installStopHandlers();
 bool stopRequested();
 void requestStop();
+
+/// Runs the calling thread under SCHED_FIFO at `priority` (1..99), so that other processes' threads
+/// (a publisher, localization, a logger) never delay a frame half-way. Returns "" on success, else why
+/// not (typically: no CAP_SYS_NICE and RLIMIT_RTPRIO 0); the thread then stays as it was.
+std::string setRealtimePriority(int priority);
 } // namespace eeball::processes

@@ -2,7 +2,7 @@
 // LCM, the module graph per frame (one blackboard per camera), ball percepts and timing out.
 //
 //   build/bin/perception [--config config/perception.modules.toml] [--url URL]
-//                        [--print-graph] [--max-frames N]
+//                        [--print-graph] [--max-frames N] [--realtime-priority P]
 //
 // Exits 2 with one message naming the file and line when the configuration or a
 // model file is unusable, before subscribing to anything. SIGINT/SIGTERM stop it.
@@ -15,6 +15,7 @@
 #include <cstring>
 #include <memory>
 #include <string>
+#include <charconv>
 #include <thread>
 
 #include <lcm/lcm-cpp.hpp>
@@ -61,13 +62,14 @@ struct CameraPipeline
 int main(int argc, char** argv)
 {
   const eeball::processes::Options options = eeball::processes::parseOptions(argc, argv, "perception", "config/perception.modules.toml",
-                                                             {"--max-frames"});
+                                                             {"--max-frames", "--realtime-priority"});
   const long long maxFrames = options.extra.count("--max-frames") ? std::atoll(options.extra.at("--max-frames").c_str()) : -1;
 
   // Everything that can be wrong with the files is found here, before any subscription.
   std::string url, channelTop, channelBottom, timingChannel, perceptChannel, candidatesChannel, robotStateChannel;
   bool publishCandidates = true;
   int queueCapacity = 4;
+  int realtimePriority = 0;
   CameraPipeline pipelines[2];
   try
   {
@@ -82,6 +84,15 @@ int main(int argc, char** argv)
     candidatesChannel = process.get<std::string>("candidates_channel", "BALL_CANDIDATES");
     robotStateChannel = process.get<std::string>("robot_state_channel", "ROBOT_STATE");
     publishCandidates = process.get<bool>("publish_candidates", true);
+    // 0: the processing thread at normal priority; 1..99: SCHED_FIFO at that priority
+    realtimePriority = process.get<int>("realtime_priority", 0, true, 0, 99);
+    if(options.extra.count("--realtime-priority"))
+    {
+      const std::string& v = options.extra.at("--realtime-priority");
+      const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), realtimePriority);
+      if(ec != std::errc() || end != v.data() + v.size() || realtimePriority < 0 || realtimePriority > 99)
+        throw eeball::framework::ConfigError("--realtime-priority must be 0..99, not '" + v + "'");
+    }
     process.rejectUnknownKeys();
     for(CameraPipeline& p : pipelines)
     {
@@ -173,6 +184,16 @@ int main(int argc, char** argv)
   std::fprintf(stderr, "perception: listening on %s (%s, %s, %s)\n", url.c_str(), channelTop.c_str(),
                channelBottom.c_str(), robotStateChannel.c_str());
 
+  if(realtimePriority > 0)
+  {
+    // the processing thread only: the receive thread and everything else stay at normal priority
+    const std::string why = eeball::processes::setRealtimePriority(realtimePriority);
+    if(why.empty())
+      std::fprintf(stderr, "perception: processing thread SCHED_FIFO priority %d\n", realtimePriority);
+    else
+      std::fprintf(stderr, "perception: realtime priority %d refused (%s): processing at normal priority\n",
+                   realtimePriority, why.c_str());
+  }
   eeball::infrastructure::RawFrame frame;
   int64_t poseRejections = 0;
   while(!eeball::processes::stopRequested())
