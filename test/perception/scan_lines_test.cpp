@@ -1,7 +1,7 @@
 // The scan lines against their specification: FieldColor::classify (branch-free, so that the
 // scanner's loop vectorises) against the rule written as branches, for every YUV value; and
-// ScanLineScanner (loads, classes and run-length encoding in chunks between two looks at the
-// expected radius) against the walk written one sample at a time.
+// ScanLineScanner::scan (loads, classes and run-length encoding in chunks between two looks at the
+// expected radius) against its walk one sample at a time (scanSampleBySample).
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -89,73 +89,6 @@ void classifyEveryValue()
   CHECK(different == 0);
 }
 
-int clampedInt(double v, int lo, int hi)
-{
-  if(!(v > lo))
-    return lo;
-  return v >= hi ? hi : static_cast<int>(v);
-}
-
-/// The walk one sample at a time: look at the expected radius every 16 rows (step and end from it),
-/// classify the sample, start a segment where the class changes.
-ScanLines walkSampleBySample(const ScanLineParams& params, const Image& image, const geometry::CameraModel& camera,
-                             const FieldColor& color)
-{
-  ScanLines out;
-  const int spacing = std::max(2, params.spacing & ~1);
-  out.spacing = spacing;
-  const int w = image.width(), h = image.height(), columns = w / spacing, maxLevel = std::max(0, params.maxLevel);
-  for(int i = 0; i < columns; ++i)
-  {
-    int level = maxLevel;
-    if(i != 0 && i != columns - 1)
-      level = std::min(maxLevel, __builtin_ctz(static_cast<unsigned>(i)));
-    const int x = i * spacing + spacing / 2;
-    const double u = x + 0.5;
-    const int yTop = clampedInt(std::ceil(camera.firstRowBelowHorizon(u)), 0, h);
-    if(yTop >= h)
-      continue;
-    const float rStop = level < maxLevel ? static_cast<float>(spacing << (level + 1)) / params.spacingPerRadius : 1e9f;
-    ScanLines::Line line;
-    line.x = static_cast<int16_t>(x);
-    line.yTop = static_cast<int16_t>(yTop);
-    line.level = static_cast<uint8_t>(level);
-    line.firstSegment = static_cast<uint32_t>(out.segments.size());
-    int y = yTop, yStep = 1, nextCheck = y, yEnd = h, segStart = y;
-    uint8_t current = 255;
-    while(y < yEnd)
-    {
-      if(y >= nextCheck)
-      {
-        const std::optional<double> r = camera.expectedBallRadius(u, y + 0.5, params.ballRadius);
-        const float rr = r ? static_cast<float>(*r) : 0.f;
-        if(rr >= rStop && yEnd == h)
-          yEnd = clampedInt(y + std::ceil(rStop) + 1.0, y + 1, h);
-        yStep = clampedInt(params.yStepPerRadius * rr, 1, std::max(1, params.maxYStep));
-        nextCheck = y + 16;
-      }
-      const uint8_t* px = image.yuyv.ptr<uint8_t>(y) + 2 * x;
-      const uint8_t c = static_cast<uint8_t>(color.classify(px[0], px[1], px[3]));
-      if(c != current)
-      {
-        if(current != 255)
-          out.segments.push_back({static_cast<int16_t>(segStart), static_cast<int16_t>(y), static_cast<ColorClass>(current)});
-        current = c;
-        segStart = y;
-      }
-      y += yStep;
-    }
-    const int stop = std::min(y, yEnd);
-    if(current != 255)
-      out.segments.push_back({static_cast<int16_t>(segStart), static_cast<int16_t>(stop), static_cast<ColorClass>(current)});
-    line.yBottom = static_cast<int16_t>(stop);
-    line.segmentCount = static_cast<uint32_t>(out.segments.size()) - line.firstSegment;
-    out.lines.push_back(line);
-  }
-  out.valid = !out.lines.empty();
-  return out;
-}
-
 bool sameLines(const ScanLines& a, const ScanLines& b)
 {
   if(a.valid != b.valid || a.spacing != b.spacing || a.lines.size() != b.lines.size() ||
@@ -208,7 +141,8 @@ void walkEqualsSampleBySample()
     scanner.params = params;
     ScanLines chunked;
     scanner.scan(img, p.camera, p.color, chunked);
-    const ScanLines single = walkSampleBySample(params, img, p.camera, p.color);
+    ScanLines single;
+    scanner.scanSampleBySample(img, p.camera, p.color, single);
     ++scenes;
     segments += single.segments.size();
     different += !sameLines(chunked, single);
