@@ -287,7 +287,10 @@ def main(argv=None):
             e, out = infer_keras(model, d["patches"])
             if timing is None:
                 exe = engine_binary(build=False)
-                timing = infer_engine(model, d["patches"][:4000], repeat=a.repeat)[2] if exe else keras_timing(model)
+                # a Keras-only network (e.g. eeball-train --stage2-width 2) has no engine files to time
+                engine_files = (model / "ball_stage1.eenn").is_file() and (model / "ball_stage2.eenn").is_file()
+                timing = (infer_engine(model, d["patches"][:4000], repeat=a.repeat)[2] if exe and engine_files
+                          else keras_timing(model))
         res[name] = evaluate_split(d, e, out, exit_t, accept, timing)
         res[name]["class_table"] = D.class_table(d)
         if name == "validation" and a.plots:
