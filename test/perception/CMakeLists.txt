@@ -11,12 +11,6 @@ foreach(c balls empty boundary prediction cap)
   add_test(NAME perception.candidates.${c} COMMAND perception_candidates_test ${c})
 endforeach()
 
-add_executable(perception_scan_lines_test scan_lines_test.cpp)
-target_link_libraries(perception_scan_lines_test PRIVATE eeball_perception_core)
-foreach(c classify walk)
-  add_test(NAME perception.scan_lines.${c} COMMAND perception_scan_lines_test ${c})
-endforeach()
-
 add_executable(perception_patches_test patches_test.cpp)
 target_link_libraries(perception_patches_test PRIVATE eeball_perception_core)
 foreach(c conversion inside borders)

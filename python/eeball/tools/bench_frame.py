@@ -9,7 +9,7 @@ reference: one OpenCV ``cvtColor(COLOR_YUV2RGB_YUYV)`` of a 640x480 frame, timed
 process. See docs/frame-cost.md.
 
   eeball-bench-frame [--frames N] [--seed S] [--json] [--levels avx2,sse42[,scalar]] [--ab]
-                     [--cache cold|warm] [--read-through-ab]
+                     [--cache cold|warm]
 
 --cache: the frame's bytes before each run, outside the timing (and the reference's input alike):
 cold (default) flushed from every cache, as a camera's DMA buffer leaves them; warm read once, as
@@ -65,8 +65,6 @@ def table(res: dict) -> str:
     groups = [("", res["levels"])]
     if "levels_reference_patches" in res:
         groups.append(("(former patches) ", res["levels_reference_patches"]))
-    if "levels_no_read_through" in res:
-        groups.append(("(no read-through) ", res["levels_no_read_through"]))
     order = None
     for _, levels in groups:
         for cams in levels.values():
@@ -97,8 +95,6 @@ def main(argv=None):
     ap.add_argument("--ab", action="store_true", help="also run the former patch extraction, check identical results")
     ap.add_argument("--cache", choices=["cold", "warm"], default="cold",
                     help="frame bytes flushed from the caches (cold) or read once (warm) before each run")
-    ap.add_argument("--read-through-ab", action="store_true",
-                    help="also run every level with ImageReceiver's readThrough off (same results checked)")
     ap.add_argument("--config", help="perception modules file (default: the pose-in-image config)")
     ap.add_argument("--bench-exe", help="the frame_bench binary (default: build*/bin/frame_bench)")
     ap.add_argument("--taskset", default="", help="pin to this CPU list (taskset -c), e.g. 0")
@@ -112,8 +108,6 @@ def main(argv=None):
         cmd += ["--levels", args.levels]
     if args.ab:
         cmd.append("--ab")
-    if args.read_through_ab:
-        cmd.append("--read-through-ab")
     if args.taskset:
         cmd = ["taskset", "-c", args.taskset] + cmd
     proc = subprocess.run(cmd, capture_output=True, text=True, cwd=paths.data_root())

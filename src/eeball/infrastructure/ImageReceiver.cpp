@@ -5,7 +5,6 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
-#include "eeball/image/ReadThrough.h"
 #include "eeball/image/YuyvConversion.h"
 
 namespace
@@ -19,15 +18,6 @@ std::size_t headerBytes()
     return static_cast<std::size_t>(empty.getEncodedSize());
   }();
   return n;
-}
-
-/// A frame that is in no cache (fresh from a camera's DMA, or one that waited in a queue) is read
-/// afterwards by columns (scan lines) and patches: read it in order first (eeball/image/ReadThrough.h).
-void readThroughRows(const cv::Mat& m)
-{
-  const std::size_t rowBytes = m.cols * m.elemSize();
-  for(int y = 0; y < m.rows; ++y)
-    eeball::readThrough(m.ptr<uint8_t>(y), rowBytes);
 }
 
 int bytesPerPixel(int8_t format)
@@ -179,8 +169,6 @@ bool ImageReceiver::convertPixels(const spl::image_t& m, const uint8_t* px, std:
   {
     // the camera's own format: the image is the message's bytes (row stride kept), no copy
     yuyv_ = cv::Mat(m.height, m.width, CV_8UC2, const_cast<uint8_t*>(px), std::size_t(m.row_stride));
-    if(readThrough)
-      readThroughRows(yuyv_);
     return true;
   }
   // the other formats are converted into a buffer of our own, reused across frames (yuyv_ may point

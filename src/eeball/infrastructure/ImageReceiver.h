@@ -29,9 +29,7 @@ MODULE(ImageReceiver,
   PARAMETER(int, reorderWindow, 100, 0, 1000000),   // older frame_ids within this are stale, beyond it a restart
   PARAMETER(double, maxRotationError, 1e-3, 1e-9, 0.5),  // max |R^T R - I| entry
   PARAMETER(double, maxCameraHeight, 3.0, 0.01, 100.0),  // metres above the ground
-  PARAMETER(bool, requireCameraMatch, true),
-  // read a YUYV frame once in address order before the modules sample it (docs/frame-cost.md)
-  PARAMETER(bool, readThrough, true));
+  PARAMETER(bool, requireCameraMatch, true));
 
 class ImageReceiver : public ImageReceiverBase
 {

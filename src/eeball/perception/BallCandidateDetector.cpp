@@ -13,9 +13,6 @@ namespace
 const bool trace = std::getenv("EEBALL_CANDIDATE_TRACE") != nullptr;
 #define TRACE(...) do { if(trace) std::fprintf(stderr, __VA_ARGS__); } while(0)
 
-/// samples of an extent scan loaded and classified together
-constexpr int kChunk = 8;
-
 float fit(float ratio, float sigma = 0.35f)
 {
   const float d = (ratio - 1.f) / sigma;
@@ -31,71 +28,43 @@ BallCandidateDetector::Extent BallCandidateDetector::scan(int x, int y, bool hor
   const int start = horizontal ? x : y;
   const int size = horizontal ? w : h;
   const FieldColor& fc = *color;
-  const uint8_t* base = image->yuyv.data;
-  const std::size_t rowStep = image->yuyv.step[0];
-  // byte offset of pixel p's pair and of its Y in that pair
-  auto pairOffset = [&](int p) {
+  auto cls = [&](int p) {
     const int px = horizontal ? p : x, py = horizontal ? y : p;
-    return static_cast<std::size_t>(py) * rowStep + 4 * static_cast<std::size_t>(px >> 1);
+    const uint8_t* row = image->yuyv.ptr<uint8_t>(py);
+    const uint8_t* pair = row + 4 * (px >> 1);
+    return static_cast<uint8_t>(fc.classify(pair[(px & 1) << 1], pair[1], pair[3]));
   };
-  const int yInPair = horizontal ? -1 : (x & 1) << 1;  // vertical: the same column, so the same Y byte
   const int stopNeed = std::max(2, (stopPx + step - 1) / step);
   for(int dir = -1; dir <= 1; dir += 2)
   {
-    int last = start, streak = 0;
-    bool cut = false, tooLong = true, done = false;
-    // kChunk samples at a time: their loads first, all independent, then their classes in one loop that
-    // vectorises, then the walk over them (which stops at the first run of field samples)
-    for(int k0 = 1; k0 <= limit && !done; k0 += kChunk)
+    int last = start, streak = 0, k = 1;
+    bool cut = false, tooLong = true;
+    for(; k <= limit; ++k)
     {
-      const int n = std::min(kChunk, limit - k0 + 1);
-      int inside = 0;  // samples of the chunk before the first outside the image
-      while(inside < n)
-      {
-        const int p = start + dir * (k0 + inside) * step;
-        if(p < 0 || p >= size)
-          break;
-        ++inside;
-      }
-      int Y[kChunk], U[kChunk], V[kChunk];
-      for(int j = 0; j < kChunk; ++j)
-      {
-        const int p = start + dir * (k0 + std::min(j, std::max(inside - 1, 0))) * step;
-        const int q = inside ? p : std::clamp(start, 0, size - 1);  // none inside: a pixel of the image, unused
-        const uint8_t* pair = base + pairOffset(q);
-        Y[j] = pair[yInPair >= 0 ? yInPair : (q & 1) << 1];
-        U[j] = pair[1];
-        V[j] = pair[3];
-      }
-      uint8_t classes[kChunk];
-      for(int j = 0; j < kChunk; ++j)
-        classes[j] = static_cast<uint8_t>(fc.classify(Y[j], U[j], V[j]));
-      for(int j = 0; j < inside && !done; ++j)
-      {
-        const uint8_t c = classes[j];
-        if(c == static_cast<uint8_t>(ColorClass::field))
-        {
-          if(++streak >= stopNeed)
-          {
-            tooLong = false;
-            done = true;
-          }
-        }
-        else
-        {
-          streak = 0;
-          last = start + dir * (k0 + j) * step;
-          ++e.nonField;
-          if(c == static_cast<uint8_t>(ColorClass::white) || c == static_cast<uint8_t>(ColorClass::dark))
-            ++e.whiteDark;
-        }
-      }
-      if(!done && inside < n)
+      const int p = start + dir * k * step;
+      if(p < 0 || p >= size)
       {
         cut = true;
         tooLong = false;
         last = dir < 0 ? 0 : size - 1;  // the ball continues beyond the border
-        done = true;
+        break;
+      }
+      const uint8_t c = cls(p);
+      if(c == static_cast<uint8_t>(ColorClass::field))
+      {
+        if(++streak >= stopNeed)
+        {
+          tooLong = false;
+          break;
+        }
+      }
+      else
+      {
+        streak = 0;
+        last = p;
+        ++e.nonField;
+        if(c == static_cast<uint8_t>(ColorClass::white) || c == static_cast<uint8_t>(ColorClass::dark))
+          ++e.whiteDark;
       }
     }
     if(dir < 0)

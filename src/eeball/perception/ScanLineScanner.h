@@ -36,9 +36,5 @@ class ScanLineScanner
 public:
   ScanLineParams params;
   void scan(const Image& image, const geometry::CameraModel& camera, const FieldColor& color, ScanLines& out) const;
-  /// The same walk one sample at a time, the expected radius looked at where it is needed: the
-  /// reference scan() is checked against (ctest perception.scan_lines.walk).
-  void scanSampleBySample(const Image& image, const geometry::CameraModel& camera, const FieldColor& color,
-                          ScanLines& out) const;
 };
 }  // namespace eeball

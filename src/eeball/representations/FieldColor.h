@@ -44,19 +44,22 @@ struct FieldColor
   int whiteChroma2 = 0;                 ///< ... and |c|^2 <= this
   int darkYMax = -1;                    ///< dark: y <= this (and not field)
 
-  /// Field first, then white, then dark, else other. Every test is evaluated and the class selected
-  /// without branches, so that a loop over many samples vectorises (ScanLineScanner).
   ColorClass classify(int Y, int U, int V) const
   {
     const int cu = U - 128, cv = V - 128;
-    const int yc = std::min(std::max(Y, scaleYMin), scaleYMax);
-    const int along = cu * gu + cv * gv;
-    const int across = std::abs(cu * gv - cv * gu);
-    const bool field = (Y >= fieldYMin) & (Y <= fieldYMax) & (along >= alongPerY * yc) &
-                       (across <= acrossBase + acrossPerY * yc);
-    const bool white = (Y >= whiteYMin) & (cu * cu + cv * cv <= whiteChroma2);
-    const bool dark = Y <= darkYMax;
-    return static_cast<ColorClass>(field ? 0 : white ? 1 : dark ? 2 : 3);
+    if(Y >= fieldYMin && Y <= fieldYMax)
+    {
+      const int yc = std::clamp(Y, scaleYMin, scaleYMax);
+      const int along = cu * gu + cv * gv;
+      const int across = std::abs(cu * gv - cv * gu);
+      if(along >= alongPerY * yc && across <= acrossBase + acrossPerY * yc)
+        return ColorClass::field;
+    }
+    if(Y >= whiteYMin && cu * cu + cv * cv <= whiteChroma2)
+      return ColorClass::white;
+    if(Y <= darkYMax)
+      return ColorClass::dark;
+    return ColorClass::other;
   }
   bool isField(int Y, int U, int V) const { return classify(Y, U, V) == ColorClass::field; }
 };

@@ -32,7 +32,6 @@
 #include "SimFrames.h"
 #include "eeball/framework/Config.h"
 #include "eeball/framework/ModuleManager.h"
-#include "eeball/image/ReadThrough.h"
 #include "eeball/image/YuyvConversion.h"
 #include "eeball/perception/PatchExtractor.h"
 #include "eeball/representations/BallPatches.h"
@@ -52,7 +51,7 @@ void usage()
 {
   std::cerr <<
     "usage: frame_bench --sim DIR [--config FILE] [--levels LIST] [--limit N] [--passes N] [--cache cold|warm]\n"
-    "                   [--ab] [--read-through-ab] [--json]\n"
+    "                   [--ab] [--json]\n"
     "  --sim DIR      simulator output (eeball-simulate --out DIR): DIR/frames.jsonl, both cameras\n"
     "  --config FILE  the perception process's modules file (default\n"
     "                 config/perception.pose_in_image.modules.toml: the pose comes with each image)\n"
@@ -64,7 +63,7 @@ void usage()
     "                 it), outside the timing: cold (default) flushed from every cache, as a camera's\n"
     "                 DMA buffer or a frame that waited leaves them; warm: read once, as LCM's copy of\n"
     "                 a message it has just received leaves them\n"
-    "  --read-through-ab  every level also with ImageReceiver's readThrough off (levels_no_read_through)\n"
+
     "  --ab           also run every level with the former patch extraction (PatchExtractor's\n"
     "                 reference path) and check that percepts and patches are identical\n"
     "  --json         one JSON object on stdout instead of the table\n"
@@ -73,6 +72,17 @@ void usage()
 }
 
 double median(std::vector<double> v);
+
+/// reads every cache line of [p, p + n) (the loads kept: their result feeds an empty asm)
+void readThrough(const uint8_t* p, size_t n)
+{
+  uint8_t acc = 0;
+  for(size_t i = 0; i < n; i += 64)
+    acc ^= p[i];
+  if(n)
+    acc ^= p[n - 1];
+  __asm__ volatile("" : : "r"(acc));
+}
 
 /// puts [p, p + n) out of every cache level (clflush); elsewhere reads 64 MiB of other memory
 void evict(const uint8_t* p, size_t n)
@@ -84,11 +94,11 @@ void evict(const uint8_t* p, size_t n)
   _mm_mfence();
 #else
   static std::vector<uint8_t> other(64u << 20, 1);
-  eeball::readThrough(other.data(), other.size());
+  readThrough(other.data(), other.size());
   (void)p, (void)n;
 #endif
 }
-void prepare(bool warm, const uint8_t* p, size_t n) { warm ? eeball::readThrough(p, n) : evict(p, n); }
+void prepare(bool warm, const uint8_t* p, size_t n) { warm ? readThrough(p, n) : evict(p, n); }
 
 /// PatchExtractor::extractBox against extractBoxReference (the former OpenCV path), byte for byte.
 int checkPatches()
@@ -200,17 +210,13 @@ struct Variant
 {
   std::string level;
   bool reference = false;  ///< the former patch extraction
-  bool noReadThrough = false;  ///< ImageReceiver's readThrough off
   std::unique_ptr<eeball::framework::ModuleManager> graphs[2];
   IncomingImage* incoming[2] = {nullptr, nullptr};
   const BallPercept* percept[2] = {nullptr, nullptr};
   const BallPatches* patches[2] = {nullptr, nullptr};
   const ImageStatus* status[2] = {nullptr, nullptr};
   CameraStats stats[2];
-  std::string name() const
-  {
-    return reference ? level + "/reference-patches" : noReadThrough ? level + "/no-read-through" : level;
-  }
+  std::string name() const { return reference ? level + "/reference-patches" : level; }
 };
 
 bool samePercept(const BallPercept& a, const BallPercept& b)
@@ -236,7 +242,7 @@ int main(int argc, char** argv)
 {
   std::string simDir, configFile = "config/perception.pose_in_image.modules.toml", levelsArg;
   long limit = -1, passes = 1;
-  bool jsonOut = false, ab = false, warm = false, readThroughAb = false;
+  bool jsonOut = false, ab = false, warm = false;
   for(int i = 1; i < argc; ++i)
   {
     const std::string a = argv[i];
@@ -276,8 +282,6 @@ int main(int argc, char** argv)
     }
     else if(a == "--ab")
       ab = true;
-    else if(a == "--read-through-ab")
-      readThroughAb = true;
     else if(a == "--json")
       jsonOut = true;
     else if(a == "--check-patches")
@@ -360,12 +364,10 @@ int main(int argc, char** argv)
     // one graph pair per variant, from the process's config with the level set
     const toml::table base = eeball::framework::parseConfigFile(configFile);
     std::vector<std::unique_ptr<Variant>> variants;
-    // per level a group: the build as configured, then its twins (former patches, no read-through)
+    // per level a group: the build as configured, then its twin with the former patches (--ab)
     std::vector<int> kinds = {0};
     if(ab)
       kinds.push_back(1);
-    if(readThroughAb)
-      kinds.push_back(2);
     const size_t group = kinds.size();
     for(const std::string& level : levels)
       for(const int kind : kinds)
@@ -373,7 +375,6 @@ int main(int argc, char** argv)
         auto v = std::make_unique<Variant>();
         v->level = level;
         v->reference = kind == 1;
-        v->noReadThrough = kind == 2;
         toml::table config = base;
         if(!config.contains("parameters"))
           config.insert("parameters", toml::table{});
@@ -381,12 +382,6 @@ int main(int argc, char** argv)
         if(!params.contains("EarlyExitBallDetector"))
           params.insert("EarlyExitBallDetector", toml::table{});
         params["EarlyExitBallDetector"].as_table()->insert_or_assign("level", level);
-        if(v->noReadThrough)
-        {
-          if(!params.contains("ImageReceiver"))
-            params.insert("ImageReceiver", toml::table{});
-          params["ImageReceiver"].as_table()->insert_or_assign("readThrough", false);
-        }
         for(int c = 0; c < 2; ++c)
         {
           v->graphs[c] = std::make_unique<eeball::framework::ModuleManager>(configFile, config,
@@ -487,7 +482,7 @@ int main(int argc, char** argv)
                 {"config", configFile}};
     if(group > 1)
       out["ab"] = {{"percept_mismatches", perceptMismatches}, {"patch_mismatches", patchMismatches}};
-    json lv = json::object(), refLv = json::object(), noRtLv = json::object();
+    json lv = json::object(), refLv = json::object();
     for(const auto& v : variants)
     {
       json cams = json::object();
@@ -503,13 +498,11 @@ int main(int argc, char** argv)
                                       {"modules_us_median", mods},
                                       {"module_order", s.order}};
       }
-      (v->reference ? refLv : v->noReadThrough ? noRtLv : lv)[v->level] = cams;
+      (v->reference ? refLv : lv)[v->level] = cams;
     }
     out["levels"] = lv;
     if(ab)
       out["levels_reference_patches"] = refLv;
-    if(readThroughAb)
-      out["levels_no_read_through"] = noRtLv;
 
     if(jsonOut)
     {
