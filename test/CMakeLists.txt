@@ -27,3 +27,8 @@ foreach(program perception localization behaviour cnn_infer cnn_bench extract_ca
   add_test(NAME help.${program} COMMAND ${program} --help)
   set_tests_properties(help.${program} PROPERTIES PASS_REGULAR_EXPRESSION "usage: ${program}")
 endforeach()
+
+# A bad --realtime-priority is refused before anything is loaded or subscribed (exit 2, named).
+add_test(NAME process.perception.bad_realtime_priority COMMAND perception --realtime-priority 7x --print-graph)
+set_tests_properties(process.perception.bad_realtime_priority PROPERTIES
+                     PASS_REGULAR_EXPRESSION "--realtime-priority must be 0..99, not '7x'")

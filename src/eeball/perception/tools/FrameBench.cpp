@@ -63,7 +63,6 @@ void usage()
     "                 it), outside the timing: cold (default) flushed from every cache, as a camera's\n"
     "                 DMA buffer or a frame that waited leaves them; warm: read once, as LCM's copy of\n"
     "                 a message it has just received leaves them\n"
-
     "  --ab           also run every level with the former patch extraction (PatchExtractor's\n"
     "                 reference path) and check that percepts and patches are identical\n"
     "  --json         one JSON object on stdout instead of the table\n"
