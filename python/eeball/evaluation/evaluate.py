@@ -44,11 +44,16 @@ def engine_binary(build: bool = True) -> Path | None:
     return None
 
 
+def has_engine_files(model_dir: Path) -> bool:
+    """The C++ engine's two stage files are there (a Keras-only network, e.g. eeball-train
+    --stage2-width 2, has none)."""
+    return (model_dir / "ball_stage1.eenn").is_file() and (model_dir / "ball_stage2.eenn").is_file()
+
+
 def thresholds_of(model_dir: Path) -> tuple[float, float]:
-    s1, s2 = model_dir / "ball_stage1.eenn", model_dir / "ball_stage2.eenn"
-    if s1.is_file() and s2.is_file():
+    if has_engine_files(model_dir):
         from eeball.nn import export as E
-        m1, m2 = E.read_eenn(s1)[1], E.read_eenn(s2)[1]
+        m1, m2 = E.read_eenn(model_dir / "ball_stage1.eenn")[1], E.read_eenn(model_dir / "ball_stage2.eenn")[1]
         return float(m1["exit_threshold"]), float(m2["accept_threshold"])
     t = json.loads((model_dir / "thresholds.json").read_text())
     return float(t["exit_threshold"]), float(t["accept_threshold"])
@@ -287,10 +292,8 @@ def main(argv=None):
             e, out = infer_keras(model, d["patches"])
             if timing is None:
                 exe = engine_binary(build=False)
-                # a Keras-only network (e.g. eeball-train --stage2-width 2) has no engine files to time
-                engine_files = (model / "ball_stage1.eenn").is_file() and (model / "ball_stage2.eenn").is_file()
-                timing = (infer_engine(model, d["patches"][:4000], repeat=a.repeat)[2] if exe and engine_files
-                          else keras_timing(model))
+                timing = (infer_engine(model, d["patches"][:4000], repeat=a.repeat)[2]
+                          if exe and has_engine_files(model) else keras_timing(model))
         res[name] = evaluate_split(d, e, out, exit_t, accept, timing)
         res[name]["class_table"] = D.class_table(d)
         if name == "validation" and a.plots:

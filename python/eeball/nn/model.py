@@ -125,13 +125,11 @@ def widen_stage2(cnn: keras.Model, width: int, seed: int = 0) -> keras.Model:
             n = w_old[0].shape[0]
             w_new = [np.concatenate([o, nw[n:]]) for o, nw in zip(w_old, w_new)]
         elif isinstance(layer, layers.Dense):
-            # Flatten of (2,2,C): index (row*2 + col)*C + c; the new channels' rows are zero
-            c_old = cnn.get_layer("conv4").filters
-            c_new = wide.get_layer("conv4").filters
-            k = np.zeros_like(w_new[0])
-            for cell in range(4):
-                k[cell * c_new:cell * c_new + c_old] = w_old[0][cell * c_old:(cell + 1) * c_old]
-            w_new = [k, w_old[1]]
+            # Flatten of (2,2,C): row (cell, c) of the kernel; the new channels' rows are zero
+            c_old, c_new = cnn.get_layer("conv4").filters, wide.get_layer("conv4").filters
+            k = np.zeros((4, c_new, w_old[0].shape[1]), w_old[0].dtype)
+            k[:, :c_old] = w_old[0].reshape(4, c_old, -1)
+            w_new = [k.reshape(4 * c_new, -1), w_old[1]]
         else:
             raise ValueError(f"widen_stage2: unexpected layer with weights {layer.name}")
         target.set_weights(w_new)

@@ -80,7 +80,7 @@ def table(res: dict) -> str:
                              f"{c['frame_us_p99']:>9.1f} | {mods}")
     if "ab" in res:
         lines.append("")
-        lines.append(f"A/B check (same percepts and patch bytes as the build as configured): {res['ab']['percept_mismatches']} percept, "
+        lines.append(f"A/B check (same percepts and patch bytes): {res['ab']['percept_mismatches']} percept, "
                      f"{res['ab']['patch_mismatches']} patch mismatches")
     lines.append("(us; medians per module; frame = ModuleManager::runFrame from the image_t bytes)")
     return "\n".join(lines)

@@ -12,10 +12,10 @@
 #include <climits>
 #include <csignal>
 #include <cstdio>
+#include <charconv>
 #include <cstring>
 #include <memory>
 #include <string>
-#include <charconv>
 #include <thread>
 
 #include <lcm/lcm-cpp.hpp>

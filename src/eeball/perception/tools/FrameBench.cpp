@@ -363,17 +363,12 @@ int main(int argc, char** argv)
     // one graph pair per variant, from the process's config with the level set
     const toml::table base = eeball::framework::parseConfigFile(configFile);
     std::vector<std::unique_ptr<Variant>> variants;
-    // per level a group: the build as configured, then its twin with the former patches (--ab)
-    std::vector<int> kinds = {0};
-    if(ab)
-      kinds.push_back(1);
-    const size_t group = kinds.size();
     for(const std::string& level : levels)
-      for(const int kind : kinds)
+      for(int r = 0; r < (ab ? 2 : 1); ++r)
       {
         auto v = std::make_unique<Variant>();
         v->level = level;
-        v->reference = kind == 1;
+        v->reference = r == 1;
         toml::table config = base;
         if(!config.contains("parameters"))
           config.insert("parameters", toml::table{});
@@ -441,12 +436,10 @@ int main(int argc, char** argv)
         for(size_t i = 0; i < timing.moduleNames.size(); ++i)
           s.modules[timing.moduleNames[i]].push_back(timing.moduleMicros[i]);
       }
-      // identical results: each level's twins against the build as configured
-      for(size_t k = 0; k < variants.size(); ++k)
+      // identical results: each level's reference-patch twin
+      for(size_t k = 0; ab && k + 1 < variants.size(); k += 2)
       {
-        if(k % group == 0)
-          continue;
-        const Variant &a = *variants[k - k % group], &b = *variants[k];
+        const Variant &a = *variants[k], &b = *variants[k + 1];
         if(a.percept[m.camera] && !samePercept(*a.percept[m.camera], *b.percept[m.camera]))
           ++perceptMismatches;
         if(a.patches[m.camera] && !samePatches(*a.patches[m.camera], *b.patches[m.camera]))
@@ -479,7 +472,7 @@ int main(int argc, char** argv)
                 {"balls_seen_bottom", seen[1]},
                 {"rejected", rejected},
                 {"config", configFile}};
-    if(group > 1)
+    if(ab)
       out["ab"] = {{"percept_mismatches", perceptMismatches}, {"patch_mismatches", patchMismatches}};
     json lv = json::object(), refLv = json::object();
     for(const auto& v : variants)
@@ -521,7 +514,7 @@ int main(int argc, char** argv)
           std::printf(" %s %.1f", name.c_str(), median(s.modules.at(name)));
         std::printf("\n");
       }
-    if(group > 1)
+    if(ab)
       std::printf("A/B check: %ld percept mismatches, %ld patch mismatches\n", perceptMismatches, patchMismatches);
     return perceptMismatches || patchMismatches ? 1 : 0;
   }
