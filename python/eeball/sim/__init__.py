@@ -33,8 +33,8 @@ def camera_rng(seed: int, index: int, camera: int) -> np.random.Generator:
     return np.random.default_rng([int(seed), int(index), 1, int(camera)])
 
 
-def random_scene(seed: int, index: int) -> Scene:
-    return sample_random_scene(scene_rng(seed, index))
+def random_scene(seed: int, index: int, hard_balls: float = 0.0) -> Scene:
+    return sample_random_scene(scene_rng(seed, index), hard_balls)
 
 
 def file_utime(index: int) -> int:
@@ -42,14 +42,16 @@ def file_utime(index: int) -> int:
 
 
 def render_frame_full(seed: int, index: int, camera: int, clean: bool = False,
-                      renderer: Renderer | None = None) -> Frame:
-    scene = random_scene(seed, index)
+                      renderer: Renderer | None = None, hard_balls: float = 0.0) -> Frame:
+    scene = random_scene(seed, index, hard_balls)
     f = (renderer or _renderer).render(scene, camera, camera_rng(seed, index, camera), clean=clean)
     f.gt["scenario"] = "random"
+    if scene.hard_ball is not None:
+        f.gt["hard_ball"] = scene.hard_ball
     return f
 
 
-def render_frame(seed: int, index: int, camera: int, clean: bool = False):
+def render_frame(seed: int, index: int, camera: int, clean: bool = False, hard_balls: float = 0.0):
     """-> (rgb uint8 (H, W, 3), image_t fields dict, ground-truth dict)."""
-    f = render_frame_full(seed, index, camera, clean)
+    f = render_frame_full(seed, index, camera, clean, hard_balls=hard_balls)
     return f.rgb, f.fields, f.gt

@@ -65,6 +65,7 @@ class Scene:
     time: float = 0.0          # seconds since the scenario started
     own: OwnBody | None = field(default_factory=OwnBody)   # our own body (None: not drawn)
     clutter: list = field(default_factory=list)            # clutter.Clutter beside the field
+    hard_ball: str | None = None   # one of HARD_BALL_KINDS when sampled as a hard case
 
     # the ball relative to our robot
     def ball_robot(self) -> tuple[list, list]:
@@ -109,13 +110,20 @@ def sample_lighting(rng) -> Lighting:
     return lig
 
 
-def ball_in_view_position(rng, body, robot_pose, camera, margin=0.15):
+def ball_in_view_position(rng, body, robot_pose, camera, margin=0.15, border=None):
     """A ball position on the ground (field frame) whose centre projects into (or just
-    outside) the image of ``camera``; None if the sampled ray misses the field."""
+    outside) the image of ``camera``; None if the sampled ray misses the field. With
+    ``border`` (a share of the image side) the centre lies within that distance of one of the
+    four image edges, inside or outside (a ball the image border cuts)."""
     view = make_view(body, camera, robot_pose)
     w, h = view.intr.width, view.intr.height
-    u = rng.uniform(-margin * w, (1 + margin) * w)
-    v = rng.uniform(-margin * h, (1 + margin) * h)
+    if border is None:
+        u = rng.uniform(-margin * w, (1 + margin) * w)
+        v = rng.uniform(-margin * h, (1 + margin) * h)
+    else:
+        edge, t, off = int(rng.integers(4)), rng.uniform(0, 1), rng.uniform(-border, border)
+        u = (t if edge < 2 else (edge - 2) + off) * w
+        v = (edge + off if edge < 2 else t) * h
     d = view.pixel_ray_cam(u, v) @ view.R_f.T
     oz = view.t_f[2] - BALL_RADIUS
     if d[2] >= -1e-6:
@@ -166,13 +174,53 @@ def sample_robots(rng, n, robot_pose, ball, teams, start_obj=1, camera_hint=None
             rad = 0.35 if fallen else 0.14
             if all(math.hypot(x - tx, y - ty) > rad + tr for tx, ty, tr in taken):
                 taken.append((x, y, rad))
-                team = teams[int(rng.random() < 0.5)]
-                robots.append(Robot(x, y, rng.uniform(-math.pi, math.pi), team, start_obj + k,
-                                    crouch=rng.uniform(0.0, 0.045), fallen=fallen,
-                                    white=rng.uniform(0.78, 0.92), grey=rng.uniform(0.4, 0.6),
-                                    arm_out=rng.uniform(0.0, 0.03)))
+                robots.append(_random_robot(rng, x, y, teams, start_obj + k, fallen))
                 break
     return robots
+
+
+def _random_robot(rng, x, y, teams, obj, fallen=0) -> Robot:
+    team = teams[int(rng.random() < 0.5)]
+    return Robot(x, y, rng.uniform(-math.pi, math.pi), team, obj,
+                 crouch=rng.uniform(0.0, 0.045), fallen=fallen,
+                 white=rng.uniform(0.78, 0.92), grey=rng.uniform(0.4, 0.6),
+                 arm_out=rng.uniform(0.0, 0.03))
+
+
+HARD_BALL_KINDS = ("border", "far", "behind_robot")
+
+
+def _hard_ball_position(rng, body, robot_pose, kind):
+    """A ball the detector finds hard (issue 18): cut by the image border (either camera), far
+    away in the top camera (3.5 m and more), or in view with a robot placed in front of it."""
+    for _ in range(40):
+        if kind == "border":
+            cam = CAMERA_TOP if rng.random() < 0.5 else CAMERA_BOTTOM
+            pos = ball_in_view_position(rng, body, robot_pose, cam, border=0.05)
+        else:
+            cam = CAMERA_TOP
+            pos = ball_in_view_position(rng, body, robot_pose, cam, margin=0.0)
+            if pos is not None and kind == "far" and \
+                    math.hypot(pos[0] - robot_pose[0], pos[1] - robot_pose[1]) < 3.5:
+                pos = None
+        if pos is not None:
+            return pos, cam
+    return None, None
+
+
+def _robot_in_front_of_ball(rng, scene: Scene, teams) -> None:
+    """Put a robot on the line from our robot to the ball, 35-75 % of the way and 0-0.2 m to
+    the side, so that it covers part of (or all of) the ball in the top camera."""
+    x0, y0, _ = scene.robot_pose
+    bx, by = scene.ball.x, scene.ball.y
+    d = math.hypot(bx - x0, by - y0)
+    if d < 0.7:
+        return
+    f, side = rng.uniform(0.35, 0.75), rng.uniform(-0.2, 0.2)
+    ux, uy = (bx - x0) / d, (by - y0) / d
+    x, y = x0 + f * (bx - x0) - side * uy, y0 + f * (by - y0) + side * ux
+    scene.robots = [r for r in scene.robots if math.hypot(r.x - x, r.y - y) > 0.3]
+    scene.robots.append(_random_robot(rng, x, y, teams, 1 + len(scene.robots)))
 
 
 def sample_environment(rng, scene: Scene) -> None:
@@ -201,8 +249,11 @@ def sample_ball_appearance(rng, ball: Ball) -> None:
     ball.black = rng.uniform(0.03, 0.12)
 
 
-def sample_random_scene(rng: np.random.Generator) -> Scene:
-    """An independent random scene (the ``random`` scenario, the training-data default)."""
+def sample_random_scene(rng: np.random.Generator, hard_balls: float = 0.0) -> Scene:
+    """An independent random scene (the ``random`` scenario, the training-data default).
+
+    ``hard_balls``: the share of scenes whose ball is one of HARD_BALL_KINDS (issue 18's data
+    lever). At 0 no extra random numbers are drawn, so every seed's scenes stay as they were."""
     s = Scene()
     sample_environment(rng, s)
     s.robot_pose = (rng.uniform(-F.FIELD_LENGTH / 2, F.FIELD_LENGTH / 2),
@@ -210,17 +261,26 @@ def sample_random_scene(rng: np.random.Generator) -> Scene:
     s.body = sample_body(rng)
     target = CAMERA_TOP if rng.random() < 0.5 else CAMERA_BOTTOM
     s.ball = None
-    r = rng.random()
-    if r < 0.9:
-        pos = None
-        if r < 0.75:
-            for _ in range(10):
-                pos = ball_in_view_position(rng, s.body, s.robot_pose, target)
-                if pos is not None:
-                    break
+    hard = None
+    if hard_balls > 0 and rng.random() < hard_balls:
+        hard = HARD_BALL_KINDS[int(rng.integers(len(HARD_BALL_KINDS)))]
+        pos, cam = _hard_ball_position(rng, s.body, s.robot_pose, hard)
         if pos is None:
-            pos = (rng.uniform(-F.FIELD_LENGTH / 2, F.FIELD_LENGTH / 2),
-                   rng.uniform(-F.FIELD_WIDTH / 2, F.FIELD_WIDTH / 2))
+            hard = None          # no such ball from this pose: the ordinary draw below
+        else:
+            target = cam
+    r = 0.0 if hard else rng.random()
+    if r < 0.9:
+        if not hard:
+            pos = None
+            if r < 0.75:
+                for _ in range(10):
+                    pos = ball_in_view_position(rng, s.body, s.robot_pose, target)
+                    if pos is not None:
+                        break
+            if pos is None:
+                pos = (rng.uniform(-F.FIELD_LENGTH / 2, F.FIELD_LENGTH / 2),
+                       rng.uniform(-F.FIELD_WIDTH / 2, F.FIELD_WIDTH / 2))
         s.ball = Ball(*pos)
         if rng.random() < 0.35:
             sp = rng.uniform(0.2, 3.0)
@@ -230,6 +290,9 @@ def sample_random_scene(rng: np.random.Generator) -> Scene:
     n = int(rng.choice(10, p=[0.06, 0.1, 0.14, 0.14, 0.14, 0.12, 0.1, 0.08, 0.06, 0.06]))
     teams = list(rng.choice(TEAM_NAMES, 2, replace=False))
     s.robots = sample_robots(rng, n, s.robot_pose, s.ball, teams, camera_hint=target, body=s.body)
+    if hard == "behind_robot" and s.ball is not None:
+        _robot_in_front_of_ball(rng, s, teams)
+    s.hard_ball = hard if s.ball is not None else None
     # drawn last, so that everything above stays as it was for a seed
     s.own = sample_own(rng, s.body.walking)
     s.clutter = sample_clutter(rng, s)

@@ -60,20 +60,20 @@ def find_extractor(explicit: str | None) -> Path:
 
 # ----------------------------------------------------------------------------- rendering
 def _render(args):
-    seed, frame, folder = args
+    seed, frame, folder, hard_balls = args
     import cv2
     from eeball import sim
-    rgb, fields, gt = sim.render_frame(seed, frame // 2, frame % 2)
+    rgb, fields, gt = sim.render_frame(seed, frame // 2, frame % 2, hard_balls=hard_balls)
     name = f"images/s{seed}_{frame:06d}.png"
     cv2.imwrite(str(Path(folder) / name), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR),
                 [cv2.IMWRITE_PNG_COMPRESSION, 1])
     return json.dumps({"file": name, "frame_id": frame, "utime": 0, **fields, "ground_truth": gt})
 
 
-def render_frames(seed: int, n: int, folder: Path, pool, quiet: bool):
+def render_frames(seed: int, n: int, folder: Path, pool, quiet: bool, hard_balls: float = 0.0):
     from tqdm import tqdm
     (folder / "images").mkdir(parents=True, exist_ok=True)
-    jobs = [(seed, f, str(folder)) for f in range(n)]
+    jobs = [(seed, f, str(folder), hard_balls) for f in range(n)]
     lines = list(tqdm(pool.imap(_render, jobs, chunksize=8), total=n, desc=f"render seed {seed}",
                       disable=quiet, file=sys.stderr, mininterval=2))
     (folder / "frames.jsonl").write_text("\n".join(lines) + "\n")
@@ -214,6 +214,9 @@ def main(argv=None):
     ap.add_argument("--coco", help="COCO annotation file of real frames (instead of the simulator)")
     ap.add_argument("--images", help="image folder of --coco (default: its folder)")
     ap.add_argument("--split", default="val", choices=["train", "calib", "val"], help="split of --coco data")
+    ap.add_argument("--hard-balls", type=float, default=0.0,
+                    help="share of the training scenes whose ball is a hard case: cut by the image border, "
+                         "3.5 m or more away in the top camera, or behind a robot (validation: 0)")
     ap.add_argument("--workers", type=int, default=2)
     ap.add_argument("--extractor", help="extract_candidates binary (default: build/bin, build-train/bin, ...)")
     ap.add_argument("--keep-frames", action="store_true", help="keep the rendered frames under OUT/frames")
@@ -228,7 +231,8 @@ def main(argv=None):
     t0 = time.time()
     manifest = {"format": D.FORMAT, "schema": {k: {"dtype": np.dtype(v[0]).name, "shape": list(v[1]),
                                                   "meaning": v[2]} for k, v in D.SCHEMA.items()},
-                "extractor": str(exe), "ball_share_target": a.ball_share, "splits": {}, "shards": {}}
+                "extractor": str(exe), "ball_share_target": a.ball_share, "hard_balls": a.hard_balls,
+                "splits": {}, "shards": {}}
     pool_workers = Pool(a.workers)
     if a.coco:
         coco = Path(a.coco).resolve()
@@ -257,7 +261,7 @@ def main(argv=None):
         todo = [(a.seed + 1, n_val, "val")] if a.only_val else [(a.seed, n_train, "train"), (a.seed + 1, n_val, "val")]
         for seed, n, name in todo:
             fdir = out / "frames" / f"seed{seed}"
-            render_frames(seed, n, fdir, pool_workers, a.quiet)
+            render_frames(seed, n, fdir, pool_workers, a.quiet, a.hard_balls if name == "train" else 0.0)
             summ = run_extractor(exe, ["--sim", str(fdir)], fdir / "cand")
             frames, patches = read_candidates(fdir / "cand")
             sets[name] = (seed, n, fdir, frames, patches, summ)
