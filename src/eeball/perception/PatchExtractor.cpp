@@ -4,7 +4,9 @@
 #include <atomic>
 #include <cmath>
 #include <cstring>
-#if defined(__SSE__) || defined(_M_X64)
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#elif defined(__SSE__) || defined(_M_X64)
 #include <xmmintrin.h>
 #endif
 
@@ -51,6 +53,9 @@ const PatchExtractor::LinearTable& PatchExtractor::linearTable(int n)
     t.ofs1[d] = static_cast<int16_t>(std::min(sx + 1, n - 1));
     t.row0[d] = static_cast<int16_t>(std::clamp(s, 0, n - 1));
     t.row1[d] = static_cast<int16_t>(std::clamp(s + 1, 0, n - 1));
+    auto half = [](int i, bool second) { return static_cast<uint8_t>((i >= 16) == second ? (i & 15) : 0x80); };
+    t.lo0[d] = half(t.ofs0[d], false), t.hi0[d] = half(t.ofs0[d], true);
+    t.lo1[d] = half(t.ofs1[d], false), t.hi1[d] = half(t.ofs1[d], true);
   }
   t.ready = true;
   return t;
@@ -59,6 +64,110 @@ const PatchExtractor::LinearTable& PatchExtractor::linearTable(int n)
 namespace
 {
 constexpr int kSide = BallPatch::side;
+
+// The enlarging path's horizontal pass for one plane of one sampled row (cv::resize
+// INTER_LINEAR): hor[dx] = (line[ofs0[dx]] * a0[dx] + line[ofs1[dx]] * a1[dx]) >> 4, dx 0..31,
+// line holding n < 32 samples (32 readable bytes). The scalar kernel is the reference; the SIMD
+// ones gather with byte shuffles (both halves of the row, 0 from the other half) and multiply the
+// pairs with pmaddwd, which gives the same int32 sums.
+using HorizontalPass = void (*)(const uint8_t* line, const PatchExtractor::LinearTable& t, int16_t* hor);
+
+void horizontalScalar(const uint8_t* line, const PatchExtractor::LinearTable& t, int16_t* hor)
+{
+  for(int dx = 0; dx < kSide; ++dx)
+    hor[dx] = static_cast<int16_t>((line[t.ofs0[dx]] * t.a0[dx] + line[t.ofs1[dx]] * t.a1[dx]) >> 4);
+}
+
+#if defined(__x86_64__) || defined(__i386__)
+__attribute__((target("ssse3"))) void horizontalSsse3(const uint8_t* line, const PatchExtractor::LinearTable& t,
+                                                      int16_t* hor)
+{
+  const __m128i first = _mm_loadu_si128(reinterpret_cast<const __m128i*>(line));
+  const __m128i second = _mm_loadu_si128(reinterpret_cast<const __m128i*>(line + 16));
+  const __m128i zero = _mm_setzero_si128();
+  for(int h = 0; h < kSide; h += 16)
+  {
+    // (no lambdas here: they would not get the function's target)
+    const __m128i g0 = _mm_or_si128(_mm_shuffle_epi8(first, _mm_load_si128(reinterpret_cast<const __m128i*>(t.lo0.data() + h))),
+                                    _mm_shuffle_epi8(second, _mm_load_si128(reinterpret_cast<const __m128i*>(t.hi0.data() + h))));
+    const __m128i g1 = _mm_or_si128(_mm_shuffle_epi8(first, _mm_load_si128(reinterpret_cast<const __m128i*>(t.lo1.data() + h))),
+                                    _mm_shuffle_epi8(second, _mm_load_si128(reinterpret_cast<const __m128i*>(t.hi1.data() + h))));
+    for(int q = 0; q < 2; ++q)  // 8 outputs: h + 8q ..
+    {
+      const __m128i s0 = q ? _mm_unpackhi_epi8(g0, zero) : _mm_unpacklo_epi8(g0, zero);
+      const __m128i s1 = q ? _mm_unpackhi_epi8(g1, zero) : _mm_unpacklo_epi8(g1, zero);
+      const __m128i w0 = _mm_load_si128(reinterpret_cast<const __m128i*>(t.a0.data() + h + 8 * q));
+      const __m128i w1 = _mm_load_si128(reinterpret_cast<const __m128i*>(t.a1.data() + h + 8 * q));
+      const __m128i lo = _mm_srai_epi32(_mm_madd_epi16(_mm_unpacklo_epi16(s0, s1), _mm_unpacklo_epi16(w0, w1)), 4);
+      const __m128i hi = _mm_srai_epi32(_mm_madd_epi16(_mm_unpackhi_epi16(s0, s1), _mm_unpackhi_epi16(w0, w1)), 4);
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(hor + h + 8 * q), _mm_packs_epi32(lo, hi));
+    }
+  }
+}
+#endif
+
+#if defined(EEBALL_PATCH_AVX2_CLONE) && defined(__x86_64__)
+__attribute__((target("avx2"))) void horizontalAvx2(const uint8_t* line, const PatchExtractor::LinearTable& t,
+                                                    int16_t* hor)
+{
+  // both halves of the row in both lanes: the in-lane byte shuffle then reaches every sample
+  const __m256i first = _mm256_broadcastsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(line)));
+  const __m256i second = _mm256_broadcastsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(line + 16)));
+  const __m256i g0 = _mm256_or_si256(_mm256_shuffle_epi8(first, _mm256_load_si256(reinterpret_cast<const __m256i*>(t.lo0.data()))),
+                                     _mm256_shuffle_epi8(second, _mm256_load_si256(reinterpret_cast<const __m256i*>(t.hi0.data()))));
+  const __m256i g1 = _mm256_or_si256(_mm256_shuffle_epi8(first, _mm256_load_si256(reinterpret_cast<const __m256i*>(t.lo1.data()))),
+                                     _mm256_shuffle_epi8(second, _mm256_load_si256(reinterpret_cast<const __m256i*>(t.hi1.data()))));
+  for(int h = 0; h < kSide; h += 16)
+  {
+    // 16 outputs; unpack and pack work per 128-bit lane, so lo holds outputs 0-3 | 8-11, hi 4-7 | 12-15,
+    // and packs puts them back in order
+    const __m256i s0 = _mm256_cvtepu8_epi16(h ? _mm256_extracti128_si256(g0, 1) : _mm256_castsi256_si128(g0));
+    const __m256i s1 = _mm256_cvtepu8_epi16(h ? _mm256_extracti128_si256(g1, 1) : _mm256_castsi256_si128(g1));
+    const __m256i w0 = _mm256_load_si256(reinterpret_cast<const __m256i*>(t.a0.data() + h));
+    const __m256i w1 = _mm256_load_si256(reinterpret_cast<const __m256i*>(t.a1.data() + h));
+    const __m256i lo = _mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpacklo_epi16(s0, s1), _mm256_unpacklo_epi16(w0, w1)), 4);
+    const __m256i hi = _mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpackhi_epi16(s0, s1), _mm256_unpackhi_epi16(w0, w1)), 4);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(hor + h), _mm256_packs_epi32(lo, hi));
+  }
+}
+#endif
+
+struct HorizontalKernel
+{
+  const char* name;
+  HorizontalPass pass;
+  bool supported;
+};
+
+const std::vector<HorizontalKernel>& horizontalKernelList()
+{
+  static const std::vector<HorizontalKernel> list = [] {
+    std::vector<HorizontalKernel> k{{"scalar", horizontalScalar, true}};
+#if defined(__x86_64__) || defined(__i386__)
+    __builtin_cpu_init();
+    k.push_back({"ssse3", horizontalSsse3, __builtin_cpu_supports("ssse3") != 0});
+#endif
+#if defined(EEBALL_PATCH_AVX2_CLONE) && defined(__x86_64__)
+    k.push_back({"avx2", horizontalAvx2, __builtin_cpu_supports("avx2") != 0});
+#endif
+    std::erase_if(k, [](const HorizontalKernel& x) { return !x.supported; });
+    return k;
+  }();
+  return list;
+}
+
+std::atomic<const HorizontalKernel*> gHorizontal{nullptr};
+
+const HorizontalKernel& horizontal()
+{
+  const HorizontalKernel* k = gHorizontal.load(std::memory_order_relaxed);
+  if(!k)
+  {
+    k = &horizontalKernelList().back();  // the best this machine runs
+    gHorizontal.store(k, std::memory_order_relaxed);
+  }
+  return *k;
+}
 
 /// 32 pixels of planar Y, Cr, Cb to interleaved RGB: OpenCV's YCrCb2RGB_i<uchar> (yuv_shift 14;
 /// CR2RI, CR2GI, CB2GI, CB2BI), i.e. cv::cvtColor(COLOR_YCrCb2RGB). Planar int arithmetic that
@@ -127,13 +236,14 @@ void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallP
   }
   const bool contiguous = s == n && x0 >= 0 && x0 + n <= w;  // cell = 1 px, columns inside
   // one sampled row, planar Y, Cr (= V), Cb (= U); outside (fill, 128, 128)
-  auto sampleRow = [&](int j, int16_t* y, int16_t* cr, int16_t* cb) {
+  // (int16_t planes for the paths that sum or convert; uint8_t for the enlarging path's shuffles)
+  auto sampleRow = [&]<class T>(int j, T* y, T* cr, T* cb) {
     const int iy = y0 + static_cast<int>(std::floor((j + 0.5) * cell));
     if(!haveImage || iy < 0 || iy >= h)
     {
-      std::fill(y, y + n, fill);
-      std::fill(cr, cr + n, int16_t(128));
-      std::fill(cb, cb + n, int16_t(128));
+      std::fill(y, y + n, static_cast<T>(fill));
+      std::fill(cr, cr + n, T(128));
+      std::fill(cb, cb + n, T(128));
       return;
     }
     const uint8_t* row = image.yuyv.ptr<uint8_t>(iy);
@@ -212,19 +322,14 @@ void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallP
     // horizontal pass per sampled row in int (kept >> 4, as VResizeLinear<uchar> uses it), the
     // vertical pass ((b0 * (h0 >> 4)) >> 16) + ((b1 * (h1 >> 4)) >> 16) + 2) >> 2
     const LinearTable& t = linearTable(n);
+    const HorizontalPass pass = horizontal().pass;
     int16_t hor[3][kSide][kSide];  // [plane][sampled row][dx], h >> 4
-    int16_t line[3][kSide];
+    alignas(16) uint8_t line[3][4 * kSide] = {};  // n < 32 samples (the rest of the first 32 read, never used)
     for(int j = 0; j < n; ++j)
     {
       sampleRow(j, line[0], line[1], line[2]);
       for(int p = 0; p < 3; ++p)
-      {
-        int16_t g0[kSide], g1[kSide];  // gathered, then multiplied in vectors
-        for(int dx = 0; dx < kSide; ++dx)
-          g0[dx] = line[p][t.ofs0[dx]], g1[dx] = line[p][t.ofs1[dx]];
-        for(int dx = 0; dx < kSide; ++dx)
-          hor[p][j][dx] = static_cast<int16_t>((g0[dx] * t.a0[dx] + g1[dx] * t.a1[dx]) >> 4);
-      }
+        pass(line[p], t, hor[p][j]);
     }
     int16_t out[3][kSide];
     for(int dy = 0; dy < kSide; ++dy, dst += 3 * kSide)
@@ -333,6 +438,27 @@ void PatchExtractor::cut(const Image& image, BallPatch& patch)
   else
     extractBox(image, x0, y0, s, patch);
 }
+
+std::vector<const char*> PatchExtractor::horizontalKernels()
+{
+  std::vector<const char*> names;
+  for(const HorizontalKernel& k : horizontalKernelList())
+    names.push_back(k.name);
+  return names;
+}
+
+bool PatchExtractor::setHorizontalKernel(const char* name)
+{
+  for(const HorizontalKernel& k : horizontalKernelList())
+    if(std::strcmp(k.name, name) == 0)
+    {
+      gHorizontal.store(&k, std::memory_order_relaxed);
+      return true;
+    }
+  return false;
+}
+
+const char* PatchExtractor::horizontalKernel() { return horizontal().name; }
 
 void PatchExtractor::extract(const Image& image, const BallCandidates& candidates, BallPatches& out)
 {

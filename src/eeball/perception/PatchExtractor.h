@@ -56,16 +56,29 @@ public:
   static void setUseReference(bool reference);
   static bool useReference();
 
+  /// The kernels of the enlarging path's horizontal pass this machine runs ("scalar" first, then
+  /// "ssse3", "avx2" where supported and built), and the one extractBox uses (process-wide; the
+  /// best by default). For the parity check, which compares every kernel with the reference.
+  static std::vector<const char*> horizontalKernels();
+  static bool setHorizontalKernel(const char* name);
+  static const char* horizontalKernel();
+
 private:
+public:
   /// OpenCV's INTER_LINEAR fixed-point tables for enlarging n (< 32) samples to 32.
   struct LinearTable
   {
     bool ready = false;
     std::array<int16_t, 32> ofs0{}, ofs1{};  ///< sample indices (clamped to 0..n-1)
-    std::array<int16_t, 32> a0{}, a1{};      ///< horizontal weights (sum 2048)
+    alignas(32) std::array<int16_t, 32> a0{}, a1{};  ///< horizontal weights (sum 2048)
     std::array<int16_t, 32> b0{}, b1{};      ///< vertical weights (of the unclamped position)
     std::array<int16_t, 32> row0{}, row1{};  ///< sample rows (clipped to 0..n-1)
+    /// ofs0 / ofs1 as byte-shuffle indices into a row's first and second 16 samples (0x80 where
+    /// the sample lies in the other half: pshufb gives 0 there)
+    alignas(32) std::array<uint8_t, 32> lo0{}, hi0{}, lo1{}, hi1{};
   };
+
+private:
   const LinearTable& linearTable(int n);
 
   std::vector<uint8_t> boxBuffer;  ///< reused buffers

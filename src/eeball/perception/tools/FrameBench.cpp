@@ -99,11 +99,16 @@ void evict(const uint8_t* p, size_t n)
 }
 void prepare(bool warm, const uint8_t* p, size_t n) { warm ? readThrough(p, n) : evict(p, n); }
 
-/// PatchExtractor::extractBox against extractBoxReference (the former OpenCV path), byte for byte.
+/// PatchExtractor::extractBox against extractBoxReference (the former OpenCV path), byte for byte,
+/// with every horizontal-pass kernel of the enlarging path this machine runs.
 int checkPatches()
 {
-  cv::RNG rng(12345);
   long boxes = 0, differ = 0;
+  for(const char* kernel : eeball::PatchExtractor::horizontalKernels())
+  {
+  eeball::PatchExtractor::setHorizontalKernel(kernel);
+  const long differBefore = differ;
+  cv::RNG rng(12345);
   for(int img = 0; img < 6; ++img)
   {
     const int w = img % 2 ? 320 : 640, h = img % 2 ? 240 : 480;
@@ -131,10 +136,14 @@ int checkPatches()
         if(a.rgb != b.rgb)
         {
           if(++differ <= 5)
-            std::fprintf(stderr, "frame_bench: patch differs: image %d, box (%d, %d) side %d\n", img, x0, y0, s);
+            std::fprintf(stderr, "frame_bench: patch differs (%s kernel): image %d, box (%d, %d) side %d\n", kernel,
+                         img, x0, y0, s);
         }
       }
   }
+  std::printf("check-patches: enlarging kernel %s: %ld differ\n", kernel, differ - differBefore);
+  }
+  eeball::PatchExtractor::setHorizontalKernel(eeball::PatchExtractor::horizontalKernels().back());
   Image empty;
   BallPatch a, b;
   eeball::PatchExtractor ex;
@@ -146,9 +155,11 @@ int checkPatches()
   {
     Image image;
     cv::Mat bgr(480, 640, CV_8UC3);
+    cv::RNG rng(12345);
     rng.fill(bgr, cv::RNG::UNIFORM, 0, 256);
     eeball::bgrToYuyv(bgr, image.yuyv);
     eeball::PatchExtractor px;
+    std::printf("  (extractBox with the %s kernel in the enlarging path)\n", eeball::PatchExtractor::horizontalKernel());
     for(const int s : {12, 24, 31, 32, 48, 64, 100, 128})
     {
       double us[2];
