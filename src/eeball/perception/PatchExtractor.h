@@ -56,12 +56,13 @@ public:
   static void setUseReference(bool reference);
   static bool useReference();
 
-  /// The kernels of the enlarging path's horizontal pass this machine runs ("scalar" first, then
-  /// "ssse3", "avx2" where supported and built), and the one extractBox uses (process-wide; the
-  /// best by default). For the parity check, which compares every kernel with the reference.
-  static std::vector<const char*> horizontalKernels();
-  static bool setHorizontalKernel(const char* name);
-  static const char* horizontalKernel();
+  /// The kernel sets of extractBox (the enlarging path's horizontal pass, the YCrCb -> RGB row
+  /// conversion) this machine runs: "scalar" first, then "ssse3", "avx2" where supported and built;
+  /// and the one extractBox uses (process-wide, the best by default). For the parity check, which
+  /// compares every set with the reference path.
+  static std::vector<const char*> kernelSets();
+  static bool setKernelSet(const char* name);
+  static const char* kernelSet();
 
 private:
 public:

@@ -100,13 +100,13 @@ void evict(const uint8_t* p, size_t n)
 void prepare(bool warm, const uint8_t* p, size_t n) { warm ? readThrough(p, n) : evict(p, n); }
 
 /// PatchExtractor::extractBox against extractBoxReference (the former OpenCV path), byte for byte,
-/// with every horizontal-pass kernel of the enlarging path this machine runs.
+/// with every kernel set this machine runs.
 int checkPatches()
 {
   long boxes = 0, differ = 0;
-  for(const char* kernel : eeball::PatchExtractor::horizontalKernels())
+  for(const char* kernel : eeball::PatchExtractor::kernelSets())
   {
-  eeball::PatchExtractor::setHorizontalKernel(kernel);
+  eeball::PatchExtractor::setKernelSet(kernel);
   const long differBefore = differ;
   cv::RNG rng(12345);
   for(int img = 0; img < 6; ++img)
@@ -136,14 +136,14 @@ int checkPatches()
         if(a.rgb != b.rgb)
         {
           if(++differ <= 5)
-            std::fprintf(stderr, "frame_bench: patch differs (%s kernel): image %d, box (%d, %d) side %d\n", kernel,
+            std::fprintf(stderr, "frame_bench: patch differs (%s kernels): image %d, box (%d, %d) side %d\n", kernel,
                          img, x0, y0, s);
         }
       }
   }
-  std::printf("check-patches: enlarging kernel %s: %ld differ\n", kernel, differ - differBefore);
+  std::printf("check-patches: kernel set %s: %ld differ\n", kernel, differ - differBefore);
   }
-  eeball::PatchExtractor::setHorizontalKernel(eeball::PatchExtractor::horizontalKernels().back());
+  eeball::PatchExtractor::setKernelSet(eeball::PatchExtractor::kernelSets().back());
   Image empty;
   BallPatch a, b;
   eeball::PatchExtractor ex;
@@ -159,7 +159,7 @@ int checkPatches()
     rng.fill(bgr, cv::RNG::UNIFORM, 0, 256);
     eeball::bgrToYuyv(bgr, image.yuyv);
     eeball::PatchExtractor px;
-    std::printf("  (extractBox with the %s kernel in the enlarging path)\n", eeball::PatchExtractor::horizontalKernel());
+    std::printf("  (extractBox with the %s kernel set)\n", eeball::PatchExtractor::kernelSet());
     for(const int s : {12, 24, 31, 32, 48, 64, 100, 128})
     {
       double us[2];
