@@ -279,6 +279,43 @@ __attribute__((target("ssse3"))) void sampleContiguousSsse3(const uint8_t* row, 
 }
 #endif
 
+/// The samples of a box whose columns are not consecutive pixels (cell between 1 and 2 px), in
+/// groups of 8: every sample of a group lies in the 48 bytes from the group's first pixel pair,
+/// and its Y, V and U are picked (and widened to int16) by byte shuffles with masks made once per
+/// box. Groups that would read past the row or hold a sample outside the image: ok = false.
+struct SampleGroup
+{
+  int first = 0;   ///< byte offset of the group's first pixel pair in the row
+  bool ok = false;
+  std::array<std::array<std::array<uint8_t, 16>, 3>, 3> mask{};  ///< [plane Y, V, U][16-byte block]
+};
+using SampleGroups = void (*)(const uint8_t* row, const SampleGroup* groups, int count, int16_t* y, int16_t* cr,
+                              int16_t* cb);
+
+#if defined(__x86_64__) || defined(__i386__)
+__attribute__((target("ssse3"))) void sampleGroupsSsse3(const uint8_t* row, const SampleGroup* groups, int count,
+                                                        int16_t* y, int16_t* cr, int16_t* cb)
+{
+  for(int g = 0; g < count; ++g)
+  {
+    const SampleGroup& q = groups[g];
+    if(!q.ok)
+      continue;  // the caller's scalar loop
+    const __m128i v[3] = {_mm_loadu_si128(reinterpret_cast<const __m128i*>(row + q.first)),
+                          _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + q.first + 16)),
+                          _mm_loadu_si128(reinterpret_cast<const __m128i*>(row + q.first + 32))};
+    int16_t* out[3] = {y + 8 * g, cr + 8 * g, cb + 8 * g};
+    for(int c = 0; c < 3; ++c)
+    {
+      __m128i r = _mm_setzero_si128();
+      for(int b = 0; b < 3; ++b)
+        r = _mm_or_si128(r, _mm_shuffle_epi8(v[b], _mm_loadu_si128(reinterpret_cast<const __m128i*>(q.mask[c][b].data()))));
+      _mm_storeu_si128(reinterpret_cast<__m128i*>(out[c]), r);
+    }
+  }
+}
+#endif
+
 using ConvertRow = void (*)(const int16_t* y, const int16_t* cr, const int16_t* cb, uint8_t* out);
 
 /// The hand-written parts of extractBox, one set per instruction set (the scalar set is the reference).
@@ -286,6 +323,7 @@ struct PatchKernels
 {
   const char* name;
   SampleContiguous sampleContiguous;
+  SampleGroups sampleGroups;  ///< none: the scalar loop
   HorizontalPass horizontalPass;
   ConvertRow convertRow;
   bool supported;
@@ -294,13 +332,13 @@ struct PatchKernels
 const std::vector<PatchKernels>& kernelList()
 {
   static const std::vector<PatchKernels> list = [] {
-    std::vector<PatchKernels> k{{"scalar", sampleContiguousScalar, horizontalScalar, convertRowScalar, true}};
+    std::vector<PatchKernels> k{{"scalar", sampleContiguousScalar, nullptr, horizontalScalar, convertRowScalar, true}};
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_cpu_init();
-    k.push_back({"ssse3", sampleContiguousSsse3, horizontalSsse3, convertRowSsse3, __builtin_cpu_supports("ssse3") != 0});
+    k.push_back({"ssse3", sampleContiguousSsse3, sampleGroupsSsse3, horizontalSsse3, convertRowSsse3, __builtin_cpu_supports("ssse3") != 0});
 #endif
 #if defined(EEBALL_PATCH_AVX2_CLONE) && defined(__x86_64__)
-    k.push_back({"avx2", sampleContiguousSsse3, horizontalAvx2, convertRowSsse3, __builtin_cpu_supports("avx2") != 0});
+    k.push_back({"avx2", sampleContiguousSsse3, sampleGroupsSsse3, horizontalAvx2, convertRowSsse3, __builtin_cpu_supports("avx2") != 0});
 #endif
     std::erase_if(k, [](const PatchKernels& x) { return !x.supported; });
     return k;
@@ -370,8 +408,34 @@ void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallP
     yOfs[i] = inside ? 4 * (ix >> 1) + ((ix & 1) << 1) : -1;
   }
   const bool contiguous = s == n && x0 >= 0 && x0 + n <= w;  // cell = 1 px, columns inside
-  // one sampled row, planar Y, Cr (= V), Cb (= U); outside (fill, 128, 128)
   const PatchKernels& kernel = kernels();
+  // otherwise, with cell < 2 px, groups of 8 samples by shuffles (the rest by the scalar loop)
+  SampleGroup groups[4 * kSide / 8];
+  int groupCount = 0;
+  if(!contiguous && haveImage && kernel.sampleGroups && cell < 2.0 && n % 8 == 0)
+  {
+    groupCount = n / 8;
+    for(int g = 0; g < groupCount; ++g)
+    {
+      SampleGroup& q = groups[g];
+      q.first = pairOfs[8 * g];
+      q.ok = q.first >= 0 && pairOfs[8 * g + 7] >= 0 && q.first + 48 <= 2 * w;
+      for(int k = 0; k < 8 && q.ok; ++k)
+      {
+        const int ofs[3] = {yOfs[8 * g + k] - q.first, pairOfs[8 * g + k] + 3 - q.first, pairOfs[8 * g + k] + 1 - q.first};
+        for(int c = 0; c < 3; ++c)
+        {
+          q.ok = q.ok && ofs[c] >= 0 && ofs[c] < 48;
+          for(int b = 0; b < 3; ++b)
+          {
+            q.mask[c][b][2 * k] = ofs[c] / 16 == b ? static_cast<uint8_t>(ofs[c] % 16) : 0x80;
+            q.mask[c][b][2 * k + 1] = 0x80;
+          }
+        }
+      }
+    }
+  }
+  // one sampled row, planar Y, Cr (= V), Cb (= U); outside (fill, 128, 128)
   auto sampleRow = [&](int j, int16_t* y, int16_t* cr, int16_t* cb) {
     const int iy = y0 + static_cast<int>(std::floor((j + 0.5) * cell));
     if(!haveImage || iy < 0 || iy >= h)
@@ -387,8 +451,12 @@ void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallP
       kernel.sampleContiguous(row, 2 * w, x0, n, y, cr, cb);
       return;
     }
+    if(groupCount)
+      kernel.sampleGroups(row, groups, groupCount, y, cr, cb);
     for(int i = 0; i < n; ++i)
-      if(pairOfs[i] < 0)
+      if(groupCount && groups[i / 8].ok)
+        i += 7;  // done by the shuffles
+      else if(pairOfs[i] < 0)
         y[i] = fill, cr[i] = 128, cb[i] = 128;
       else
       {
