@@ -28,10 +28,12 @@ BallCandidateDetector::Extent BallCandidateDetector::scan(int x, int y, bool hor
   const int start = horizontal ? x : y;
   const int size = horizontal ? w : h;
   const FieldColor& fc = *color;
-  auto cls = [&](int p) {
+  // addressing fixed once: along a row the pixel pair moves, along a column the row
+  const uint8_t* base = image->yuyv.data;
+  const size_t rowStep = image->yuyv.step[0];
+  auto cls = [&, base, rowStep](int p) {
     const int px = horizontal ? p : x, py = horizontal ? y : p;
-    const uint8_t* row = image->yuyv.ptr<uint8_t>(py);
-    const uint8_t* pair = row + 4 * (px >> 1);
+    const uint8_t* pair = base + static_cast<size_t>(py) * rowStep + 4 * (px >> 1);
     return static_cast<uint8_t>(fc.classify(pair[(px & 1) << 1], pair[1], pair[3]));
   };
   const int stopNeed = std::max(2, (stopPx + step - 1) / step);
@@ -83,19 +85,19 @@ BallCandidateDetector::Extent BallCandidateDetector::scan(int x, int y, bool hor
   return e;
 }
 
-void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/)
+void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/, std::optional<double> radiusHere)
 {
   const int w = image->width(), h = image->height();
   if(x < 0 || x >= w || !(yc > -h) || !(yc < 2 * h))
     return;
-  auto r0 = camera->expectedBallRadius(x, yc, params.ballRadius);
-  if(!r0 || *r0 < params.minRadius)
-    return;
-  float r = static_cast<float>(*r0);
   // skip what an earlier hypothesis already covered
   for(auto it = raw.rbegin(); it != raw.rend() && it - raw.rbegin() < 12; ++it)
     if(std::abs(it->x - x) < 0.5f * it->radius && std::abs(it->y - yc) < 0.5f * it->radius)
       return;
+  const auto r0 = radiusHere ? radiusHere : camera->expectedBallRadius(x, yc, params.ballRadius);
+  if(!r0 || *r0 < params.minRadius)
+    return;
+  float r = static_cast<float>(*r0);
 
   const int step = std::max(1, static_cast<int>(r / 6.f));
   const int limit = static_cast<int>(std::ceil(params.maxWidthRatio * 2.f * r / step)) + 1;
@@ -294,7 +296,7 @@ void BallCandidateDetector::detect(const Image& img, const geometry::CameraModel
         const bool borderColumn = line.x < lines.spacing || line.x >= img.width() - lines.spacing;
         if(borderColumn && ratio >= params.minBorderRatio && ratio < params.minRunRatio)
         {
-          tryHypothesis(u, mid, cutBottom);  // a chord of a ball cut by the left or right border
+          tryHypothesis(u, mid, cutBottom, rm);  // a chord of a ball cut by the left or right border
           return;
         }
         if(ratio < params.minRunRatio)
@@ -308,7 +310,7 @@ void BallCandidateDetector::detect(const Image& img, const geometry::CameraModel
         }
         if(ratio <= params.maxRunRatio)
         {
-          tryHypothesis(u, mid, cutBottom);
+          tryHypothesis(u, mid, cutBottom, rm);
           return;
         }
         // too long: a ball resting on the ground at the lower end, then further up

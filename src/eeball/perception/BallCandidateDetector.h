@@ -9,6 +9,7 @@
 // the image border are tried with the centre one radius inside. Duplicates
 // are merged, the list is ordered by plausibility and capped; the prediction
 // from the previous frame, when there is one, comes first.
+#include <optional>
 #include <vector>
 
 #include "eeball/perception/geometry/CameraGeometry.h"
@@ -84,7 +85,9 @@ private:
     int nonField = 0, whiteDark = 0;
   };
   Extent scan(int x, int y, bool horizontal, int limit, int step, int stopPx) const;
-  void tryHypothesis(float x, float yc, bool cutBottom);
+  /// radiusHere: the expected radius at (x, yc) when the caller has it (the same bits as
+  /// camera->expectedBallRadius(x, yc))
+  void tryHypothesis(float x, float yc, bool cutBottom, std::optional<double> radiusHere = std::nullopt);
 
   // per-frame context
   const Image* image = nullptr;
