@@ -27,7 +27,7 @@ BallCandidateDetector::Extent BallCandidateDetector::scan(int x, int y, bool hor
   const int w = image->width(), h = image->height();
   const int start = horizontal ? x : y;
   const int size = horizontal ? w : h;
-  const FieldColor& fc = *color;
+  const FieldColor fc = *color;  // a local copy: the thresholds stay in registers
   // addressing fixed once: along a row the pixel pair moves, along a column the row
   const uint8_t* base = image->yuyv.data;
   const size_t rowStep = image->yuyv.step[0];
