@@ -2,6 +2,9 @@
 (RUN/summary.json) and the dataset manifest.
 
     python -m eeball.training.report --eval EVAL.json [--eval-keras EVAL_KERAS.json] --run RUN --dataset DIR --out REPORT.md
+
+Sections of an existing REPORT.md that this does not write (the frame-level evaluation, notes
+written by hand) are kept, each after the section it followed.
 """
 from __future__ import annotations
 
@@ -27,6 +30,37 @@ def tables(ev: dict) -> list[str]:
                    f"{pct(e['recall'])} ({100 * (e['recall'] - c['recall']):+.2f} pt) | {e['early_exits']} "
                    f"({pct(e['early_exit_rate'])}) |")
     return out
+
+
+def sections(text: str) -> list[tuple[str, str]]:
+    """(heading, text) per "## " section, the part before the first as heading ""."""
+    out, head, buf = [], "", []
+    for line in text.splitlines(keepends=True):
+        if line.startswith("## "):
+            out.append((head, "".join(buf)))
+            head, buf = line.strip(), []
+        buf.append(line)
+    out.append((head, "".join(buf)))
+    return out
+
+
+def keep_sections(new: str, old: str) -> str:
+    """new, with the "## " sections of old that new does not have, each placed after the last
+    section of new that came before it in old (the title part counts as one)."""
+    made = sections(new)
+    have = {h for h, _ in made}
+    after: dict[str, list[str]] = {}
+    prev = ""
+    for head, text in sections(old):
+        if head and head not in have:
+            after.setdefault(prev, []).append(text if text.endswith("\n") else text + "\n")
+        elif head in have:
+            prev = head
+    out = []
+    for head, text in made:
+        out.append(text if text.endswith("\n") or not after.get(head) else text + "\n")
+        out += after.get(head, [])
+    return "".join(out)
 
 
 def main(argv=None):
@@ -112,7 +146,11 @@ def main(argv=None):
           f"- calibration: {json.dumps(run['thresholds']['calibration'])}",
           f"- seed {run['args']['seed']}, batch {run['args']['batch']}, lr {run['args']['lr']}", "",
           "## Commands", "", "```", a.train_command, a.eval_command, "```", ""]
-    Path(a.out).write_text("\n".join(L))
+    text = "\n".join(L)
+    out = Path(a.out)
+    if out.is_file():
+        text = keep_sections(text, out.read_text())
+    out.write_text(text)
 
 
 if __name__ == "__main__":
