@@ -14,6 +14,10 @@ process. See docs/frame-cost.md.
 --cache: the frame's bytes before each run, outside the timing (and the reference's input alike):
 cold (default) flushed from every cache, as a camera's DMA buffer leaves them; warm read once, as
 LCM's copy of a just-received message leaves them.
+
+Each level runs with the patch kernel set it would have on its machine (JSON
+``levels.<level>.patch_kernels``): sse42 with the NAO's SSSE3 set, scalar with the scalar set,
+avx2 with the best this machine runs.
 """
 from __future__ import annotations
 
@@ -76,7 +80,8 @@ def table(res: dict) -> str:
             for cam in ("top", "bottom"):
                 c = cams[cam]
                 mods = " ".join(f"{c['modules_us_median'].get(m, 0.0):>14.1f}" for m in order)
-                lines.append(f"{prefix + level:<26}{cam:<8}{c['frame_us_median']:>9.1f}{c['frame_us_median'] / ref:>7.2f}"
+                name = prefix + level + (f" ({cams['patch_kernels']})" if "patch_kernels" in cams else "")
+                lines.append(f"{name:<26}{cam:<8}{c['frame_us_median']:>9.1f}{c['frame_us_median'] / ref:>7.2f}"
                              f"{c['frame_us_p99']:>9.1f} | {mods}")
     if "ab" in res:
         lines.append("")

@@ -216,9 +216,22 @@ struct CameraStats
   std::vector<std::string> order;
 };
 
+/// The patch kernel set a CNN level's variant runs: the NAO's (SSSE3) beside the SSE4.2 level, the
+/// scalar set beside the scalar level, the best this machine has beside AVX2.
+std::string patchKernelsFor(const std::string& level)
+{
+  const auto sets = eeball::PatchExtractor::kernelSets();
+  const std::string want = level == "sse42" ? "ssse3" : level == "scalar" ? "scalar" : sets.back();
+  for(const char* k : sets)
+    if(want == k)
+      return want;
+  return sets.back();
+}
+
 struct Variant
 {
   std::string level;
+  std::string patchKernels;  ///< PatchExtractor's kernel set while this variant runs
   bool reference = false;  ///< the former patch extraction
   std::unique_ptr<eeball::framework::ModuleManager> graphs[2];
   IncomingImage* incoming[2] = {nullptr, nullptr};
@@ -379,6 +392,7 @@ int main(int argc, char** argv)
       {
         auto v = std::make_unique<Variant>();
         v->level = level;
+        v->patchKernels = patchKernelsFor(level);
         v->reference = r == 1;
         toml::table config = base;
         if(!config.contains("parameters"))
@@ -429,6 +443,7 @@ int main(int argc, char** argv)
         *v.incoming[m.camera] = IncomingImage{m.bytes.data(), m.bytes.size(),
                                               m.camera ? CameraId::bottom : CameraId::top, 0};
         eeball::PatchExtractor::setUseReference(v.reference);
+        eeball::PatchExtractor::setKernelSet(v.patchKernels.c_str());
         prepare(warm, m.bytes.data(), m.bytes.size());
         const auto t0 = Clock::now();
         v.graphs[m.camera]->runFrame();
@@ -501,6 +516,7 @@ int main(int argc, char** argv)
                                       {"modules_us_median", mods},
                                       {"module_order", s.order}};
       }
+      cams["patch_kernels"] = v->patchKernels;
       (v->reference ? refLv : lv)[v->level] = cams;
     }
     out["levels"] = lv;
@@ -519,7 +535,7 @@ int main(int argc, char** argv)
       {
         const CameraStats& s = v->stats[c];
         const double fm = median(s.frame);
-        std::printf("%-28s %-6s frame median %8.1f us (%.2f x ref)  p99 %8.1f us |", v->name().c_str(),
+        std::printf("%-28s %-6s frame median %8.1f us (%.2f x ref)  p99 %8.1f us |", (v->name() + " (" + v->patchKernels + ")").c_str(),
                     c ? "bottom" : "top", fm, fm / std::max(1e-9, median(reference)), percentile(s.frame, 0.99));
         for(const std::string& name : s.order)
           std::printf(" %s %.1f", name.c_str(), median(s.modules.at(name)));
