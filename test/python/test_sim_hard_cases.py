@@ -143,3 +143,52 @@ def test_hard_effects_are_a_minority():
     assert 0.03 < under < 0.12 and 0.01 < over < 0.08
     assert 0.04 < blur < 0.1 and 0.06 < noisy < 0.14
     assert 0.7 < expo.mean() < 1.3          # most frames as before
+
+
+# ---------------------------------------------------------------- hard balls (--hard-balls)
+
+def test_hard_balls_off_keeps_every_seed_and_the_random_stream():
+    for i in range(40):
+        a, b = np.random.default_rng([11, i, 0]), np.random.default_rng([11, i, 0])
+        sa, sb = sample_random_scene(a), sample_random_scene(b, 0.0)
+        assert repr((sa.ball, sa.robot_pose, sa.robots, len(sa.clutter))) == \
+            repr((sb.ball, sb.robot_pose, sb.robots, len(sb.clutter)))
+        assert sb.hard_ball is None
+        assert a.random() == b.random()        # the same numbers drawn
+
+
+def test_hard_balls_are_what_they_say():
+    kinds = {}
+    for i in range(120):
+        s = sample_random_scene(np.random.default_rng([12, i, 0]), 1.0)
+        if s.hard_ball is None:
+            continue                              # no such ball from this pose: an ordinary scene
+        kinds[s.hard_ball] = kinds.get(s.hard_ball, 0) + 1
+        x0, y0, _ = s.robot_pose
+        dist = math.hypot(s.ball.x - x0, s.ball.y - y0)
+        if s.hard_ball == "far":
+            assert dist >= 3.5
+        if s.hard_ball == "behind_robot" and dist >= 0.7:   # (closer: no room for a robot in between)
+            # a robot on the line from us to the ball, between us and it, at most 0.2 m aside
+            ux, uy = (s.ball.x - x0) / dist, (s.ball.y - y0) / dist
+            def on_line(r):
+                along = (r.x - x0) * ux + (r.y - y0) * uy
+                aside = abs(-(r.x - x0) * uy + (r.y - y0) * ux)
+                return 0.3 * dist <= along <= 0.8 * dist and aside <= 0.21
+            assert any(on_line(r) for r in s.robots)
+    assert set(kinds) == {"border", "far", "behind_robot"} and min(kinds.values()) >= 15, kinds
+
+
+def test_border_balls_are_cut_by_the_image_border():
+    cut = 0
+    n = 0
+    for i in range(60):
+        s = sample_random_scene(np.random.default_rng([13, i, 0]), 1.0)
+        if s.hard_ball != "border":
+            continue
+        for cam in (CAMERA_TOP, CAMERA_BOTTOM):
+            f = RENDER.render(s, cam, np.random.default_rng(0), clean=True)
+            if f.gt["ball_visible"]:
+                n += 1
+                cut += f.gt["visible_fraction"] < 0.97
+    assert n >= 8 and cut >= 0.5 * n, (cut, n)
