@@ -14,6 +14,7 @@ add_library(eeball_perception_core STATIC
   FieldBoundaryDetector.cpp
   BallCandidateDetector.cpp
   PatchExtractor.cpp
+  PatchKernels.cpp
   CandidatePipeline.cpp)
 target_link_libraries(eeball_perception_core PUBLIC eeball_image ${OpenCV_LIBS} Eigen3::Eigen)
 eeball_export(eeball_perception_core perception_core)
