@@ -118,30 +118,9 @@ void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallP
   const patch_kernels::KernelSet& kernel = patch_kernels::current();
   // otherwise, with cell < 2 px, groups of 8 samples by shuffles (the rest by the scalar loop)
   SampleGroup groups[4 * kSide / 8];
-  int groupCount = 0;
-  if(!contiguous && haveImage && kernel.sampleGroups && cell < 2.0 && n % 8 == 0)
-  {
-    groupCount = n / 8;
-    for(int g = 0; g < groupCount; ++g)
-    {
-      SampleGroup& q = groups[g];
-      q.first = pairOfs[8 * g];
-      q.ok = q.first >= 0 && pairOfs[8 * g + 7] >= 0 && q.first + 48 <= 2 * w;
-      for(int k = 0; k < 8 && q.ok; ++k)
-      {
-        const int ofs[3] = {yOfs[8 * g + k] - q.first, pairOfs[8 * g + k] + 3 - q.first, pairOfs[8 * g + k] + 1 - q.first};
-        for(int c = 0; c < 3; ++c)
-        {
-          q.ok = q.ok && ofs[c] >= 0 && ofs[c] < 48;
-          for(int b = 0; b < 3; ++b)
-          {
-            q.mask[c][b][2 * k] = ofs[c] / 16 == b ? static_cast<uint8_t>(ofs[c] % 16) : 0x80;
-            q.mask[c][b][2 * k + 1] = 0x80;
-          }
-        }
-      }
-    }
-  }
+  const int groupCount = !contiguous && haveImage && kernel.sampleGroups && cell < 2.0
+                             ? patch_kernels::planGroups(yOfs, pairOfs, n, 2 * w, groups)
+                             : 0;
   // one sampled row, planar Y, Cr (= V), Cb (= U); outside (fill, 128, 128)
   auto sampleRow = [&](int j, int16_t* y, int16_t* cr, int16_t* cb) {
     const int iy = y0 + static_cast<int>(std::floor((j + 0.5) * cell));

@@ -247,6 +247,33 @@ __attribute__((target("ssse3"))) void sampleGroupsSsse3(const uint8_t* row, cons
 #endif
 }  // namespace
 
+int planGroups(const int* yOfs, const int* pairOfs, int n, int rowBytes, SampleGroup* groups)
+{
+  if(n % 8 != 0)
+    return 0;
+  for(int g = 0; g < n / 8; ++g)
+  {
+    SampleGroup& q = groups[g];
+    q.first = pairOfs[8 * g];
+    q.ok = q.first >= 0 && pairOfs[8 * g + 7] >= 0 && q.first + 48 <= rowBytes;
+    for(int k = 0; k < 8 && q.ok; ++k)
+    {
+      const int i = 8 * g + k;
+      const int ofs[3] = {yOfs[i] - q.first, pairOfs[i] + 3 - q.first, pairOfs[i] + 1 - q.first};  // Y, V, U
+      for(int c = 0; c < 3; ++c)
+      {
+        q.ok = q.ok && ofs[c] >= 0 && ofs[c] < 48;
+        for(int b = 0; b < 3; ++b)
+        {
+          q.mask[c][b][2 * k] = ofs[c] / 16 == b ? static_cast<uint8_t>(ofs[c] % 16) : 0x80;
+          q.mask[c][b][2 * k + 1] = 0x80;  // the high byte: 0
+        }
+      }
+    }
+  }
+  return n / 8;
+}
+
 const std::vector<KernelSet>& available()
 {
   static const std::vector<KernelSet> list = [] {

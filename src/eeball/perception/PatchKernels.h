@@ -22,6 +22,10 @@ struct SampleGroup
   std::array<std::array<std::array<uint8_t, 16>, 3>, 3> mask{};  ///< [plane Y, V, U][16-byte block]
 };
 
+/// The groups of a box's n sampled columns (n a multiple of 8, else none: returns 0), from each
+/// column's byte offsets of its Y and of its pixel pair in a row (-1 outside the image).
+int planGroups(const int* yOfs, const int* pairOfs, int n, int rowBytes, SampleGroup* groups);
+
 /// One sampled row of a box whose samples are pixels x0 .. x0 + n - 1 (all inside the image):
 /// planar Y, Cr (= V), Cb (= U); Y at stride 2, each pixel pair's U and V for both its pixels.
 using SampleContiguous = void (*)(const uint8_t* row, int rowBytes, int x0, int n, int16_t* y, int16_t* cr,
