@@ -290,9 +290,9 @@ def sample_random_scene(rng: np.random.Generator, hard_balls: float = 0.0) -> Sc
     n = int(rng.choice(10, p=[0.06, 0.1, 0.14, 0.14, 0.14, 0.12, 0.1, 0.08, 0.06, 0.06]))
     teams = list(rng.choice(TEAM_NAMES, 2, replace=False))
     s.robots = sample_robots(rng, n, s.robot_pose, s.ball, teams, camera_hint=target, body=s.body)
-    if hard == "behind_robot" and s.ball is not None:
+    if hard == "behind_robot":      # (a hard kind always has its ball)
         _robot_in_front_of_ball(rng, s, teams)
-    s.hard_ball = hard if s.ball is not None else None
+    s.hard_ball = hard
     # drawn last, so that everything above stays as it was for a seed
     s.own = sample_own(rng, s.body.walking)
     s.clutter = sample_clutter(rng, s)

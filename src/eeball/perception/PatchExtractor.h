@@ -56,17 +56,16 @@ public:
   static void setUseReference(bool reference);
   static bool useReference();
 
-  /// The kernel sets of extractBox (the enlarging path's horizontal pass, the YCrCb -> RGB row
-  /// conversion) this machine runs: "scalar" first, then "ssse3", "avx2" where supported and built;
-  /// and the one extractBox uses (process-wide, the best by default). For the parity check, which
-  /// compares every set with the reference path.
+  /// The kernel sets of extractBox (PatchKernels.h: row sampling, the enlarging path's horizontal
+  /// pass, the YCrCb -> RGB rows) this machine runs: "scalar" first, then "ssse3", "avx2" where
+  /// supported and built; and the one extractBox uses (process-wide, the best by default). For the
+  /// parity check, which compares every set with the reference path.
   static std::vector<const char*> kernelSets();
   static bool setKernelSet(const char* name);
   static const char* kernelSet();
 
-private:
-public:
-  /// OpenCV's INTER_LINEAR fixed-point tables for enlarging n (< 32) samples to 32.
+  /// OpenCV's INTER_LINEAR fixed-point tables for enlarging n (< 32) samples to 32 (public for
+  /// the horizontal-pass kernels).
   struct LinearTable
   {
     bool ready = false;

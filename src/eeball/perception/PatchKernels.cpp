@@ -39,6 +39,23 @@ void convertRowScalar(const int16_t* y, const int16_t* cr, const int16_t* cb, ui
   for(int i = 0; i < kSide; ++i, out += 3)
     out[0] = r[i], out[1] = g[i], out[2] = b[i];
 }
+void sampleContiguousFrom(const uint8_t* row, int x0, int from, int n, int16_t* y, int16_t* cr, int16_t* cb)
+{
+  for(int i = from; i < n; ++i)
+  {
+    const int x = x0 + i;
+    const uint8_t* q = row + 4 * (x >> 1);
+    y[i] = row[2 * x];
+    cb[i] = q[1];
+    cr[i] = q[3];
+  }
+}
+
+void sampleContiguousScalar(const uint8_t* row, int, int x0, int n, int16_t* y, int16_t* cr, int16_t* cb)
+{
+  sampleContiguousFrom(row, x0, 0, n, y, cr, cb);
+}
+
 #if defined(__x86_64__) || defined(__i386__)
 /// 16 int16 samples (0..255) as bytes
 __attribute__((target("ssse3"))) inline __m128i bytes16(const int16_t* v)
@@ -130,55 +147,7 @@ __attribute__((target("ssse3"))) void convertRowSsse3(const int16_t* y, const in
       _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 48 * half16 + 16 * b), v);
     }
 }
-#endif
 
-#if defined(EEBALL_PATCH_AVX2_CLONE) && defined(__x86_64__)
-__attribute__((target("avx2"))) void horizontalAvx2(const int16_t* line, const PatchExtractor::LinearTable& t,
-                                                    int16_t* hor)
-{
-  // both halves of the row in both lanes: the in-lane byte shuffle then reaches every sample
-  const __m256i first = _mm256_broadcastsi128_si256(bytes16(line));
-  const __m256i second = _mm256_broadcastsi128_si256(bytes16(line + 16));
-  const __m256i g0 = _mm256_or_si256(_mm256_shuffle_epi8(first, _mm256_load_si256(reinterpret_cast<const __m256i*>(t.lo0.data()))),
-                                     _mm256_shuffle_epi8(second, _mm256_load_si256(reinterpret_cast<const __m256i*>(t.hi0.data()))));
-  const __m256i g1 = _mm256_or_si256(_mm256_shuffle_epi8(first, _mm256_load_si256(reinterpret_cast<const __m256i*>(t.lo1.data()))),
-                                     _mm256_shuffle_epi8(second, _mm256_load_si256(reinterpret_cast<const __m256i*>(t.hi1.data()))));
-  for(int h = 0; h < kSide; h += 16)
-  {
-    // 16 outputs; unpack and pack work per 128-bit lane, so lo holds outputs 0-3 | 8-11, hi 4-7 | 12-15,
-    // and packs puts them back in order
-    const __m256i s0 = _mm256_cvtepu8_epi16(h ? _mm256_extracti128_si256(g0, 1) : _mm256_castsi256_si128(g0));
-    const __m256i s1 = _mm256_cvtepu8_epi16(h ? _mm256_extracti128_si256(g1, 1) : _mm256_castsi256_si128(g1));
-    const __m256i w0 = _mm256_load_si256(reinterpret_cast<const __m256i*>(t.a0.data() + h));
-    const __m256i w1 = _mm256_load_si256(reinterpret_cast<const __m256i*>(t.a1.data() + h));
-    const __m256i lo = _mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpacklo_epi16(s0, s1), _mm256_unpacklo_epi16(w0, w1)), 4);
-    const __m256i hi = _mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpackhi_epi16(s0, s1), _mm256_unpackhi_epi16(w0, w1)), 4);
-    _mm256_storeu_si256(reinterpret_cast<__m256i*>(hor + h), _mm256_packs_epi32(lo, hi));
-  }
-}
-#endif
-
-/// One sampled row of a box whose samples are pixels x0 .. x0 + n - 1 (all inside the image):
-/// planar Y, Cr (= V), Cb (= U); Y at stride 2, each pixel pair's U and V for both its pixels.
-
-void sampleContiguousFrom(const uint8_t* row, int x0, int from, int n, int16_t* y, int16_t* cr, int16_t* cb)
-{
-  for(int i = from; i < n; ++i)
-  {
-    const int x = x0 + i;
-    const uint8_t* q = row + 4 * (x >> 1);
-    y[i] = row[2 * x];
-    cb[i] = q[1];
-    cr[i] = q[3];
-  }
-}
-
-void sampleContiguousScalar(const uint8_t* row, int, int x0, int n, int16_t* y, int16_t* cr, int16_t* cb)
-{
-  sampleContiguousFrom(row, x0, 0, n, y, cr, cb);
-}
-
-#if defined(__x86_64__) || defined(__i386__)
 /// 8 pixels at a time from the 32 bytes at their first pair, by byte shuffles that also widen to
 /// int16 (0x80 gives the zero high bytes); the pixels near the row's end, where those 32 bytes
 /// would run past it, as the scalar kernel.
@@ -219,10 +188,7 @@ __attribute__((target("ssse3"))) void sampleContiguousSsse3(const uint8_t* row, 
   }
   sampleContiguousFrom(row, x0, i, n, y, cr, cb);
 }
-#endif
 
-
-#if defined(__x86_64__) || defined(__i386__)
 __attribute__((target("ssse3"))) void sampleGroupsSsse3(const uint8_t* row, const SampleGroup* groups, int count,
                                                         int16_t* y, int16_t* cr, int16_t* cb)
 {
@@ -245,6 +211,33 @@ __attribute__((target("ssse3"))) void sampleGroupsSsse3(const uint8_t* row, cons
   }
 }
 #endif
+
+#if defined(EEBALL_PATCH_AVX2_CLONE) && defined(__x86_64__)
+__attribute__((target("avx2"))) void horizontalAvx2(const int16_t* line, const PatchExtractor::LinearTable& t,
+                                                    int16_t* hor)
+{
+  // both halves of the row in both lanes: the in-lane byte shuffle then reaches every sample
+  const __m256i first = _mm256_broadcastsi128_si256(bytes16(line));
+  const __m256i second = _mm256_broadcastsi128_si256(bytes16(line + 16));
+  const __m256i g0 = _mm256_or_si256(_mm256_shuffle_epi8(first, _mm256_load_si256(reinterpret_cast<const __m256i*>(t.lo0.data()))),
+                                     _mm256_shuffle_epi8(second, _mm256_load_si256(reinterpret_cast<const __m256i*>(t.hi0.data()))));
+  const __m256i g1 = _mm256_or_si256(_mm256_shuffle_epi8(first, _mm256_load_si256(reinterpret_cast<const __m256i*>(t.lo1.data()))),
+                                     _mm256_shuffle_epi8(second, _mm256_load_si256(reinterpret_cast<const __m256i*>(t.hi1.data()))));
+  for(int h = 0; h < kSide; h += 16)
+  {
+    // 16 outputs; unpack and pack work per 128-bit lane, so lo holds outputs 0-3 | 8-11, hi 4-7 | 12-15,
+    // and packs puts them back in order
+    const __m256i s0 = _mm256_cvtepu8_epi16(h ? _mm256_extracti128_si256(g0, 1) : _mm256_castsi256_si128(g0));
+    const __m256i s1 = _mm256_cvtepu8_epi16(h ? _mm256_extracti128_si256(g1, 1) : _mm256_castsi256_si128(g1));
+    const __m256i w0 = _mm256_load_si256(reinterpret_cast<const __m256i*>(t.a0.data() + h));
+    const __m256i w1 = _mm256_load_si256(reinterpret_cast<const __m256i*>(t.a1.data() + h));
+    const __m256i lo = _mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpacklo_epi16(s0, s1), _mm256_unpacklo_epi16(w0, w1)), 4);
+    const __m256i hi = _mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpackhi_epi16(s0, s1), _mm256_unpackhi_epi16(w0, w1)), 4);
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(hor + h), _mm256_packs_epi32(lo, hi));
+  }
+}
+#endif
+
 }  // namespace
 
 int planGroups(const int* yOfs, const int* pairOfs, int n, int rowBytes, SampleGroup* groups)

@@ -15,11 +15,13 @@ namespace eeball::patch_kernels
 /// groups of 8: every sample of a group lies in the 48 bytes from the group's first pixel pair,
 /// and its Y, V and U are picked (and widened to int16) by byte shuffles with masks made once per
 /// box. Groups that would read past the row or hold a sample outside the image: ok = false.
+/// (No initialisers: extractBox keeps 16 of them on the stack for every patch; planGroups sets
+/// what is read.)
 struct SampleGroup
 {
-  int first = 0;   ///< byte offset of the group's first pixel pair in the row
-  bool ok = false;
-  std::array<std::array<std::array<uint8_t, 16>, 3>, 3> mask{};  ///< [plane Y, V, U][16-byte block]
+  int first;   ///< byte offset of the group's first pixel pair in the row
+  bool ok;
+  std::array<std::array<std::array<uint8_t, 16>, 3>, 3> mask;  ///< [plane Y, V, U][16-byte block]
 };
 
 /// The groups of a box's n sampled columns (n a multiple of 8, else none: returns 0), from each

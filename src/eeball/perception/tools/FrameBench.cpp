@@ -99,15 +99,12 @@ void evict(const uint8_t* p, size_t n)
 }
 void prepare(bool warm, const uint8_t* p, size_t n) { warm ? readThrough(p, n) : evict(p, n); }
 
-/// PatchExtractor::extractBox against extractBoxReference (the former OpenCV path), byte for byte,
-/// with every kernel set this machine runs.
-int checkPatches()
+/// extractBox with the given kernel set against extractBoxReference (the former OpenCV path), byte
+/// for byte, on random images and boxes; counts boxes, returns the boxes that differ.
+long checkPatchesWith(const char* kernel, long& boxes)
 {
-  long boxes = 0, differ = 0;
-  for(const char* kernel : eeball::PatchExtractor::kernelSets())
-  {
   eeball::PatchExtractor::setKernelSet(kernel);
-  const long differBefore = differ;
+  long differ = 0;
   cv::RNG rng(12345);
   for(int img = 0; img < 6; ++img)
   {
@@ -141,8 +138,16 @@ int checkPatches()
         }
       }
   }
-  std::printf("check-patches: kernel set %s: %ld differ\n", kernel, differ - differBefore);
-  }
+  std::printf("check-patches: kernel set %s: %ld differ\n", kernel, differ);
+  return differ;
+}
+
+/// checkPatchesWith every kernel set this machine runs, then the per-patch cost by side.
+int checkPatches()
+{
+  long boxes = 0, differ = 0;
+  for(const char* kernel : eeball::PatchExtractor::kernelSets())
+    differ += checkPatchesWith(kernel, boxes);
   eeball::PatchExtractor::setKernelSet(eeball::PatchExtractor::kernelSets().back());
   Image empty;
   BallPatch a, b;
