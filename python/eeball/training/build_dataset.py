@@ -209,7 +209,8 @@ def main(argv=None):
     ap.add_argument("--train-fraction", type=float, default=0.7)
     ap.add_argument("--val-frames", type=int, help="validation frames (default: the rest of --frames)")
     ap.add_argument("--only-val", action="store_true",
-                    help="(re)build only the val split of an existing DIR (seed S+1, --val-frames frames); the "
+                    help="(re)build only the val split of DIR (seed S+1, --val-frames frames), keeping DIR's other "
+                         "splits if it has any (a new DIR: a stand-alone split, e.g. for eeball-calibrate); the "
                          "jitter pool from DIR/jitter_pool.npy, else from the validation frames' own candidates")
     ap.add_argument("--coco", help="COCO annotation file of real frames (instead of the simulator)")
     ap.add_argument("--images", help="image folder of --coco (default: its folder)")
@@ -253,7 +254,7 @@ def main(argv=None):
         n_train = int(round((a.frames or 0) * a.train_fraction))
         n_train += n_train % 2  # whole scenes (top + bottom)
         n_val = a.val_frames or a.frames - n_train
-        if a.only_val:
+        if a.only_val and (out / "manifest.json").is_file():  # a new DIR holds just this split
             old = json.loads((out / "manifest.json").read_text())
             manifest = {**old, "splits": {k: v for k, v in old["splits"].items() if k != "val"},
                         "shards": {k: v for k, v in old["shards"].items() if k != "val"}}
