@@ -116,3 +116,36 @@ def test_mining_then_fine_tuning(pipeline):
                         "--quiet", "--json"]))
     assert s["train"]["total"] == len(grown["label"]) and s["cnn"]["init"].endswith("cnn.keras")
     assert s["params"] == {"cnn": 6686, "exit": 513}
+
+
+def test_recalibration_on_a_stand_alone_split(pipeline):
+    """eeball-build-dataset --only-val into a new folder, then eeball-calibrate: the thresholds by
+    eeball-train's rules on that split, the same network in the copy, the model folder untouched."""
+    from eeball.evaluation import evaluate as EV
+    from eeball.nn import export as E
+    from eeball.training import dataset as D
+    tmp, models = pipeline["tmp"], pipeline["models"]
+    cal, out = tmp / "cal", tmp / "recal"
+    b = json.loads(run(["-m", "eeball.training.build_dataset", "--only-val", "--val-frames", "16", "--seed", "960",
+                        "--out", str(cal), "--json", "--quiet", "--workers", "1", "--extractor",
+                        str(locate_extractor())]))
+    assert list(b["splits"]) == ["val"] and b["splits"]["val"]["seed"] == 961
+    before = {f.name: f.read_bytes() for f in models.iterdir() if f.is_file()}
+    refused = subprocess.run([PY, "-m", "eeball.training.recalibrate", "--model", str(models), "--dataset", str(cal),
+                              "--out", str(models)], cwd=ROOT, capture_output=True, text=True)
+    assert refused.returncode != 0 and "new folder" in refused.stderr
+    r = json.loads(run(["-m", "eeball.training.recalibrate", "--model", str(models), "--dataset", str(cal),
+                        "--out", str(out), "--json"]))
+    assert {f.name: f.read_bytes() for f in models.iterdir() if f.is_file()} == before
+    d = D.load_split(cal, "val")
+    e, o, _ = EV.infer_engine(models, d["patches"])
+    neg, pos = d["label"] == 0, d["label"] == 1
+    assert r["accept_threshold"] > o[neg, 0].max() and r["accept_threshold"] <= 1.0   # no negative accepted
+    assert not (o[neg, 0] >= r["accept_threshold"]).any()
+    tp = pos & (o[:, 0] >= r["accept_threshold"])
+    assert 100 * (tp & (e < r["exit_threshold"])).sum() / pos.sum() <= 0.3 + 1e-9  # the exit's recall cost
+    assert r["calibration_split"]["seed"] == 961 and r["previous"]["accept_threshold"] == pytest.approx(
+        pipeline["train"]["thresholds"]["accept_threshold"])
+    assert E.read_eenn(out / "ball_stage2.eenn")[1]["accept_threshold"] == pytest.approx(r["accept_threshold"])
+    assert E.read_eenn(out / "ball_stage1.eenn")[1]["exit_threshold"] == pytest.approx(r["exit_threshold"])
+    assert EV.thresholds_of(out) == pytest.approx((r["exit_threshold"], r["accept_threshold"]))
