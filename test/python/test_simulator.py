@@ -359,3 +359,16 @@ def test_publish_cli_stops_after_frames():
     assert r.returncode == 0, r.stderr
     out = json.loads(r.stdout.strip().splitlines()[-1])
     assert out["ticks"] == 3 and out["messages"] == 3 and out["scenario"] == "static"
+
+
+def test_a_ray_parallel_to_a_net_is_not_drawn_and_gives_no_nan():
+    """A pixel whose ray is parallel to a goal net's plane (dn = 0) once gave t = inf, then NaN in the
+    net's alpha and NaN pixels; it is now a ray that misses the plane (t = -1, not drawn)."""
+    import numpy as np
+    from eeball.sim.render import _ray_plane_t
+    n = (0.0, 1.0, 0.0)                        # plane y = 2 seen from the origin: num = 2
+    DX, DY, DZ = np.array([1.0, 0.0, 0.0]), np.array([0.0, 1.0, 0.0]), np.array([0.0, 0.0, 1.0])
+    with np.errstate(all="raise"):
+        t = _ray_plane_t(DX, DY, DZ, n, 2.0)
+    assert list(t) == [-1.0, 2.0, -1.0]
+    assert list(_ray_plane_t(np.zeros(1), np.zeros(1), np.zeros(1), n, 0.0)) == [-1.0]   # 0 / 0

@@ -99,6 +99,16 @@ def _write_hits(img, depth, obj, rect, idx, col, tm, oid):
     obj[r0:r1, c0:c1] = osub.reshape(r1 - r0, c1 - c0)
 
 
+def _ray_plane_t(DX, DY, DZ, n, num: float):
+    """Ray parameter of each pixel's ray (direction DX, DY, DZ) at the plane with normal n, where
+    num = (P - o) . n; -1 (behind the camera: not drawn) for a ray parallel to the plane. Without
+    that, a parallel ray gave t = inf and inf * 0 = NaN further on, and NaN pixels in the frame."""
+    dn = DX * n[0] + DY * n[1] + DZ * n[2]
+    with np.errstate(divide="ignore", invalid="ignore"):
+        t = num / dn
+    return np.where(np.isfinite(t), t, -1.0)
+
+
 def _rect(view: CameraView, pts: np.ndarray, w: int, h: int, pad: int = 1):
     """Image rectangle (r0, r1, c0, c1) covering field points, clipped; None when behind."""
     pc = view.field_to_cam(pts)
@@ -677,9 +687,7 @@ class Renderer:
         n = [float(a) for a in np.cross(A, B)]
         P, A, B = [float(a) for a in P], [float(a) for a in A], [float(a) for a in B]
         DX, DY, DZ = dX[sl], dY[sl], dZ[sl]
-        dn = DX * n[0] + DY * n[1] + DZ * n[2]
-        with np.errstate(divide="ignore", invalid="ignore"):
-            t = sum((P[k] - o[k]) * n[k] for k in range(3)) / dn
+        t = _ray_plane_t(DX, DY, DZ, n, sum((P[k] - o[k]) * n[k] for k in range(3)))
         qx = o[0] + t * DX - P[0]
         qy = o[1] + t * DY - P[1]
         qz = o[2] + t * DZ - P[2]
