@@ -7,6 +7,8 @@
 #include "../common/Check.h"
 #include "SyntheticScene.h"
 #include "eeball/perception/CandidatePipeline.h"
+#include "eeball/perception/FieldColorEstimator.h"
+#include "eeball/perception/ScanLineScanner.h"
 
 using namespace eeball;
 
@@ -190,6 +192,125 @@ void cap()
       CHECK(std::hypot(a.x - b.x, a.y - b.y) >= 0.99f * std::max(a.radius, b.radius));
     }
 }
+
+/// The scan lines walked one column at a time, each check's radius computed where the walk meets
+/// it: the scanner before its columns were planned four at a time (ScanLineScanner::plan), kept
+/// here as the reference the planned walk must equal line for line and segment for segment.
+void referenceScan(const ScanLineParams& params, const Image& image, const geometry::CameraModel& camera,
+                   const FieldColor& color, ScanLines& out)
+{
+  auto clampedInt = [](double v, int lo, int hi) { return !(v > lo) ? lo : v >= hi ? hi : static_cast<int>(v); };
+  out = ScanLines{};
+  const int spacing = std::max(2, params.spacing & ~1);
+  out.spacing = spacing;
+  const int w = image.width(), h = image.height(), columns = w / spacing, maxLevel = std::max(0, params.maxLevel);
+  for(int i = 0; i < columns; ++i)
+  {
+    int level = maxLevel;
+    if(i != 0 && i != columns - 1)
+      level = std::min(maxLevel, __builtin_ctz(static_cast<unsigned>(i)));
+    const int x = i * spacing + spacing / 2;
+    const double u = x + 0.5;
+    const int yTop = clampedInt(std::ceil(camera.firstRowBelowHorizon(u)), 0, h);
+    if(yTop >= h)
+      continue;
+    const float rStop = level < maxLevel ? static_cast<float>(spacing << (level + 1)) / params.spacingPerRadius : 1e9f;
+    ScanLines::Line line{};
+    line.x = static_cast<int16_t>(x);
+    line.yTop = static_cast<int16_t>(yTop);
+    line.level = static_cast<uint8_t>(level);
+    line.firstSegment = static_cast<uint32_t>(out.segments.size());
+    int y = yTop, yStep = 1, nextCheck = y, yEnd = h, segStart = y;
+    uint8_t current = 255;
+    while(y < yEnd)
+    {
+      if(y >= nextCheck)
+      {
+        const auto r = camera.expectedBallRadius(u, y + 0.5, params.ballRadius);
+        const float rr = r ? static_cast<float>(*r) : 0.f;
+        if(rr >= rStop && yEnd == h)
+          yEnd = clampedInt(y + std::ceil(rStop) + 1.0, y + 1, h);
+        yStep = clampedInt(params.yStepPerRadius * rr, 1, std::max(1, params.maxYStep));
+        nextCheck = y + 16;
+      }
+      const cv::Vec2b* row = image.yuyv.ptr<cv::Vec2b>(y);
+      const uint8_t c = static_cast<uint8_t>(color.classify(row[x][0], row[x & ~1][1], row[x | 1][1]));
+      if(c != current)
+      {
+        if(current != 255)
+          out.segments.push_back({static_cast<int16_t>(segStart), static_cast<int16_t>(y), static_cast<ColorClass>(current)});
+        current = c;
+        segStart = y;
+      }
+      y += yStep;
+    }
+    const int stop = std::min(y, yEnd);
+    if(current != 255)
+      out.segments.push_back({static_cast<int16_t>(segStart), static_cast<int16_t>(stop), static_cast<ColorClass>(current)});
+    line.yBottom = static_cast<int16_t>(stop);
+    line.segmentCount = static_cast<uint32_t>(out.segments.size()) - line.firstSegment;
+    out.lines.push_back(line);
+  }
+  out.valid = !out.lines.empty();
+}
+
+/// ScanLineScanner equals the reference walk over poses from level to tilted, rolled and looking at
+/// the sky, and over parameter sets (column spacing, steps, levels, radius).
+void scanLinesPlanned()
+{
+  synthetic::Scene s;
+  s.balls.push_back({{1.2, 0.1, 0.05}, 0.05});
+  s.balls.push_back({{3.0, -0.6, 0.05}, 0.05});
+  ScanLineParams sets[4];
+  sets[1].spacing = 6;
+  sets[1].maxYStep = 2;
+  sets[2].maxLevel = 0;
+  sets[2].yStepPerRadius = 0.6f;
+  sets[3].spacing = 2;
+  sets[3].maxLevel = 6;
+  sets[3].ballRadius = 0.2f;
+  sets[3].spacingPerRadius = 0.3f;
+  const CameraInfo ci = synthetic::info();
+  int compared = 0, segments = 0;
+  for(double pitch : {-0.3, 0.0, 0.12, 0.45, 0.9, 1.5})
+    for(double roll : {0.0, 0.25, -0.6})
+      for(const ScanLineParams& ps : sets)
+      {
+        const CameraMatrix cm = synthetic::pose(0.5, pitch, 0.1, roll);
+        const Image img = synthetic::render(s, ci, cm);
+        geometry::CameraModel cam;
+        cam.set(ci, cm);
+        FieldColorEstimator fc;
+        FieldColor color;
+        fc.estimate(img, cam, color);
+        if(!color.valid)
+          color = FieldColor{};  // the default thresholds: the walk runs all the same
+        ScanLineScanner scanner;
+        scanner.params = ps;
+        ScanLines got, want;
+        scanner.scan(img, cam, color, got);
+        referenceScan(ps, img, cam, color, want);
+        bool same = got.lines.size() == want.lines.size() && got.segments.size() == want.segments.size() &&
+                    got.spacing == want.spacing && got.valid == want.valid;
+        for(size_t i = 0; same && i < got.lines.size(); ++i)
+        {
+          const auto &a = got.lines[i], &b = want.lines[i];
+          same = a.x == b.x && a.yTop == b.yTop && a.yBottom == b.yBottom && a.level == b.level &&
+                 a.firstSegment == b.firstSegment && a.segmentCount == b.segmentCount;
+        }
+        for(size_t i = 0; same && i < got.segments.size(); ++i)
+          same = got.segments[i].yStart == want.segments[i].yStart && got.segments[i].yEnd == want.segments[i].yEnd &&
+                 got.segments[i].color == want.segments[i].color;
+        if(!same)
+          std::printf("pitch %.2f roll %.2f spacing %d: %zu/%zu lines, %zu/%zu segments (planned/reference)\n", pitch,
+                      roll, ps.spacing, got.lines.size(), want.lines.size(), got.segments.size(), want.segments.size());
+        CHECK(same);
+        ++compared;
+        segments += static_cast<int>(want.segments.size());
+      }
+  std::printf("scan lines: %d poses x parameter sets compared, %d segments\n", compared, segments);
+  CHECK(segments > 1000);  // the poses that look at the field gave lines to compare
+}
 }  // namespace
 
 int main(int argc, char** argv)
@@ -206,5 +327,7 @@ int main(int argc, char** argv)
     prediction();
   if(want("cap"))
     cap();
+  if(want("scan_lines_planned"))
+    scanLinesPlanned();
   return testing_support::finish("perception candidates_test");
 }
