@@ -7,7 +7,7 @@ endforeach()
 
 add_executable(perception_candidates_test candidates_test.cpp)
 target_link_libraries(perception_candidates_test PRIVATE eeball_perception_core)
-foreach(c balls empty boundary prediction cap scan_lines_planned)
+foreach(c balls empty boundary prediction cap scan_lines_reference)
   add_test(NAME perception.candidates.${c} COMMAND perception_candidates_test ${c})
 endforeach()
 

@@ -193,9 +193,9 @@ void cap()
     }
 }
 
-/// The scan lines walked one column at a time, each check's radius computed where the walk meets
-/// it: the scanner before its columns were planned four at a time (ScanLineScanner::plan), kept
-/// here as the reference the planned walk must equal line for line and segment for segment.
+/// The scan lines walked the plain way: each check's radius computed where the walk meets it,
+/// every pixel read through cv::Mat. ScanLineScanner computes the next check's radius ahead and
+/// addresses the column by hand; it must equal this walk line for line and segment for segment.
 void referenceScan(const ScanLineParams& params, const Image& image, const geometry::CameraModel& camera,
                    const FieldColor& color, ScanLines& out)
 {
@@ -256,7 +256,7 @@ void referenceScan(const ScanLineParams& params, const Image& image, const geome
 
 /// ScanLineScanner equals the reference walk over poses from level to tilted, rolled and looking at
 /// the sky, and over parameter sets (column spacing, steps, levels, radius).
-void scanLinesPlanned()
+void scanLinesReference()
 {
   synthetic::Scene s;
   s.balls.push_back({{1.2, 0.1, 0.05}, 0.05});
@@ -302,7 +302,7 @@ void scanLinesPlanned()
           same = got.segments[i].yStart == want.segments[i].yStart && got.segments[i].yEnd == want.segments[i].yEnd &&
                  got.segments[i].color == want.segments[i].color;
         if(!same)
-          std::printf("pitch %.2f roll %.2f spacing %d: %zu/%zu lines, %zu/%zu segments (planned/reference)\n", pitch,
+          std::printf("pitch %.2f roll %.2f spacing %d: %zu/%zu lines, %zu/%zu segments (scanner/reference)\n", pitch,
                       roll, ps.spacing, got.lines.size(), want.lines.size(), got.segments.size(), want.segments.size());
         CHECK(same);
         ++compared;
@@ -327,7 +327,7 @@ int main(int argc, char** argv)
     prediction();
   if(want("cap"))
     cap();
-  if(want("scan_lines_planned"))
-    scanLinesPlanned();
+  if(want("scan_lines_reference"))
+    scanLinesReference();
   return testing_support::finish("perception candidates_test");
 }

@@ -9,10 +9,6 @@
 #include "eeball/representations/Image.h"
 #include "eeball/representations/ScanLines.h"
 
-#include <array>
-#include <cstdint>
-#include <vector>
-
 namespace eeball
 {
 struct ScanLineParams
@@ -39,26 +35,6 @@ class ScanLineScanner
 {
 public:
   ScanLineParams params;
-  void scan(const Image& image, const geometry::CameraModel& camera, const FieldColor& color, ScanLines& out);
-
-  /// Where a column's vertical step is chosen again: from `row` on, every `step`-th row is sampled.
-  struct Check
-  {
-    int row, step;
-  };
-  /// A column's walk, planned before any of its pixels is read: where it starts and ends, and its
-  /// checks (in `checks`, from `firstCheck`). The walk depends only on the expected ball radius, i.e.
-  /// on the camera pose, never on the pixels.
-  struct ColumnPlan
-  {
-    int x, level, yTop, yEnd;
-    uint32_t firstCheck, checkCount;
-  };
-
-private:
-  void plan(const geometry::CameraModel& camera, int columns, int spacing, int h);
-  std::vector<ColumnPlan> plans;  ///< this frame's columns below the horizon (reused: no allocation per frame)
-  std::vector<Check> checks;
-  std::array<std::vector<Check>, 4> laneChecks;  ///< plan(): the checks of the four columns planned together
+  void scan(const Image& image, const geometry::CameraModel& camera, const FieldColor& color, ScanLines& out) const;
 };
 }  // namespace eeball
