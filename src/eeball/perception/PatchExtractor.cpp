@@ -5,9 +5,8 @@
 #include <algorithm>
 #include <atomic>
 #include <cmath>
-#include <cstring>
-#if defined(__SSE__) || defined(_M_X64)
-#include <xmmintrin.h>
+#if defined(__SSE2__) || defined(_M_X64)
+#include <emmintrin.h>
 #endif
 
 #include <opencv2/imgproc.hpp>
@@ -66,16 +65,48 @@ namespace
 constexpr int kSide = BallPatch::side;
 using patch_kernels::SampleGroup;
 
-/// sum[ox] += the M samples of block ox
-template<int M> inline void addBlocks(const int16_t* line, int* sum)
+/// sum[ox] (+)= the M samples of block ox; FIRST: the first sampled row of the block assigns (no
+/// clearing of the sums before it)
+template<int M, bool FIRST> inline void addBlocks(const int16_t* line, int* sum)
 {
+#if defined(__SSE2__) || defined(_M_X64)
+  if constexpr(M == 2 || M == 4)
+  {
+    // pmaddwd by ones: the sums of neighbouring samples (0..255 each) as int32; M = 4 adds
+    // neighbouring pair sums, gathered by even and odd lanes
+    const __m128i ones = _mm_set1_epi16(1);
+    for(int ox = 0; ox < kSide; ox += 4)
+    {
+      __m128i v;
+      if constexpr(M == 2)
+        v = _mm_madd_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(line + 2 * ox)), ones);
+      else
+      {
+        const __m128 a = _mm_castsi128_ps(_mm_madd_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(line + 4 * ox)), ones));
+        const __m128 b = _mm_castsi128_ps(_mm_madd_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(line + 4 * ox + 8)), ones));
+        v = _mm_add_epi32(_mm_castps_si128(_mm_shuffle_ps(a, b, 0x88)), _mm_castps_si128(_mm_shuffle_ps(a, b, 0xDD)));
+      }
+      __m128i* out = reinterpret_cast<__m128i*>(sum + ox);
+      _mm_storeu_si128(out, FIRST ? v : _mm_add_epi32(_mm_loadu_si128(out), v));
+    }
+    return;
+  }
+#endif
   for(int ox = 0; ox < kSide; ++ox)
   {
     int acc = 0;
     for(int i = 0; i < M; ++i)
       acc += line[ox * M + i];
-    sum[ox] += acc;
+    sum[ox] = FIRST ? acc : sum[ox] + acc;
   }
+}
+
+template<int M> inline void addBlocks(const int16_t* line, int* sum, bool first)
+{
+  if(first)
+    addBlocks<M, true>(line, sum);
+  else
+    addBlocks<M, false>(line, sum);
 }
 
 /// cvRound(float): round to nearest, ties to even (the current rounding mode), as saturate_cast<uchar>(float)
@@ -85,6 +116,26 @@ inline int roundHalfEven(float v)
   return _mm_cvtss_si32(_mm_set_ss(v));
 #else
   return static_cast<int>(std::lrint(v));
+#endif
+}
+/// avg[ox] = clamp(cvRound(sum[ox] * inv), 0, 255) for the 32 blocks of a row. SSE2 (every x86-64):
+/// cvtps2dq rounds as cvRound does (the current mode, ties to even), so 4 blocks per instruction
+/// give the scalar loop's values; the saturating packs clamp. Where the compiler vectorises the
+/// rest of extractBox it cannot vectorise the scalar rounding intrinsic, hence by hand.
+inline void averageBlocks(const int* sum, float inv, int16_t* avg)
+{
+#if defined(__SSE2__) || defined(_M_X64)
+  const __m128 k = _mm_set1_ps(inv);
+  for(int ox = 0; ox < kSide; ox += 8)
+  {
+    const __m128i a = _mm_cvtps_epi32(_mm_mul_ps(_mm_cvtepi32_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(sum + ox))), k));
+    const __m128i b = _mm_cvtps_epi32(_mm_mul_ps(_mm_cvtepi32_ps(_mm_loadu_si128(reinterpret_cast<const __m128i*>(sum + ox + 4))), k));
+    const __m128i v = _mm_min_epi16(_mm_max_epi16(_mm_packs_epi32(a, b), _mm_setzero_si128()), _mm_set1_epi16(255));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(avg + ox), v);
+  }
+#else
+  for(int ox = 0; ox < kSide; ++ox)
+    avg[ox] = static_cast<int16_t>(std::clamp(roundHalfEven(static_cast<float>(sum[ox]) * inv), 0, 255));
 #endif
 }
 }  // namespace
@@ -121,6 +172,8 @@ void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallP
   const int groupCount = !contiguous && haveImage && kernel.sampleGroups && cell < 2.0
                              ? patch_kernels::planGroups(yOfs, pairOfs, n, 2 * w, groups)
                              : 0;
+  // every sample done by the shuffles (a box inside the image): no per-sample loop after them
+  const bool allGroups = groupCount > 0 && std::all_of(groups, groups + groupCount, [](const SampleGroup& g) { return g.ok; });
   // one sampled row, planar Y, Cr (= V), Cb (= U); outside (fill, 128, 128)
   auto sampleRow = [&](int j, int16_t* y, int16_t* cr, int16_t* cb) {
     const int iy = y0 + static_cast<int>(std::floor((j + 0.5) * cell));
@@ -139,6 +192,8 @@ void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallP
     }
     if(groupCount)
       kernel.sampleGroups(row, groups, groupCount, y, cr, cb);
+    if(allGroups)
+      return;
     for(int i = 0; i < n; ++i)
       if(groupCount && groups[i / 8].ok)
         i += 7;  // done by the shuffles
@@ -173,16 +228,15 @@ void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallP
     int16_t avg[3][kSide];
     for(int oy = 0; oy < kSide; ++oy, dst += 3 * kSide)
     {
-      std::memset(sum, 0, sizeof(sum));
       for(int k = 0; k < m; ++k)
       {
         sampleRow(oy * m + k, line[0], line[1], line[2]);
         for(int p = 0; p < 3; ++p)
           switch(m)
           {
-            case 2: addBlocks<2>(line[p], sum[p]); break;
-            case 3: addBlocks<3>(line[p], sum[p]); break;
-            default: addBlocks<4>(line[p], sum[p]); break;
+            case 2: addBlocks<2>(line[p], sum[p], k == 0); break;
+            case 3: addBlocks<3>(line[p], sum[p], k == 0); break;
+            default: addBlocks<4>(line[p], sum[p], k == 0); break;
           }
       }
       for(int p = 0; p < 3; ++p)
@@ -190,8 +244,7 @@ void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallP
           for(int ox = 0; ox < kSide; ++ox)
             avg[p][ox] = static_cast<int16_t>((sum[p][ox] + 2) >> 2);
         else
-          for(int ox = 0; ox < kSide; ++ox)
-            avg[p][ox] = static_cast<int16_t>(std::clamp(roundHalfEven(static_cast<float>(sum[p][ox]) * inv), 0, 255));
+          averageBlocks(sum[p], inv, avg[p]);
       convertRow(avg[0], avg[1], avg[2], dst);
     }
   }
