@@ -33,7 +33,7 @@ add_executable(perception_detector_test detector_test.cpp)
 target_link_libraries(perception_detector_test PRIVATE eeball_perception eeball_framework)
 target_compile_definitions(perception_detector_test PRIVATE EEBALL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../..")
 foreach(c first_accept_ends_frame no_early_exit all_rejected no_candidates invalid_frame above_horizon thresholds
-          batched_and_lazy)
+          batched_and_lazy mirror_check)
   add_test(NAME perception.detector.${c} COMMAND perception_detector_test ${c})
 endforeach()
 

@@ -557,6 +557,81 @@ void thresholds()
     }
   }
 }
+
+// ---------------------------------------------------------------------------
+// 8. mirrorCheck: from the gate on, the mean with the mirror image's confidence decides.
+// ---------------------------------------------------------------------------
+std::string number(float v)
+{
+  char b[32];
+  std::snprintf(b, sizeof(b), "%.9g", static_cast<double>(v));  // round-trips through double to the same float
+  return b;
+}
+
+void mirrorCheck()
+{
+  const Data& d = data();
+  const Frame f = mainFrame();
+  // the expected scores, from the network directly: 0.5f * (patch + mirror image), stage 1 + stage 2 each
+  float single[4], mean[4];
+  for(int i = 0; i < 4; ++i)
+  {
+    const std::uint8_t* patch = f.patches.patches[static_cast<std::size_t>(i)].rgb.data();
+    std::uint8_t m[32 * 32 * 3];
+    for(int y = 0; y < 32; ++y)
+      for(int x = 0; x < 32; ++x)
+        for(int c = 0; c < 3; ++c)
+          m[(y * 32 + x) * 3 + c] = patch[(y * 32 + 31 - x) * 3 + c];
+    single[i] = classify(d.net, patch).r.confidence;
+    mean[i] = 0.5f * (single[i] + classify(d.net, m).r.confidence);  // stage 1 + stage 2 on the mirror image
+  }
+  const std::string on = "mirrorCheck = true\n";
+  {
+    // gate 0: every candidate past the exit is looked at again; threshold 1.0: none accepted
+    Detector det(on + "mirrorGate = 0.0\nmirrorAcceptThreshold = 1.0\n");
+    det.run(f);
+    CHECK(!det.percept().seen && det.percept().status == Status::allRejected);
+    const auto& ds = det.decisions();
+    CHECK(ds.size() == 4);
+    if(ds.size() == 4)
+    {
+      CHECK(ds[0].decision == Decision::earlyExit);
+      for(int i = 1; i < 4; ++i)
+      {
+        CHECK(ds[i].decision == Decision::rejected);
+        CHECK(ds[i].confidence == mean[i]);
+      }
+    }
+  }
+  {
+    // gate 1.0: nothing reaches it, so nothing is accepted even at threshold 0
+    Detector det(on + "mirrorGate = 1.0\nmirrorAcceptThreshold = 0.0\n");
+    det.run(f);
+    CHECK(!det.percept().seen);
+    if(det.decisions().size() == 4)
+      for(int i = 1; i < 4; ++i)
+        CHECK(det.decisions()[i].decision == Decision::rejected && det.decisions()[i].confidence == single[i]);
+  }
+  {
+    // threshold = candidate 2's mean: accepted with that score; one float above it: rejected
+    Detector det(on + "mirrorGate = 0.0\nmirrorAcceptThreshold = " + number(mean[2]) + "\n");
+    det.run(f);
+    const bool firstBelow = mean[1] < mean[2];
+    CHECK(firstBelow);  // the stage-2-rejected patch must stay below the ball's mean, or this tests nothing
+    if(firstBelow && det.decisions().size() == 4)
+    {
+      CHECK(det.decisions()[2].decision == Decision::accepted);
+      CHECK(det.percept().seen && det.percept().confidence == mean[2]);
+      const Direct c2 = classify(d.net, d.tv.patch(d.accepted[0]));
+      checkAccepted(det, f, 2, c2.r, 0.0);  // the centre stays the patch's own
+    }
+    Detector above(on + "mirrorGate = 0.0\nmirrorAcceptThreshold = " +
+                   number(std::nextafter(mean[2], 2.f)) + "\n");
+    above.run(f);
+    if(above.decisions().size() == 4)
+      CHECK(above.decisions()[2].decision == Decision::rejected);
+  }
+}
 }  // namespace
 
 /// Stage 1 in batches and lazily cut patches change nothing but the work: the same decisions and percept
@@ -645,6 +720,8 @@ int main(int argc, char** argv)
     aboveHorizon();
   if(want("thresholds"))
     thresholds();
+  if(want("mirror_check"))
+    mirrorCheck();
   if(want("batched_and_lazy"))
     batchedAndLazy();
   if(!matched)

@@ -46,3 +46,24 @@ def test_the_markdown_report_has_the_equal_fp_table():
     assert "at equal false positives" in md
     assert "| 0 | 0.9000 | 0 | 50.00% | 50.00% |" in md  # only 0.95 above the 0.9 negative
     assert "| 1 | 0.3000 | 1 | 100.00% | 100.00% |" in md
+
+
+def test_mirror_scores_follow_the_detectors_rule():
+    """EarlyExitBallDetector's mirrorCheck in eeball-evaluate: from the gate on, the float32 mean of the
+    patch's and the mirror image's confidence; below the gate a rejection (-1); mirrored() reverses columns."""
+    import numpy as np
+    from eeball.evaluation.evaluate import at_equal_fp, mirror_scores, mirrored
+    conf = np.array([0.2, 0.45, 0.9, 0.7], np.float32)
+    conf_m = np.array([0.99, 0.55, 0.3, 0.7000001], np.float32)
+    score, looked = mirror_scores(conf, conf_m, 0.45)
+    assert looked.tolist() == [False, True, True, True]
+    assert score.dtype == np.float32 and score[0] == -1.0
+    assert score[1] == np.float32(0.5) * (np.float32(0.45) + np.float32(0.55))
+    assert score[2] == np.float32(0.6) and score[3] == np.float32(0.5) * (conf[3] + conf_m[3])
+    p = np.arange(2 * 2 * 3 * 3, dtype=np.uint8).reshape(2, 2, 3, 3)
+    assert (mirrored(p)[:, :, 0] == p[:, :, 2]).all() and (mirrored(mirrored(p)) == p).all()
+    # a float32 score gives a float32 threshold just above the (k+1)-th negative: the same counts
+    label = np.array([0, 0, 1, 1])
+    r = at_equal_fp(label, np.array([0.3, 0.6, 0.61, 0.9], np.float32), np.ones(4, bool), np.zeros(4), (0, 1))
+    assert r["0"]["threshold"] == float(np.nextafter(np.float32(0.6), np.float32(1))) and r["0"]["fp"] == 0
+    assert r["0"]["recall"] == 1.0 and r["1"]["fp"] == 1

@@ -116,6 +116,7 @@ def at_equal_fp(label, score, passed_exit, source, budgets=FP_BUDGETS) -> dict:
     -> {str(k): {"threshold", "fp", "recall", "recall_candidates"}}."""
     label = np.asarray(label).astype(int)
     passed_exit = np.asarray(passed_exit, bool)  # an exited patch is never accepted
+    f32 = np.asarray(score).dtype == np.float32  # the engine's confidences: a threshold the engine can hold
     score = np.asarray(score, np.float64)
     neg = np.sort(score[(label == 0) & passed_exit])[::-1]
     pos = label == 1
@@ -123,7 +124,12 @@ def at_equal_fp(label, score, passed_exit, source, budgets=FP_BUDGETS) -> dict:
     res = {}
     for k in budgets:
         # accepted: score >= threshold, just above the (k+1)-th highest negative that passed the exit
-        t = float(np.nextafter(neg[k], np.inf)) if k < len(neg) else float("-inf")
+        if k >= len(neg):
+            t = float("-inf")
+        elif f32:  # the smallest float32 above the (k+1)-th negative: the same counts, usable as a parameter
+            t = float(np.nextafter(np.float32(neg[k]), np.float32(np.inf)))
+        else:
+            t = float(np.nextafter(neg[k], np.inf))
         acc = passed_exit & (score >= t)
         res[str(k)] = {"threshold": t, "fp": int((acc & (label == 0)).sum()),
                        "recall": float(acc[pos].mean()) if pos.any() else None,
@@ -131,7 +137,22 @@ def at_equal_fp(label, score, passed_exit, source, budgets=FP_BUDGETS) -> dict:
     return res
 
 
-def evaluate_split(d: dict, exit_conf, out, exit_t, accept, timing) -> dict:
+def mirrored(patches: np.ndarray) -> np.ndarray:
+    """The patches with their columns reversed (EarlyExitBallDetector's mirrorCheck)."""
+    return np.ascontiguousarray(patches[:, :, ::-1, :])
+
+
+def mirror_scores(conf: np.ndarray, conf_mirrored: np.ndarray, gate: float):
+    """EarlyExitBallDetector with mirrorCheck: from the gate on, the mean of the patch's and its mirror
+    image's confidence (float32, as the engine adds them); below it the candidate is rejected (score -1).
+    -> (score, looked)."""
+    conf = np.asarray(conf, np.float32)
+    looked = conf >= np.float32(gate)
+    mean = np.float32(0.5) * (conf + np.asarray(conf_mirrored, np.float32))
+    return np.where(looked, mean, np.float32(-1.0)).astype(np.float32), looked
+
+
+def evaluate_split(d: dict, exit_conf, out, exit_t, accept, timing, budgets=FP_BUDGETS, looked=None) -> dict:
     label = d["label"].astype(int)
     res = MET.tables(label, out[:, 0], out[:, 1:3], np.nan_to_num(d["center"]), exit_conf, accept, exit_t)
     cnn, ee = res["cnn"], res["ee_cnn"]
@@ -157,7 +178,8 @@ def evaluate_split(d: dict, exit_conf, out, exit_t, accept, timing) -> dict:
          "center_error_px_mean": cnn["center_error_px_mean"], "center_error_px_std": cnn["center_error_px_std"],
          "patches": int(len(label)), "positives": int(label.sum()), "negatives": int((label == 0).sum()),
          "cnn": cnn, "ee_cnn": ee, "by_source": by_source, "recall_by_visibility": by_vis,
-         "at_equal_fp": at_equal_fp(label, out[:, 0], exit_conf >= exit_t, d["source"])}
+         "at_equal_fp": at_equal_fp(label, out[:, 0], (exit_conf >= exit_t) & (True if looked is None else looked),
+                                    d["source"], budgets)}
     if t1 is not None:
         mean = MET.expected_time(ee["early_exit_rate"], t1, t2)
         r["time_us"] = {"stage1": t1, "stage2": t2, "full_cnn": tf_, "ee_full": t1 + t2, "expected_mean": mean,
@@ -273,13 +295,27 @@ def main(argv=None):
     ap.add_argument("--plots", help="folder for the PNG plots (default: none)")
     ap.add_argument("--report", help="write the markdown tables to this file")
     ap.add_argument("--repeat", type=int, default=25, help="engine timing passes over 4,000 patches (the median pass reported)")
+    ap.add_argument("--budgets", default=",".join(map(str, FP_BUDGETS)),
+                    help="false-positive budgets of at_equal_fp (default 0,1,3,10)")
+    ap.add_argument("--mirror-gate", type=float,
+                    help="evaluate EarlyExitBallDetector's mirrorCheck: from this confidence on, the mean with the "
+                         "mirror image's confidence decides (below it: rejected)")
+    ap.add_argument("--mirror-threshold", type=float,
+                    help="with --mirror-gate: the acceptance threshold on that mean (default: the model's)")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
     model = Path(a.model)
     exit_t, accept = thresholds_of(model)
+    budgets = tuple(int(b) for b in a.budgets.split(","))
+    if a.mirror_threshold is not None and a.mirror_gate is None:
+        sys.exit("--mirror-threshold needs --mirror-gate")
+    if a.mirror_gate is not None and a.mirror_threshold is not None:
+        accept = a.mirror_threshold
     splits = {"training": ["train", "calib"], "validation": ["val"]}
     res = {"model": str(model), "backend": a.backend, "dataset": str(a.dataset), "exit_threshold": exit_t,
            "accept_threshold": accept}
+    if a.mirror_gate is not None:
+        res["mirror"] = {"gate": a.mirror_gate, "accept_threshold_on_mean": accept}
     timing = None
     for name in a.splits.split(","):
         d = D.concat([D.load_split(a.dataset, s) for s in splits[name]
@@ -294,7 +330,16 @@ def main(argv=None):
                 exe = engine_binary(build=False)
                 timing = (infer_engine(model, d["patches"][:4000], repeat=a.repeat)[2]
                           if exe and has_engine_files(model) else keras_timing(model))
-        res[name] = evaluate_split(d, e, out, exit_t, accept, timing)
+        looked = None
+        if a.mirror_gate is not None:
+            em, om = (infer_engine(model, mirrored(d["patches"]))[:2] if a.backend == "engine"
+                      else infer_keras(model, mirrored(d["patches"])))
+            score, looked = mirror_scores(out[:, 0], om[:, 0], a.mirror_gate)
+            out = out.copy()
+            out[:, 0] = score  # the centre stays the patch's own (as the detector reports it)
+        res[name] = evaluate_split(d, e, out, exit_t, accept, timing, budgets, looked)
+        if looked is not None:
+            res[name]["mirror_looked_share"] = float(looked.mean())
         res[name]["class_table"] = D.class_table(d)
         if name == "validation" and a.plots:
             res["plots"] = plots(Path(a.plots), d, e, out, exit_t, accept)

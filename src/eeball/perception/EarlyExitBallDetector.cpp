@@ -39,7 +39,22 @@ void EarlyExitBallDetector::init()
   network_ = sharedNetwork(eeball::framework::dataPath(stage1Model), eeball::framework::dataPath(stage2Model), level);
   accept_ = acceptThreshold >= 0 ? static_cast<float>(acceptThreshold) : network_->acceptThreshold();
   exit_ = exitThreshold >= 0 ? static_cast<float>(exitThreshold) : network_->exitThreshold();
+  mirrorGate_ = static_cast<float>(mirrorGate);
+  mirrorAccept_ = mirrorAcceptThreshold >= 0 ? static_cast<float>(mirrorAcceptThreshold) : accept_;
 }
+
+namespace
+{
+/// A 32x32 RGB patch with its columns reversed.
+void mirror(const uint8_t* patch, uint8_t* out)
+{
+  constexpr int side = 32;
+  for(int y = 0; y < side; ++y)
+    for(int x = 0; x < side; ++x)
+      for(int c = 0; c < 3; ++c)
+        out[(y * side + x) * 3 + c] = patch[(y * side + side - 1 - x) * 3 + c];
+}
+}  // namespace
 
 void EarlyExitBallDetector::update(BallPercept& percept)
 {
@@ -95,12 +110,23 @@ void EarlyExitBallDetector::update(BallPercept& percept)
       }
       else
         r = network_->full(patches.pixels(i).data(), scratch_);
-      d.confidence = r.confidence;
+      // with mirrorCheck: the mean with the mirror image's confidence, from the gate on (below it, or
+      // NaN, the candidate is rejected)
+      float score = r.confidence;
+      const bool looked = mirrorCheck && r.confidence >= mirrorGate_;
+      if(looked)
+      {
+        mirror(patches.pixels(i).data(), mirrored_.data());
+        network_->stage1(mirrored_.data(), scratch_);  // stage 1 + stage 2, as the patch itself went
+        score = 0.5f * (r.confidence + network_->stage2(scratch_).confidence);
+      }
+      const float accept = mirrorCheck ? mirrorAccept_ : accept_;
+      d.confidence = score;
       d.ballX = patch.toImageX(r.x);
       d.ballY = patch.toImageY(r.y);
-      percept.confidence = std::max(percept.confidence, r.confidence);
+      percept.confidence = std::max(percept.confidence, score);
       d.decision = Decision::rejected;
-      if(!(r.confidence >= accept_))  // also rejects a NaN confidence
+      if(!(score >= accept) || (mirrorCheck && !looked))  // also rejects a NaN confidence
         continue;
       // A ball must lie on the ground in front of the camera: above the horizon it cannot be one.
       const auto onGround = camera.imageToPlane(d.ballX, d.ballY, ballRadius);
@@ -110,7 +136,7 @@ void EarlyExitBallDetector::update(BallPercept& percept)
       d.decision = Decision::accepted;
       percept.seen = true;
       percept.status = BallPercept::Status::seen;
-      percept.confidence = r.confidence;
+      percept.confidence = score;
       percept.positionInImage = {d.ballX, d.ballY};
       percept.radiusInImage = radius ? static_cast<float>(*radius) : candidates[i].radius;
       percept.positionOnField = onGround->head<2>();

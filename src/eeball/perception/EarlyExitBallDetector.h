@@ -7,6 +7,11 @@
 // ball centre is mapped back through the patch transform, the radius comes
 // from the camera geometry at that position, and the ball is projected onto
 // the plane z = ballRadius to give its position relative to the robot.
+// With mirrorCheck, a candidate whose confidence reaches mirrorGate is scored
+// again on its mirror image (columns reversed: a ball is symmetric, a robot's
+// foot seen from one side mostly is not) and accepted when the mean of the two
+// confidences reaches mirrorAcceptThreshold; below the gate it is rejected. One
+// more full pass per candidate that comes close, i.e. about one per frame.
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -36,6 +41,9 @@ MODULE(EarlyExitBallDetector,
   PARAMETER(int, stage1Batch, 8, 1, 64),                // largest stage-1 batch (1: one candidate at a time)
   PARAMETER(double, acceptThreshold, -1.0, -1.0, 1.0),  // < 0: the threshold stored in the model file
   PARAMETER(double, exitThreshold, -1.0, -1.0, 1.0),    // < 0: the threshold stored in the model file
+  PARAMETER(bool, mirrorCheck, false),                  // a second look at the mirrored patch (below)
+  PARAMETER(double, mirrorGate, 0.45, 0.0, 1.0),        // confidence from which the mirror image is scored
+  PARAMETER(double, mirrorAcceptThreshold, -1.0, -1.0, 1.0),  // on the mean of the two; < 0: acceptThreshold's
   PARAMETER(double, ballRadius, 0.05, 0.01, 1.0));      // m (SPL ball: 100 mm diameter)
 
 class EarlyExitBallDetector : public EarlyExitBallDetectorBase
@@ -55,5 +63,8 @@ private:
   std::array<const uint8_t*, 64> batchPatches_{};
   float accept_ = 0.5f;
   float exit_ = 0.5f;
+  float mirrorGate_ = 0.45f;
+  float mirrorAccept_ = 0.5f;
+  alignas(32) std::array<uint8_t, 32 * 32 * 3> mirrored_{};  ///< the mirror image of the patch looked at again
   BallCandidateDecisions decisions_;  ///< filled during update(BallPercept&), handed over after
 };
