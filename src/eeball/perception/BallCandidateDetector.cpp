@@ -20,21 +20,22 @@ float fit(float ratio, float sigma = 0.35f)
 }
 }  // namespace
 
-BallCandidateDetector::Extent BallCandidateDetector::scan(int x, int y, bool horizontal, int limit, int step,
-                                                          int stopPx) const
+/// Compiled once per direction: along a row the pixel pair moves, along a column the row.
+template<bool H>
+BallCandidateDetector::Extent BallCandidateDetector::scanAlong(const Image& image, const FieldColor& color, int x, int y,
+                                                               int limit, int step, int stopPx)
 {
   Extent e;
-  const int w = image->width(), h = image->height();
-  const int start = horizontal ? x : y;
-  const int size = horizontal ? w : h;
-  const FieldColor fc = *color;  // a local copy: the thresholds stay in registers
-  // addressing fixed once: along a row the pixel pair moves, along a column the row
-  const uint8_t* base = image->yuyv.data;
-  const size_t rowStep = image->yuyv.step[0];
-  auto cls = [&, base, rowStep](int p) {
-    const int px = horizontal ? p : x, py = horizontal ? y : p;
-    const uint8_t* pair = base + static_cast<size_t>(py) * rowStep + 4 * (px >> 1);
-    return static_cast<uint8_t>(fc.classify(pair[(px & 1) << 1], pair[1], pair[3]));
+  const int start = H ? x : y;
+  const int size = H ? image.width() : image.height();
+  const FieldColor fc = color;  // a local copy: the thresholds stay in registers
+  const size_t rowStep = image.yuyv.step[0];
+  // H: the row's first byte, pixel p's pair at 4 * (p >> 1); else: column x's pair in row 0, row p at p * rowStep
+  const uint8_t* line = H ? image.yuyv.data + static_cast<size_t>(y) * rowStep : image.yuyv.data + 4 * (x >> 1);
+  const int yByte = H ? 0 : (x & 1) << 1;
+  auto cls = [&](int p) {
+    const uint8_t* pair = H ? line + 4 * (p >> 1) : line + static_cast<size_t>(p) * rowStep;
+    return static_cast<uint8_t>(fc.classify(pair[H ? (p & 1) << 1 : yByte], pair[1], pair[3]));
   };
   const int stopNeed = std::max(2, (stopPx + step - 1) / step);
   for(int dir = -1; dir <= 1; dir += 2)
@@ -83,6 +84,13 @@ BallCandidateDetector::Extent BallCandidateDetector::scan(int x, int y, bool hor
     }
   }
   return e;
+}
+
+BallCandidateDetector::Extent BallCandidateDetector::scan(int x, int y, bool horizontal, int limit, int step,
+                                                          int stopPx) const
+{
+  return horizontal ? scanAlong<true>(*image, *color, x, y, limit, step, stopPx)
+                    : scanAlong<false>(*image, *color, x, y, limit, step, stopPx);
 }
 
 void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/, std::optional<double> radiusHere)

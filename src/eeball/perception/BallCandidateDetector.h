@@ -85,6 +85,8 @@ private:
     int nonField = 0, whiteDark = 0;
   };
   Extent scan(int x, int y, bool horizontal, int limit, int step, int stopPx) const;
+  template<bool H>
+  static Extent scanAlong(const Image& image, const FieldColor& color, int x, int y, int limit, int step, int stopPx);
   /// radiusHere: the expected radius at (x, yc) when the caller has it (the same bits as
   /// camera->expectedBallRadius(x, yc))
   void tryHypothesis(float x, float yc, bool cutBottom, std::optional<double> radiusHere = std::nullopt);
