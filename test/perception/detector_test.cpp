@@ -604,6 +604,36 @@ void mirrorCheck()
     }
   }
   {
+    // gate at the model's accept threshold: candidate 1 (stage-2-rejected) stays below it and keeps its own
+    // confidence, candidate 2 (a ball) is looked at again
+    Detector det(on + "mirrorGate = " + number(d.net.acceptThreshold()) + "\nmirrorAcceptThreshold = 1.0\n");
+    det.run(f);
+    if(det.decisions().size() == 4)
+    {
+      CHECK(det.decisions()[1].decision == Decision::rejected && det.decisions()[1].confidence == single[1]);
+      CHECK(det.decisions()[2].decision == Decision::rejected && det.decisions()[2].confidence == mean[2]);
+    }
+  }
+  {
+    // without the exit the patch and its mirror image both take the full CNN
+    float fullMean[4];
+    for(int i = 0; i < 4; ++i)
+    {
+      const std::uint8_t* patch = f.patches.patches[static_cast<std::size_t>(i)].rgb.data();
+      std::uint8_t m[32 * 32 * 3];
+      for(int y = 0; y < 32; ++y)
+        for(int x = 0; x < 32; ++x)
+          for(int c = 0; c < 3; ++c)
+            m[(y * 32 + x) * 3 + c] = patch[(y * 32 + 31 - x) * 3 + c];
+      fullMean[i] = 0.5f * (classify(d.net, patch).full.confidence + classify(d.net, m).full.confidence);
+    }
+    Detector det(on + "useEarlyExit = false\nmirrorGate = 0.0\nmirrorAcceptThreshold = 1.0\n");
+    det.run(f);
+    if(det.decisions().size() == 4)
+      for(int i = 0; i < 4; ++i)
+        CHECK(det.decisions()[i].decision == Decision::rejected && det.decisions()[i].confidence == fullMean[i]);
+  }
+  {
     // gate 1.0: nothing reaches it, so nothing is accepted even at threshold 0
     Detector det(on + "mirrorGate = 1.0\nmirrorAcceptThreshold = 0.0\n");
     det.run(f);

@@ -60,6 +60,8 @@ def test_mirror_scores_follow_the_detectors_rule():
     assert score.dtype == np.float32 and score[0] == -1.0
     assert score[1] == np.float32(0.5) * (np.float32(0.45) + np.float32(0.55))
     assert score[2] == np.float32(0.6) and score[3] == np.float32(0.5) * (conf[3] + conf_m[3])
+    nan_score, nan_looked = mirror_scores(np.array([np.nan], np.float32), np.array([0.9], np.float32), 0.45)
+    assert not nan_looked[0] and nan_score[0] == -1.0  # a NaN confidence is never looked at again (nor accepted)
     p = np.arange(2 * 2 * 3 * 3, dtype=np.uint8).reshape(2, 2, 3, 3)
     assert (mirrored(p)[:, :, 0] == p[:, :, 2]).all() and (mirrored(mirrored(p)) == p).all()
     # a float32 score gives a float32 threshold just above the (k+1)-th negative: the same counts

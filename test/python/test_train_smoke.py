@@ -140,8 +140,11 @@ def test_recalibration_on_a_stand_alone_split(pipeline):
     d = D.load_split(cal, "val")
     e, o, _ = EV.infer_engine(models, d["patches"])
     neg, pos = d["label"] == 0, d["label"] == 1
-    assert r["accept_threshold"] > o[neg, 0].max() and r["accept_threshold"] <= 1.0   # no negative accepted
-    assert not (o[neg, 0] >= r["accept_threshold"]).any()
+    from eeball.training import calibrate as C
+    # eeball-train's rules on this split: just above the hardest negative; the largest exit within 0.3 points
+    assert r["accept_threshold"] == C.acceptance_threshold(o[:, 0], d["label"].astype(int))
+    assert r["accept_threshold"] > o[neg, 0].max() and r["accept_threshold"] <= 1.0
+    assert r["exit_threshold"] == C.exit_threshold(e, o[:, 0], d["label"].astype(int), r["accept_threshold"], 0.003)[0]
     tp = pos & (o[:, 0] >= r["accept_threshold"])
     assert 100 * (tp & (e < r["exit_threshold"])).sum() / pos.sum() <= 0.3 + 1e-9  # the exit's recall cost
     assert r["calibration_split"]["seed"] == 961 and r["previous"]["accept_threshold"] == pytest.approx(

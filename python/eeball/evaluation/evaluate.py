@@ -339,7 +339,8 @@ def main(argv=None):
             out[:, 0] = score  # the centre stays the patch's own (as the detector reports it)
         res[name] = evaluate_split(d, e, out, exit_t, accept, timing, budgets, looked)
         if looked is not None:
-            res[name]["mirror_looked_share"] = float(looked.mean())
+            # the patches the detector looks at again: past the exit and at the gate
+            res[name]["mirror_looked_share"] = float((looked & (e >= exit_t)).mean())
         res[name]["class_table"] = D.class_table(d)
         if name == "validation" and a.plots:
             res["plots"] = plots(Path(a.plots), d, e, out, exit_t, accept)

@@ -254,7 +254,7 @@ def main(argv=None):
         n_train = int(round((a.frames or 0) * a.train_fraction))
         n_train += n_train % 2  # whole scenes (top + bottom)
         n_val = a.val_frames or a.frames - n_train
-        if a.only_val and (out / "manifest.json").is_file():  # a new DIR holds just this split
+        if a.only_val and (out / "manifest.json").is_file():  # keep DIR's other splits (a new DIR: this one only)
             old = json.loads((out / "manifest.json").read_text())
             manifest = {**old, "splits": {k: v for k, v in old["splits"].items() if k != "val"},
                         "shards": {k: v for k, v in old["shards"].items() if k != "val"}}

@@ -117,8 +117,14 @@ void EarlyExitBallDetector::update(BallPercept& percept)
       if(looked)
       {
         mirror(patches.pixels(i).data(), mirrored_.data());
-        network_->stage1(mirrored_.data(), scratch_);  // stage 1 + stage 2, as the patch itself went
-        score = 0.5f * (r.confidence + network_->stage2(scratch_).confidence);
+        // the mirror image goes the way the patch went: stage 1 + stage 2, or the full CNN without the exit
+        if(useEarlyExit)
+        {
+          network_->stage1(mirrored_.data(), scratch_);
+          score = 0.5f * (r.confidence + network_->stage2(scratch_).confidence);
+        }
+        else
+          score = 0.5f * (r.confidence + network_->full(mirrored_.data(), scratch_).confidence);
       }
       const float accept = mirrorCheck ? mirrorAccept_ : accept_;
       d.confidence = score;

@@ -11,7 +11,8 @@
 // again on its mirror image (columns reversed: a ball is symmetric, a robot's
 // foot seen from one side mostly is not) and accepted when the mean of the two
 // confidences reaches mirrorAcceptThreshold; below the gate it is rejected. One
-// more full pass per candidate that comes close, i.e. about one per frame.
+// more pass per candidate that comes close (0.38 per camera frame on the
+// simulator's calibration frames, README "Operating point").
 #include <array>
 #include <cstdint>
 #include <memory>

@@ -112,7 +112,7 @@ template<int M> inline void addBlocks(const int16_t* line, int* sum, bool first)
 /// cvRound(float): round to nearest, ties to even (the current rounding mode), as saturate_cast<uchar>(float)
 inline int roundHalfEven(float v)
 {
-#if defined(__SSE__) || defined(_M_X64)
+#if defined(__SSE2__) || defined(_M_X64)
   return _mm_cvtss_si32(_mm_set_ss(v));
 #else
   return static_cast<int>(std::lrint(v));

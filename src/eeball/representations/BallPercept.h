@@ -18,7 +18,7 @@ struct BallPercept
   Eigen::Vector2f positionInImage = Eigen::Vector2f::Zero();  ///< ball centre, pixels
   float radiusInImage = 0.f;                                  ///< pixels
   Eigen::Vector2d positionOnField = Eigen::Vector2d::Zero();  ///< robot-relative ground position, metres
-  float confidence = 0.f;          ///< of the accepted candidate, else the best one
+  float confidence = 0.f;          ///< of the accepted candidate, else the best one (BallCandidateDecision::confidence)
   int candidates = 0;              ///< produced for this frame
   int candidatesTried = 0;         ///< looked at by the CNN before it stopped
   int earlyExits = 0;              ///< of those, rejected after stage 1
