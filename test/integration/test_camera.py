@@ -190,8 +190,11 @@ def test_video_with_pose_from_robot_state(sim_dir, tmp_path, pose_in_image):
     try:
         time.sleep(0.3)
         n0 = len(client.messages("BALL_PERCEPT"))
+        # the states come from a Python thread at 100 Hz, which a loaded 2-core machine can stall past the
+        # default 30 ms (a frame then counts as state_stale and is not published, as it should be); this
+        # test is about the pose (stale and missing states: the RobotStateBuffer tests and the test below)
         r, s = run_camera("--video", video, "--camera", "top", "--pose-from-robot-state", "--as-fast-as-possible",
-                          "--first-frame-id", 40000)
+                          "--first-frame-id", 40000, "--state-max-age-ms", 250)
         assert r.returncode == 0, r.stderr
         assert s["published"] == n and s["state_rejects"] == {} and s["robot_states"] > 0, s
         assert wait_for(lambda: len(client.messages("BALL_PERCEPT")) >= n0 + n, timeout=10), log.read_text()
