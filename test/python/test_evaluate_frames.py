@@ -110,3 +110,24 @@ def test_confusion_is_the_shared_rule():
     assert (c["tp"], c["fn"], c["fp"], c["tn"], c["uncounted_accepts"], c["uncounted_misses"]) == (1, 2, 2, 1, 1, 1)
     assert c["positives"] == 3 and c["frames"] == 7
     assert c["recall"] == pytest.approx(1 / 3) and c["precision"] == pytest.approx(1 / 3)
+
+
+def test_detector_parameters_go_into_a_copy_of_the_candidate_config(tmp_path, monkeypatch):
+    """--detector KEY=VALUE: the candidate stage's config with an [parameters.EarlyExitBallDetector] section
+    (the file itself untouched); a base config that has that section already is refused."""
+    import tomllib
+    from eeball import paths
+    base = paths.config_dir() / "perception" / "candidates.toml"
+    before = base.read_text()
+    f = ef.detector_config({"mirrorCheck": "true", "mirrorGate": "0.45"}, tmp_path)
+    cfg = tomllib.loads(f.read_text())
+    assert cfg["parameters"]["EarlyExitBallDetector"] == {"mirrorCheck": True, "mirrorGate": 0.45}
+    assert cfg["providers"] == tomllib.loads(before)["providers"] and base.read_text() == before
+    fake = tmp_path / "root" / "config" / "perception"
+    fake.mkdir(parents=True)
+    (fake / "candidates.toml").write_text(before + "\n[parameters.EarlyExitBallDetector]\nlevel = 'auto'\n")
+    monkeypatch.setattr(paths, "config_dir", lambda: tmp_path / "root" / "config")
+    with pytest.raises(SystemExit, match="has its own"):
+        ef.detector_config({"mirrorCheck": "true"}, tmp_path)
+    with pytest.raises(SystemExit):
+        ef.main(["--seed", "1", "--detector", "mirrorCheck"])  # not KEY=VALUE

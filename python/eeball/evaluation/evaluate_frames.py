@@ -191,7 +191,21 @@ def model_files(models: Path) -> dict:
     return out
 
 
-def run(seed: int, frames: int, models: Path | None, workers: int, sim_dir: Path | None = None) -> dict:
+def detector_config(params: dict[str, str], folder: Path) -> Path:
+    """The candidate stage's config (config/perception/candidates.toml) with [parameters.EarlyExitBallDetector]
+    set to params (TOML values as written, e.g. {"mirrorCheck": "true"}), written into folder."""
+    base = (paths.config_dir() / "perception" / "candidates.toml").read_text()
+    if "[parameters.EarlyExitBallDetector]" in base:
+        raise SystemExit("evaluate_frames: candidates.toml has its own [parameters.EarlyExitBallDetector]; "
+                         "--detector cannot add to it")
+    f = folder / "candidates_detector.toml"
+    f.write_text(base.rstrip("\n") + "\n\n[parameters.EarlyExitBallDetector]\n" +
+                 "".join(f"{k} = {v}\n" for k, v in params.items()))
+    return f
+
+
+def run(seed: int, frames: int, models: Path | None, workers: int, sim_dir: Path | None = None,
+        detector: dict[str, str] | None = None) -> dict:
     data = sim_dir or cache_dir(seed)
     t0 = time.time()
     render(seed, frames, data, workers)
@@ -200,6 +214,8 @@ def run(seed: int, frames: int, models: Path | None, workers: int, sim_dir: Path
     if models:
         cmd += ["--models", str(models)]
     with tempfile.TemporaryDirectory(prefix="evaluate_frames_") as tmp:
+        if detector:
+            cmd += ["--config", str(detector_config(detector, Path(tmp)))]
         out = Path(tmp) / "percepts.jsonl"
         r = subprocess.run(cmd + ["--out", str(out)], capture_output=True, text=True)
         if r.returncode != 0:
@@ -217,7 +233,7 @@ def run(seed: int, frames: int, models: Path | None, workers: int, sim_dir: Path
                         "percept": p})
     res = evaluate(records)
     return {"seed": seed, "scenes": frames, **res,
-            "models": model_files(models or paths.models_dir()),
+            "models": model_files(models or paths.models_dir()), "detector_parameters": detector or {},
             "criterion": {"min_visible_fraction": MIN_VISIBILITY, "min_radius_px": MIN_RADIUS,
                           "match_px": "max(radius, 4)"},
             "cpu": cpu_model(platform.processor() or "unknown"), "render_s": round(t1 - t0, 1), "perception_s": round(time.time() - t1, 1)}
@@ -247,11 +263,21 @@ def main(argv=None) -> int:
     ap.add_argument("--json", action="store_true", help="one JSON object on stdout")
     ap.add_argument("--workers", type=int, default=2, help="render processes")
     ap.add_argument("--sim", type=Path, help="use / render into this folder instead of the cache under data/")
+    ap.add_argument("--detector", action="append", default=[], metavar="KEY=VALUE",
+                    help="an EarlyExitBallDetector parameter for this run, e.g. mirrorCheck=true (repeatable)")
     args = ap.parse_args(argv)
-    res = run(args.seed, args.frames, args.models.resolve() if args.models else None, args.workers, args.sim)
+    detector = {}
+    for kv in args.detector:
+        k, sep, v = kv.partition("=")
+        if not sep or not k.strip() or not v.strip():
+            ap.error(f"--detector {kv!r}: expected KEY=VALUE")
+        detector[k.strip()] = v.strip()
+    res = run(args.seed, args.frames, args.models.resolve() if args.models else None, args.workers, args.sim,
+              detector or None)
     cmd = ["eeball-evaluate-frames", "--seed", str(args.seed), "--frames", str(args.frames)]
     if args.models:
         cmd += ["--models", str(args.models)]
+    cmd += [f"--detector {k}={v}" for k, v in detector.items()]
     res = {"command": " ".join(cmd), **res}
     if args.json:
         print(json.dumps(res))
