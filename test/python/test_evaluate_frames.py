@@ -131,3 +131,16 @@ def test_detector_parameters_go_into_a_copy_of_the_candidate_config(tmp_path, mo
         ef.detector_config({"mirrorCheck": "true"}, tmp_path)
     with pytest.raises(SystemExit):
         ef.main(["--seed", "1", "--detector", "mirrorCheck"])  # not KEY=VALUE
+
+
+def test_a_message_counts_by_the_exact_visible_fraction():
+    """sim_ground_truth_t carries visible_fraction: a ball 10 % visible, which the quantised visibility
+    shows as 0.25, does not count from the message either (the demo counts as the evaluation does)."""
+    spl = pytest.importorskip("spl")
+    from eeball.evaluation.matching import visible_share
+    m = spl.sim_ground_truth_t()
+    m.ball_visible, m.radius_px, m.visibility, m.visible_fraction = True, 6.0, 0.25, 0.1
+    g = spl.sim_ground_truth_t.decode(m.encode())
+    assert visible_share(g) == pytest.approx(0.1) and not detectable(g)
+    m.visible_fraction = 0.3
+    assert detectable(spl.sim_ground_truth_t.decode(m.encode()))

@@ -348,6 +348,7 @@ def test_lcm_messages_memq():
     assert np.array_equal(yuv.yuyv_to_rgb(im.data, 320, 240), f.rgb)
     assert list(im.rotation) == pytest.approx(f.fields["rotation"])
     assert g.visibility == f.gt["visibility"] and g.scenario == "random"
+    assert g.visible_fraction == pytest.approx(f.gt["visible_fraction"], abs=1e-6)  # float32 in the message
 
 
 def test_publish_cli_stops_after_frames():

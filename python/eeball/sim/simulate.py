@@ -199,6 +199,7 @@ def make_messages(spl, frame, camera: int, frame_id: int, utime: int, scenario: 
     gt.radius_px = float(g["radius"])
     gt.bbox = [float(v) for v in g["bbox"]]
     gt.visibility = float(g["visibility"])
+    gt.visible_fraction = float(g.get("visible_fraction", g["visibility"]))
     gt.concealed = bool(g["concealed"])
     gt.ball_robot = [float(v) for v in g["ball_robot"]]
     gt.ball_velocity = [float(v) for v in g["ball_velocity"]]
