@@ -91,6 +91,20 @@ __attribute__((target("ssse3"))) void horizontalSsse3(const int16_t* line, const
 /// convertRowScalar in 8-pixel int16 vectors: each product sum in int32 by pmaddwd (with the
 /// rounding constant as a second pair), >> 14, plus Y, saturated to bytes (= the clamp), then
 /// interleaved to RGB by byte shuffles.
+/// The convert rows' interleave: 16 pixels' r, g, b bytes -> 48 bytes, output byte p taking channel
+/// p % 3 of pixel p / 3: [output block][channel][byte] pshufb masks.
+constexpr auto kInterleaveMasks = [] {
+  std::array<std::array<std::array<uint8_t, 16>, 3>, 3> m{};
+  for(int b = 0; b < 3; ++b)
+    for(int c = 0; c < 3; ++c)
+      for(int k = 0; k < 16; ++k)
+      {
+        const int p = 16 * b + k;
+        m[b][c][k] = p % 3 == c ? static_cast<uint8_t>(p / 3) : 0x80;
+      }
+  return m;
+}();
+
 __attribute__((target("ssse3"))) void convertRowSsse3(const int16_t* y, const int16_t* cr, const int16_t* cb,
                                                      uint8_t* out)
 {
@@ -125,18 +139,7 @@ __attribute__((target("ssse3"))) void convertRowSsse3(const int16_t* y, const in
     planes[1][k / 16] = _mm_packus_epi16(g16[0], g16[1]);
     planes[2][k / 16] = _mm_packus_epi16(b16[0], b16[1]);
   }
-  // 16 pixels -> 48 bytes: output byte p takes channel p % 3 of pixel p / 3
-  static constexpr auto masks = [] {
-    std::array<std::array<std::array<uint8_t, 16>, 3>, 3> m{};  // [output block][channel][byte]
-    for(int b = 0; b < 3; ++b)
-      for(int c = 0; c < 3; ++c)
-        for(int k = 0; k < 16; ++k)
-        {
-          const int p = 16 * b + k;
-          m[b][c][k] = p % 3 == c ? static_cast<uint8_t>(p / 3) : 0x80;
-        }
-    return m;
-  }();
+  const auto& masks = kInterleaveMasks;
   for(int half16 = 0; half16 < 2; ++half16)
     for(int b = 0; b < 3; ++b)
     {
@@ -236,6 +239,50 @@ __attribute__((target("avx2"))) void horizontalAvx2(const int16_t* line, const P
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(hor + h), _mm256_packs_epi32(lo, hi));
   }
 }
+/// convertRowSsse3 with 16 pixels per vector: the same products and rounding; the two 16-pixel
+/// halves of the row in the two 128-bit lanes for the interleave (pshufb works within a lane).
+__attribute__((target("avx2"))) void convertRowAvx2(const int16_t* y, const int16_t* cr, const int16_t* cb,
+                                                   uint8_t* out)
+{
+  const __m256i c128 = _mm256_set1_epi16(128), one = _mm256_set1_epi16(1);
+  const __m256i wr = _mm256_set1_epi32((8192 << 16) | 22987);
+  const __m256i wb = _mm256_set1_epi32((8192 << 16) | 29049);
+  const __m256i wg = _mm256_set1_epi32(static_cast<int>((static_cast<uint32_t>(-11698 & 0xffff) << 16) |
+                                                        static_cast<uint32_t>(-5636 & 0xffff)));
+  const __m256i half = _mm256_set1_epi32(8192);
+  __m256i r16[2], g16[2], b16[2];
+  for(int q = 0; q < 2; ++q)  // pixels 16 q .. 16 q + 15
+  {
+    const int i = 16 * q;
+    const __m256i Y = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(y + i));
+    const __m256i vr = _mm256_sub_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(cr + i)), c128);
+    const __m256i vb = _mm256_sub_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(cb + i)), c128);
+    // unpack and pack work within lanes, so the pack restores the pixel order the unpacks split
+    const __m256i dr = _mm256_packs_epi32(_mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpacklo_epi16(vr, one), wr), 14),
+                                          _mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpackhi_epi16(vr, one), wr), 14));
+    const __m256i db = _mm256_packs_epi32(_mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpacklo_epi16(vb, one), wb), 14),
+                                          _mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpackhi_epi16(vb, one), wb), 14));
+    const __m256i dg = _mm256_packs_epi32(
+        _mm256_srai_epi32(_mm256_add_epi32(_mm256_madd_epi16(_mm256_unpacklo_epi16(vb, vr), wg), half), 14),
+        _mm256_srai_epi32(_mm256_add_epi32(_mm256_madd_epi16(_mm256_unpackhi_epi16(vb, vr), wg), half), 14));
+    r16[q] = _mm256_add_epi16(Y, dr);
+    g16[q] = _mm256_add_epi16(Y, dg);
+    b16[q] = _mm256_add_epi16(Y, db);
+  }
+  // packus interleaves the lanes of its two inputs: 0xD8 puts pixels 0-15 in the low lane, 16-31 in the high
+  const __m256i planes[3] = {_mm256_permute4x64_epi64(_mm256_packus_epi16(r16[0], r16[1]), 0xD8),
+                             _mm256_permute4x64_epi64(_mm256_packus_epi16(g16[0], g16[1]), 0xD8),
+                             _mm256_permute4x64_epi64(_mm256_packus_epi16(b16[0], b16[1]), 0xD8)};
+  for(int b = 0; b < 3; ++b)
+  {
+    __m256i v = _mm256_setzero_si256();
+    for(int c = 0; c < 3; ++c)
+      v = _mm256_or_si256(v, _mm256_shuffle_epi8(planes[c], _mm256_broadcastsi128_si256(_mm_loadu_si128(
+                                                                reinterpret_cast<const __m128i*>(kInterleaveMasks[b][c].data())))));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 16 * b), _mm256_castsi256_si128(v));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(out + 48 + 16 * b), _mm256_extracti128_si256(v, 1));
+  }
+}
 #endif
 
 }  // namespace
@@ -278,7 +325,7 @@ const std::vector<KernelSet>& available()
 #endif
 #if defined(EEBALL_PATCH_AVX2_CLONE) && defined(__x86_64__)
     if(__builtin_cpu_supports("avx2"))
-      k.push_back({"avx2", sampleContiguousSsse3, sampleGroupsSsse3, horizontalAvx2, convertRowSsse3});
+      k.push_back({"avx2", sampleContiguousSsse3, sampleGroupsSsse3, horizontalAvx2, convertRowAvx2});
 #endif
     return k;
   }();
