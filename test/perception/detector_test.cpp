@@ -4,6 +4,7 @@
 // stage-2-rejected, accepted), so the expectations follow whatever weights are
 // shipped instead of hard-coded numbers.
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <cstring>
@@ -568,6 +569,17 @@ std::string number(float v)
   return b;
 }
 
+/// A 32x32 RGB patch with its columns reversed (written here independently of the detector's).
+std::array<std::uint8_t, 32 * 32 * 3> mirrored(const std::uint8_t* patch)
+{
+  std::array<std::uint8_t, 32 * 32 * 3> m{};
+  for(int y = 0; y < 32; ++y)
+    for(int x = 0; x < 32; ++x)
+      for(int c = 0; c < 3; ++c)
+        m[static_cast<std::size_t>((y * 32 + x) * 3 + c)] = patch[(y * 32 + 31 - x) * 3 + c];
+  return m;
+}
+
 void mirrorCheck()
 {
   const Data& d = data();
@@ -577,13 +589,8 @@ void mirrorCheck()
   for(int i = 0; i < 4; ++i)
   {
     const std::uint8_t* patch = f.patches.patches[static_cast<std::size_t>(i)].rgb.data();
-    std::uint8_t m[32 * 32 * 3];
-    for(int y = 0; y < 32; ++y)
-      for(int x = 0; x < 32; ++x)
-        for(int c = 0; c < 3; ++c)
-          m[(y * 32 + x) * 3 + c] = patch[(y * 32 + 31 - x) * 3 + c];
     single[i] = classify(d.net, patch).r.confidence;
-    mean[i] = 0.5f * (single[i] + classify(d.net, m).r.confidence);  // stage 1 + stage 2 on the mirror image
+    mean[i] = 0.5f * (single[i] + classify(d.net, mirrored(patch).data()).r.confidence);  // stage 1 + 2 on each
   }
   const std::string on = "mirrorCheck = true\n";
   {
@@ -620,12 +627,7 @@ void mirrorCheck()
     for(int i = 0; i < 4; ++i)
     {
       const std::uint8_t* patch = f.patches.patches[static_cast<std::size_t>(i)].rgb.data();
-      std::uint8_t m[32 * 32 * 3];
-      for(int y = 0; y < 32; ++y)
-        for(int x = 0; x < 32; ++x)
-          for(int c = 0; c < 3; ++c)
-            m[(y * 32 + x) * 3 + c] = patch[(y * 32 + 31 - x) * 3 + c];
-      fullMean[i] = 0.5f * (classify(d.net, patch).full.confidence + classify(d.net, m).full.confidence);
+      fullMean[i] = 0.5f * (classify(d.net, patch).full.confidence + classify(d.net, mirrored(patch).data()).full.confidence);
     }
     Detector det(on + "useEarlyExit = false\nmirrorGate = 0.0\nmirrorAcceptThreshold = 1.0\n");
     det.run(f);
