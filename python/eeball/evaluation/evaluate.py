@@ -153,6 +153,8 @@ def mirror_scores(conf: np.ndarray, conf_mirrored: np.ndarray, gate: float):
 
 
 def evaluate_split(d: dict, exit_conf, out, exit_t, accept, timing, budgets=FP_BUDGETS, looked=None) -> dict:
+    """looked: with mirrorCheck, the patches that reached the gate (the others cannot be accepted)."""
+    passed = exit_conf >= exit_t if looked is None else (exit_conf >= exit_t) & looked
     label = d["label"].astype(int)
     res = MET.tables(label, out[:, 0], out[:, 1:3], np.nan_to_num(d["center"]), exit_conf, accept, exit_t)
     cnn, ee = res["cnn"], res["ee_cnn"]
@@ -178,8 +180,7 @@ def evaluate_split(d: dict, exit_conf, out, exit_t, accept, timing, budgets=FP_B
          "center_error_px_mean": cnn["center_error_px_mean"], "center_error_px_std": cnn["center_error_px_std"],
          "patches": int(len(label)), "positives": int(label.sum()), "negatives": int((label == 0).sum()),
          "cnn": cnn, "ee_cnn": ee, "by_source": by_source, "recall_by_visibility": by_vis,
-         "at_equal_fp": at_equal_fp(label, out[:, 0], (exit_conf >= exit_t) & (True if looked is None else looked),
-                                    d["source"], budgets)}
+         "at_equal_fp": at_equal_fp(label, out[:, 0], passed, d["source"], budgets)}
     if t1 is not None:
         mean = MET.expected_time(ee["early_exit_rate"], t1, t2)
         r["time_us"] = {"stage1": t1, "stage2": t2, "full_cnn": tf_, "ee_full": t1 + t2, "expected_mean": mean,
@@ -332,8 +333,8 @@ def main(argv=None):
                           if exe and has_engine_files(model) else keras_timing(model))
         looked = None
         if a.mirror_gate is not None:
-            em, om = (infer_engine(model, mirrored(d["patches"]))[:2] if a.backend == "engine"
-                      else infer_keras(model, mirrored(d["patches"])))
+            om = (infer_engine(model, mirrored(d["patches"]))[1] if a.backend == "engine"
+                  else infer_keras(model, mirrored(d["patches"]))[1])
             score, looked = mirror_scores(out[:, 0], om[:, 0], a.mirror_gate)
             out = out.copy()
             out[:, 0] = score  # the centre stays the patch's own (as the detector reports it)

@@ -66,3 +66,17 @@ def exit_curve(exit_conf, conf, label, accept, thresholds):
         share.append(float(e.mean()))
         loss.append(float(100 * (tp & e).sum() / n_pos))
     return np.asarray(share), np.asarray(loss)
+
+
+def thresholds(exit_conf, conf, label, max_recall_cost_points: float = 0.3) -> tuple[float, float, dict]:
+    """Both thresholds by the rules above (eeball-train and eeball-calibrate):
+    -> (exit threshold, acceptance threshold, calibration info)."""
+    accept = acceptance_threshold(conf, label)
+    et, info = exit_threshold(exit_conf, conf, label, accept, max_recall_cost_points / 100)
+    return et, accept, info
+
+
+def rule(max_recall_cost_points: float) -> dict:
+    """The rules in words, as thresholds.json records them."""
+    return {"accept": "lowest threshold with no false positive on calibration",
+            "exit": f"largest exit threshold costing <= {max_recall_cost_points} recall points on calibration"}

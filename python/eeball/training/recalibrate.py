@@ -33,14 +33,6 @@ import numpy as np  # noqa: E402
 from eeball.training import calibrate as C, dataset as D  # noqa: E402
 
 
-def thresholds_on(exit_conf: np.ndarray, conf: np.ndarray, label: np.ndarray,
-                  max_recall_cost_points: float) -> tuple[float, float, dict]:
-    """-> (exit threshold, acceptance threshold, calibration info) by eeball-train's rules."""
-    accept = C.acceptance_threshold(conf, label)
-    et, info = C.exit_threshold(exit_conf, conf, label, accept, max_recall_cost_points / 100)
-    return et, accept, info
-
-
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--model", required=True, help="model folder (engine files + ball_ee_cnn.keras)")
@@ -63,7 +55,7 @@ def main(argv=None):
     if (label == 0).sum() == 0 or (label == 1).sum() == 0:
         sys.exit(f"{a.dataset}/{a.split}: needs both positives and negatives")
     exit_conf, cnn_out, _ = EV.infer_engine(model, d["patches"])
-    et, accept, info = thresholds_on(exit_conf, cnn_out[:, 0], label, a.max_recall_cost)
+    et, accept, info = C.thresholds(exit_conf, cnn_out[:, 0], label, a.max_recall_cost)
     old_et, old_accept = EV.thresholds_of(model)
 
     import keras
@@ -87,8 +79,7 @@ def main(argv=None):
            "max_recall_cost_points": a.max_recall_cost, "recalibrated_from": str(model),
            "previous": {"exit_threshold": old_et, "accept_threshold": old_accept},
            "confidences": "C++ engine (cnn_infer); the re-exported files checked equal on every patch",
-           "rule": {"accept": "lowest threshold with no false positive on calibration",
-                    "exit": f"largest exit threshold costing <= {a.max_recall_cost} recall points on calibration"}}
+           "rule": C.rule(a.max_recall_cost)}
     (out / "thresholds.json").write_text(json.dumps(thr, indent=2))
     if a.json:
         print(json.dumps({**thr, "export": s}, default=float))

@@ -323,12 +323,10 @@ def main(argv=None):
 
     # ---- 3. thresholds on calibration
     exit_conf, cnn_out = ee.predict(xc.astype(np.float32), batch_size=2048, verbose=0)
-    accept = C.acceptance_threshold(cnn_out[:, 0], lab)
-    et, info = C.exit_threshold(exit_conf[:, 0], cnn_out[:, 0], lab, accept, args.max_recall_cost / 100)
+    et, accept, info = C.thresholds(exit_conf[:, 0], cnn_out[:, 0], lab, args.max_recall_cost)
     thr = {"exit_threshold": et, "accept_threshold": accept, "calibration": info,
            "calibration_split": D.class_table(ca), "max_recall_cost_points": args.max_recall_cost,
-           "rule": {"accept": "lowest threshold with no false positive on calibration",
-                    "exit": f"largest exit threshold costing <= {args.max_recall_cost} recall points on calibration"}}
+           "rule": C.rule(args.max_recall_cost)}
     (out / "thresholds.json").write_text(json.dumps(thr, indent=2))
     log(f"thresholds: accept {accept:.9g}, exit {et:.9g}; calibration {info}")
 

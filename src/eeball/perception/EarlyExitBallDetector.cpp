@@ -5,6 +5,8 @@
 #include <mutex>
 #include <stdexcept>
 
+#include <opencv2/core.hpp>
+
 #include "eeball/framework/DataPaths.h"
 #include "eeball/perception/geometry/CameraGeometry.h"
 
@@ -42,19 +44,6 @@ void EarlyExitBallDetector::init()
   mirrorGate_ = static_cast<float>(mirrorGate);
   mirrorAccept_ = mirrorAcceptThreshold >= 0 ? static_cast<float>(mirrorAcceptThreshold) : accept_;
 }
-
-namespace
-{
-/// A 32x32 RGB patch with its columns reversed.
-void mirror(const uint8_t* patch, uint8_t* out)
-{
-  constexpr int side = 32;
-  for(int y = 0; y < side; ++y)
-    for(int x = 0; x < side; ++x)
-      for(int c = 0; c < 3; ++c)
-        out[(y * side + x) * 3 + c] = patch[(y * side + side - 1 - x) * 3 + c];
-}
-}  // namespace
 
 void EarlyExitBallDetector::update(BallPercept& percept)
 {
@@ -116,7 +105,9 @@ void EarlyExitBallDetector::update(BallPercept& percept)
       const bool looked = mirrorCheck && r.confidence >= mirrorGate_;
       if(looked)
       {
-        mirror(patches.pixels(i).data(), mirrored_.data());
+        constexpr int side = BallPatch::side;
+        cv::flip(cv::Mat(side, side, CV_8UC3, const_cast<uint8_t*>(patches.pixels(i).data())),
+                 cv::Mat(side, side, CV_8UC3, mirrored_.data()), 1);  // columns reversed
         // the mirror image goes the way the patch went: stage 1 + stage 2, or the full CNN without the exit
         if(useEarlyExit)
         {
