@@ -19,10 +19,8 @@ void FieldColorEstimator::estimate(const Image& image, const geometry::CameraMod
   }
   const int step = std::max(1, params.sampleStep);
 
-  // 1. chroma histogram (u >> 3, v >> 3) of greenish grid samples below the horizon; the samples
-  //    that step 3 can use (luminance 12..245) are kept, so the image is read once
+  // 1. chroma histogram (u >> 3, v >> 3) of greenish grid samples below the horizon
   std::array<uint16_t, 32 * 32> hist{};
-  samples_.clear();
   int total = 0;
   for(int x = step / 2; x < w; x += step)
   {
@@ -37,11 +35,8 @@ void FieldColorEstimator::estimate(const Image& image, const geometry::CameraMod
       const uint8_t* p = image.yuyv.ptr<uint8_t>(y) + 4 * (x / 2);
       const int Y = p[(x & 1) * 2], U = p[1], V = p[3];
       ++total;
-      if(Y < 12 || Y > 245)
-        continue;
-      samples_.push_back({static_cast<uint8_t>(Y), static_cast<uint8_t>(U), static_cast<uint8_t>(V)});
       // green: below the neutral point in U + V (yellow-green .. blue-green, tinted light)
-      if(U > 136 || V > 136 || (128 - U) + (128 - V) < params.minFieldChroma)
+      if(Y < 12 || Y > 245 || U > 136 || V > 136 || (128 - U) + (128 - V) < params.minFieldChroma)
         continue;
       ++hist[(U >> 3) * 32 + (V >> 3)];
     }
@@ -54,17 +49,7 @@ void FieldColorEstimator::estimate(const Image& image, const geometry::CameraMod
   }
 
   // 2. peak of the 3x3-smoothed histogram; clearly green bins first (robots, walls and tinted
-  //    light give large slightly-green areas), any greenish bin when those have too little support.
-  //    The 3x3 sums (bins outside count 0) as a sum of three row sums: the same integers.
-  std::array<int, 32 * 32> rows{}, smooth{};
-  for(int iu = 0; iu < 32; ++iu)
-    for(int iv = 0; iv < 32; ++iv)
-      rows[iu * 32 + iv] = hist[iu * 32 + iv] + (iv > 0 ? hist[iu * 32 + iv - 1] : 0) +
-                           (iv < 31 ? hist[iu * 32 + iv + 1] : 0);
-  for(int iu = 0; iu < 32; ++iu)
-    for(int iv = 0; iv < 32; ++iv)
-      smooth[iu * 32 + iv] = rows[iu * 32 + iv] + (iu > 0 ? rows[(iu - 1) * 32 + iv] : 0) +
-                             (iu < 31 ? rows[(iu + 1) * 32 + iv] : 0);
+  //    light give large slightly-green areas), any greenish bin when those have too little support
   int best = -1, bu = 0, bv = 0;
   for(int pass = 0; pass < 2 && best < params.minSupport * total; ++pass)
   {
@@ -74,7 +59,14 @@ void FieldColorEstimator::estimate(const Image& image, const geometry::CameraMod
       {
         if(pass == 0 && (128 - (iu * 8 + 4)) + (128 - (iv * 8 + 4)) < params.strongFieldChroma)
           continue;
-        const int s = smooth[iu * 32 + iv];
+        int s = 0;
+        for(int du = -1; du <= 1; ++du)
+          for(int dv = -1; dv <= 1; ++dv)
+          {
+            const int a = iu + du, b = iv + dv;
+            if(a >= 0 && a < 32 && b >= 0 && b < 32)
+              s += hist[a * 32 + b];
+          }
         if(s > best)
         {
           best = s;
@@ -84,22 +76,29 @@ void FieldColorEstimator::estimate(const Image& image, const geometry::CameraMod
       }
   }
 
-  // 3. robust mean of the samples around the peak (integer sums in doubles: exact in any order)
+  // 3. robust mean of the samples around the peak
   double sy = 0, syy = 0, su = 0, sv = 0, suu = 0, svv = 0;
   int n = 0;
   const int uLo = (bu - 1) * 8, uHi = (bu + 2) * 8, vLo = (bv - 1) * 8, vHi = (bv + 2) * 8;
-  for(const auto& sample : samples_)
+  for(int x = step / 2; x < w; x += step)
   {
-    const int Y = sample[0], U = sample[1], V = sample[2];
-    if(U < uLo || U >= uHi || V < vLo || V >= vHi)
-      continue;
-    sy += Y;
-    syy += double(Y) * Y;
-    su += U;
-    sv += V;
-    suu += double(U) * U;
-    svv += double(V) * V;
-    ++n;
+    int yStart = step / 2;
+    if(camera.valid)
+      yStart = std::max(yStart, static_cast<int>(std::ceil(camera.firstRowBelowHorizon(x + 0.5))) + step / 2);
+    for(int y = yStart; y < h; y += step)
+    {
+      const uint8_t* p = image.yuyv.ptr<uint8_t>(y) + 4 * (x / 2);
+      const int Y = p[(x & 1) * 2], U = p[1], V = p[3];
+      if(U < uLo || U >= uHi || V < vLo || V >= vHi || Y < 12 || Y > 245)
+        continue;
+      sy += Y;
+      syy += double(Y) * Y;
+      su += U;
+      sv += V;
+      suu += double(U) * U;
+      svv += double(V) * V;
+      ++n;
+    }
   }
   out.support = static_cast<float>(n) / total;
   if(n == 0 || out.support < params.minSupport)

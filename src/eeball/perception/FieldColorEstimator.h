@@ -2,10 +2,6 @@
 // Field colour estimate per frame from the YUYV image: a chroma histogram of
 // grid samples below the horizon, its green peak, the robust mean there, and
 // the colour-class thresholds derived from it (see FieldColor.h).
-#include <array>
-#include <cstdint>
-#include <vector>
-
 #include "eeball/perception/geometry/CameraGeometry.h"
 #include "eeball/representations/FieldColor.h"
 #include "eeball/representations/Image.h"
@@ -58,8 +54,5 @@ public:
 
   /// Sets the classification thresholds of out from out.y/u/v/spreads and params.
   void setThresholds(FieldColor& out) const;
-
-private:
-  std::vector<std::array<uint8_t, 3>> samples_;  ///< this frame's usable samples (Y, U, V); capacity reused
 };
 }  // namespace eeball
