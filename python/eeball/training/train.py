@@ -229,6 +229,9 @@ def main(argv=None):
     ap.add_argument("--real-positive-repeat", type=int, default=1,
                     help="repeat every real ball candidate of the train split K times (the robot's own "
                          "positives, scarce beside the jittered ones; calibration is never repeated)")
+    ap.add_argument("--fp-weight", type=float, default=None,
+                    help="the CNN loss's weight of a false positive (a negative at confidence >= 0.5); default "
+                         "the paper's (loss.CNN_CELLS, 1000); other values are experiments (docs/training.md)")
     ap.add_argument("--stage2-width", type=int, default=1,
                     help="capacity experiment: filters of the blocks after the exit times K (eeball.nn.model); "
                          "with --init the loaded CNN is embedded unchanged (widen_stage2). The C++ engine runs "
@@ -253,6 +256,7 @@ def main(argv=None):
     from eeball.training import augment as A, calibrate as C, dataset as D, loss as L
 
     keras.utils.set_random_seed(args.seed)
+    cnn_cells = dict(L.CNN_CELLS) if args.fp_weight is None else dict(L.CNN_CELLS, w_fp=args.fp_weight)
     t_start = time.time()
     out = Path(args.out)
     ckpt = out / "checkpoints"
@@ -288,7 +292,7 @@ def main(argv=None):
             cnn.get_layer("dense").set_weights([w, np.array([0.0, 16.0, 16.0], np.float32)])  # start at the centre
             aug0 = 0
         sched = lambda e: A.schedule(aug0 + e, args.aug_ramp, args.photometric_from)  # noqa: E731
-        s1 = fit_phase("cnn", cnn, L.make_cnn_loss(), x, t, xc, tc, args, logger, ckpt, args.epochs, args.patience,
+        s1 = fit_phase("cnn", cnn, L.make_cnn_loss(cells=cnn_cells), x, t, xc, tc, args, logger, ckpt, args.epochs, args.patience,
                        args.lr, args.minutes * 60, sched, lambda conf: calib_stats(conf, tc[:, 0].astype(int)),
                        args.select)
         last_aug_epoch = aug0 + max(0, s1["epochs"] - 1)
@@ -334,7 +338,7 @@ def main(argv=None):
                "calib": D.class_table(ca), "cnn": s1, "exit": s2, "thresholds": thr,
                "params": {"cnn": int(cnn.count_params()), "exit": int(ee.get_layer("exit_dense").count_params())},
                "loss": {"gamma": L.GAMMA, "alpha": L.ALPHA, "beta": L.BETA, "kappa": L.KAPPA, "w_c": L.W_C,
-                        "w_p": L.W_P, "cnn_cells": L.CNN_CELLS, "exit_cells": L.EXIT_CELLS,
+                        "w_p": L.W_P, "cnn_cells": cnn_cells, "exit_cells": L.EXIT_CELLS,
                         "exit_target": args.exit_target},
                "args": vars(args)}
 
