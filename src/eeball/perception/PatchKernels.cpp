@@ -22,19 +22,30 @@ void horizontalScalar(const int16_t* line, const PatchExtractor::LinearTable& t,
     hor[dx] = static_cast<int16_t>((line[t.ofs0[dx]] * t.a0[dx] + line[t.ofs1[dx]] * t.a1[dx]) >> 4);
 }
 
-/// 32 pixels of planar Y, Cr, Cb to interleaved RGB: OpenCV's YCrCb2RGB_i<uchar> (yuv_shift 14;
-/// CR2RI, CR2GI, CB2GI, CB2BI), i.e. cv::cvtColor(COLOR_YCrCb2RGB). Planar int arithmetic that
-/// the compiler vectorises, then one interleaving pass.
+/// OpenCV's YCrCb2RGB_i<uchar> fixed-point coefficients (yuv_shift 14: CR2RI, CR2GI, CB2GI, CB2BI),
+/// shared by every convert row below.
+constexpr int kShift = 14, kHalf = 1 << (kShift - 1);
+constexpr int kCrToR = 22987, kCrToG = -11698, kCbToG = -5636, kCbToB = 29049;
+/// The SIMD rows' pmaddwd word pairs: (v, 1) . (coefficient, kHalf) adds the rounding in the same
+/// multiply-add; (vb, vr) . (kCbToG, kCrToG) is green's sum.
+constexpr int pairWord(int low, int high)
+{
+  return static_cast<int>((static_cast<uint32_t>(high & 0xffff) << 16) | static_cast<uint32_t>(low & 0xffff));
+}
+constexpr int kPairR = pairWord(kCrToR, kHalf), kPairB = pairWord(kCbToB, kHalf), kPairG = pairWord(kCbToG, kCrToG);
+
+/// 32 pixels of planar Y, Cr, Cb to interleaved RGB: OpenCV's YCrCb2RGB_i<uchar>, i.e.
+/// cv::cvtColor(COLOR_YCrCb2RGB). Planar int arithmetic that the compiler vectorises, then one
+/// interleaving pass.
 void convertRowScalar(const int16_t* y, const int16_t* cr, const int16_t* cb, uint8_t* out)
 {
   uint8_t r[kSide], g[kSide], b[kSide];
-  constexpr int half = 1 << 13;
   for(int i = 0; i < kSide; ++i)
   {
     const int vr = cr[i] - 128, vb = cb[i] - 128;
-    r[i] = static_cast<uint8_t>(std::clamp(y[i] + ((vr * 22987 + half) >> 14), 0, 255));
-    g[i] = static_cast<uint8_t>(std::clamp(y[i] + ((vb * -5636 + vr * -11698 + half) >> 14), 0, 255));
-    b[i] = static_cast<uint8_t>(std::clamp(y[i] + ((vb * 29049 + half) >> 14), 0, 255));
+    r[i] = static_cast<uint8_t>(std::clamp(y[i] + ((vr * kCrToR + kHalf) >> kShift), 0, 255));
+    g[i] = static_cast<uint8_t>(std::clamp(y[i] + ((vb * kCbToG + vr * kCrToG + kHalf) >> kShift), 0, 255));
+    b[i] = static_cast<uint8_t>(std::clamp(y[i] + ((vb * kCbToB + kHalf) >> kShift), 0, 255));
   }
   for(int i = 0; i < kSide; ++i, out += 3)
     out[0] = r[i], out[1] = g[i], out[2] = b[i];
@@ -109,11 +120,8 @@ __attribute__((target("ssse3"))) void convertRowSsse3(const int16_t* y, const in
                                                      uint8_t* out)
 {
   const __m128i c128 = _mm_set1_epi16(128), one = _mm_set1_epi16(1);
-  const __m128i wr = _mm_set1_epi32((8192 << 16) | 22987);             // (vr, 1) . (22987, 8192)
-  const __m128i wb = _mm_set1_epi32((8192 << 16) | 29049);             // (vb, 1) . (29049, 8192)
-  const __m128i wg = _mm_set1_epi32(static_cast<int>((static_cast<uint32_t>(-11698 & 0xffff) << 16) |
-                                                     static_cast<uint32_t>(-5636 & 0xffff)));  // (vb, vr)
-  const __m128i half = _mm_set1_epi32(8192);
+  const __m128i wr = _mm_set1_epi32(kPairR), wb = _mm_set1_epi32(kPairB), wg = _mm_set1_epi32(kPairG);
+  const __m128i half = _mm_set1_epi32(kHalf);
   __m128i planes[3][2];  // r, g, b bytes, pixels 0-15 and 16-31
   for(int k = 0; k < kSide; k += 16)
   {
@@ -124,13 +132,13 @@ __attribute__((target("ssse3"))) void convertRowSsse3(const int16_t* y, const in
       const __m128i Y = _mm_loadu_si128(reinterpret_cast<const __m128i*>(y + i));
       const __m128i vr = _mm_sub_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(cr + i)), c128);
       const __m128i vb = _mm_sub_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(cb + i)), c128);
-      const __m128i dr = _mm_packs_epi32(_mm_srai_epi32(_mm_madd_epi16(_mm_unpacklo_epi16(vr, one), wr), 14),
-                                         _mm_srai_epi32(_mm_madd_epi16(_mm_unpackhi_epi16(vr, one), wr), 14));
-      const __m128i db = _mm_packs_epi32(_mm_srai_epi32(_mm_madd_epi16(_mm_unpacklo_epi16(vb, one), wb), 14),
-                                         _mm_srai_epi32(_mm_madd_epi16(_mm_unpackhi_epi16(vb, one), wb), 14));
+      const __m128i dr = _mm_packs_epi32(_mm_srai_epi32(_mm_madd_epi16(_mm_unpacklo_epi16(vr, one), wr), kShift),
+                                         _mm_srai_epi32(_mm_madd_epi16(_mm_unpackhi_epi16(vr, one), wr), kShift));
+      const __m128i db = _mm_packs_epi32(_mm_srai_epi32(_mm_madd_epi16(_mm_unpacklo_epi16(vb, one), wb), kShift),
+                                         _mm_srai_epi32(_mm_madd_epi16(_mm_unpackhi_epi16(vb, one), wb), kShift));
       const __m128i dg = _mm_packs_epi32(
-          _mm_srai_epi32(_mm_add_epi32(_mm_madd_epi16(_mm_unpacklo_epi16(vb, vr), wg), half), 14),
-          _mm_srai_epi32(_mm_add_epi32(_mm_madd_epi16(_mm_unpackhi_epi16(vb, vr), wg), half), 14));
+          _mm_srai_epi32(_mm_add_epi32(_mm_madd_epi16(_mm_unpacklo_epi16(vb, vr), wg), half), kShift),
+          _mm_srai_epi32(_mm_add_epi32(_mm_madd_epi16(_mm_unpackhi_epi16(vb, vr), wg), half), kShift));
       r16[q] = _mm_add_epi16(Y, dr);
       g16[q] = _mm_add_epi16(Y, dg);
       b16[q] = _mm_add_epi16(Y, db);
@@ -245,11 +253,8 @@ __attribute__((target("avx2"))) void convertRowAvx2(const int16_t* y, const int1
                                                    uint8_t* out)
 {
   const __m256i c128 = _mm256_set1_epi16(128), one = _mm256_set1_epi16(1);
-  const __m256i wr = _mm256_set1_epi32((8192 << 16) | 22987);
-  const __m256i wb = _mm256_set1_epi32((8192 << 16) | 29049);
-  const __m256i wg = _mm256_set1_epi32(static_cast<int>((static_cast<uint32_t>(-11698 & 0xffff) << 16) |
-                                                        static_cast<uint32_t>(-5636 & 0xffff)));
-  const __m256i half = _mm256_set1_epi32(8192);
+  const __m256i wr = _mm256_set1_epi32(kPairR), wb = _mm256_set1_epi32(kPairB), wg = _mm256_set1_epi32(kPairG);
+  const __m256i half = _mm256_set1_epi32(kHalf);
   __m256i r16[2], g16[2], b16[2];
   for(int q = 0; q < 2; ++q)  // pixels 16 q .. 16 q + 15
   {
@@ -258,13 +263,13 @@ __attribute__((target("avx2"))) void convertRowAvx2(const int16_t* y, const int1
     const __m256i vr = _mm256_sub_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(cr + i)), c128);
     const __m256i vb = _mm256_sub_epi16(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(cb + i)), c128);
     // unpack and pack work within lanes, so the pack restores the pixel order the unpacks split
-    const __m256i dr = _mm256_packs_epi32(_mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpacklo_epi16(vr, one), wr), 14),
-                                          _mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpackhi_epi16(vr, one), wr), 14));
-    const __m256i db = _mm256_packs_epi32(_mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpacklo_epi16(vb, one), wb), 14),
-                                          _mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpackhi_epi16(vb, one), wb), 14));
+    const __m256i dr = _mm256_packs_epi32(_mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpacklo_epi16(vr, one), wr), kShift),
+                                          _mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpackhi_epi16(vr, one), wr), kShift));
+    const __m256i db = _mm256_packs_epi32(_mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpacklo_epi16(vb, one), wb), kShift),
+                                          _mm256_srai_epi32(_mm256_madd_epi16(_mm256_unpackhi_epi16(vb, one), wb), kShift));
     const __m256i dg = _mm256_packs_epi32(
-        _mm256_srai_epi32(_mm256_add_epi32(_mm256_madd_epi16(_mm256_unpacklo_epi16(vb, vr), wg), half), 14),
-        _mm256_srai_epi32(_mm256_add_epi32(_mm256_madd_epi16(_mm256_unpackhi_epi16(vb, vr), wg), half), 14));
+        _mm256_srai_epi32(_mm256_add_epi32(_mm256_madd_epi16(_mm256_unpacklo_epi16(vb, vr), wg), half), kShift),
+        _mm256_srai_epi32(_mm256_add_epi32(_mm256_madd_epi16(_mm256_unpackhi_epi16(vb, vr), wg), half), kShift));
     r16[q] = _mm256_add_epi16(Y, dr);
     g16[q] = _mm256_add_epi16(Y, dg);
     b16[q] = _mm256_add_epi16(Y, db);
