@@ -108,14 +108,9 @@ void EarlyExitBallDetector::update(BallPercept& percept)
         constexpr int side = BallPatch::side;
         cv::flip(cv::Mat(side, side, CV_8UC3, const_cast<uint8_t*>(patches.pixels(i).data())),
                  cv::Mat(side, side, CV_8UC3, mirrored_.data()), 1);  // columns reversed
-        // the mirror image goes the way the patch went: stage 1 + stage 2, or the full CNN without the exit
-        if(useEarlyExit)
-        {
-          network_->stage1(mirrored_.data(), scratch_);
-          score = 0.5f * (r.confidence + network_->stage2(scratch_).confidence);
-        }
-        else
-          score = 0.5f * (r.confidence + network_->full(mirrored_.data(), scratch_).confidence);
+        // full() is stage 1's features + stage 2 bit for bit (without the exit head, not needed here), so
+        // this is the number either path of the patch would give the mirror image
+        score = 0.5f * (r.confidence + network_->full(mirrored_.data(), scratch_).confidence);
       }
       const float accept = mirrorCheck ? mirrorAccept_ : accept_;
       d.confidence = score;
