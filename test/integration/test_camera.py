@@ -196,7 +196,9 @@ def test_video_with_pose_from_robot_state(sim_dir, tmp_path, pose_in_image):
         r, s = run_camera("--video", video, "--camera", "top", "--pose-from-robot-state", "--as-fast-as-possible",
                           "--first-frame-id", 40000, "--state-max-age-ms", 250)
         assert r.returncode == 0, r.stderr
-        assert s["published"] == n and s["state_rejects"] == {} and s["robot_states"] > 0, s
+        # the first frames do not wait on a subscription that is still joining (--state-wait-ms)
+        assert s["state_rejects"] == {}, (s["state_rejects"], r.stderr)
+        assert s["published"] == n and s["robot_states"] > 0, s
         assert wait_for(lambda: len(client.messages("BALL_PERCEPT")) >= n0 + n, timeout=10), log.read_text()
         assert all(p is not None for p in percepts_for(client, 0, range(40000, 40000 + n)))
     finally:
@@ -218,9 +220,11 @@ def test_video_with_pose_from_robot_state(sim_dir, tmp_path, pose_in_image):
 def test_pose_from_robot_state_without_states_drops_and_counts(sim_dir, tmp_path):
     video = tmp_path / "top.avi"
     n = write_video(sim_dir, video)
-    r, s = run_camera("--video", video, "--pose-from-robot-state", "--rate", 100)
+    t0 = time.monotonic()
+    r, s = run_camera("--video", video, "--pose-from-robot-state", "--rate", 100, "--state-wait-ms", 300)
     assert r.returncode == 0, r.stderr
     assert s["published"] == 0 and s["state_rejects"] == {"state_missing": n}, s
+    assert "no ROBOT_STATE within 300 ms" in r.stderr and time.monotonic() - t0 >= 0.3, r.stderr
 
 
 def test_unreadable_frames_are_skipped_and_counted(sim_dir, tmp_path):

@@ -101,6 +101,9 @@ const char* kUsage =
     "                         (missing, stale, invalid) is dropped and counted\n"
     "  --state-channel NAME   (default ROBOT_STATE)\n"
     "  --state-max-age-ms MS  (default 30) states further apart or older than this are stale\n"
+    "  --state-wait-ms MS     (default 1000) before the first frame, wait up to this long for the\n"
+    "                         first state (a state publisher started with the camera, a subscription\n"
+    "                         that is still joining); 0: do not wait\n"
     "  --robot-calibration FILE  camera offsets (default <data root>/config/robot/calibration.toml)\n"
     "\n"
     "intrinsics: the camera file's, scaled to the frame size; a folder frame's own fx, fy, cx, cy win.\n"
@@ -141,6 +144,7 @@ struct Args
   bool poseFromSidecar = false, poseFromState = false;
   std::string stateChannel = "ROBOT_STATE";
   int stateMaxAgeMs = 30;
+  int stateWaitMs = 1000;
   std::string robotCalibration;
 };
 
@@ -251,6 +255,8 @@ Args parseArgs(int argc, char** argv)
       a.stateChannel = value();
     else if(o == "--state-max-age-ms")
       a.stateMaxAgeMs = int(toInt(o, value(), 1, 10000));
+    else if(o == "--state-wait-ms")
+      a.stateWaitMs = int(toInt(o, value(), 0, 60000));
     else if(o == "--robot-calibration")
       a.robotCalibration = value();
     else
@@ -369,6 +375,15 @@ public:
       throw std::runtime_error("cannot subscribe to " + a.stateChannel);
   }
   void setCalibration(const k::CameraCalibration& c) { calibration_ = c; }
+
+  /// Before the first frame: a camera started together with its state publisher would otherwise drop
+  /// its first frames as state_missing while the first states are still on their way.
+  /// false: none came within the time (the frames are then dropped and counted as usual).
+  bool waitForFirstState(int ms)
+  {
+    handleUntil(lcm_, wallMicros() + int64_t(ms) * 1000, [&] { return !buffer_.empty(); });
+    return !buffer_.empty();
+  }
 
   /// false: no usable state (counted by reason)
   bool pose(int64_t utime, int camera, Eigen::Isometry3d& out)
@@ -768,6 +783,9 @@ int main(int argc, char** argv)
     {
       statePose.emplace(a, lcm, stats);
       statePose->setCalibration(calibration);
+      if(a.stateWaitMs > 0 && !statePose->waitForFirstState(a.stateWaitMs) && !a.quiet)
+        std::fprintf(stderr, "camera: no %s within %d ms; frames are dropped until one comes\n", a.stateChannel.c_str(),
+                     a.stateWaitMs);
     }
     if(!a.device.empty())
       return runDevice(a, lcm, pub, stats, configs, statePose ? &*statePose : nullptr);
