@@ -254,6 +254,7 @@ def test_unreadable_frames_are_skipped_and_counted(sim_dir, tmp_path):
     ([], 2, "no source"),
     (["--folder", "a", "--video", "b"], 2, "only one of"),
     (["--folder", ".", "--rate", "0"], 2, "--rate"),
+    (["--video", "x.avi", "--pose-from-robot-state", "--state-wait-ms", "-1"], 2, "--state-wait-ms needs an integer"),
     (["--folder", ".", "--camera", "left"], 2, "--camera must be top or bottom"),
     (["--folder", ".", "--bogus"], 2, "unknown argument"),
     (["--device", "/dev/video0", "--format", "mjpeg"], 2, "are for --folder and --video"),
