@@ -155,3 +155,13 @@ def test_recalibration_on_a_stand_alone_split(pipeline):
     assert E.read_eenn(out / "ball_stage2.eenn")[1]["accept_threshold"] == pytest.approx(r["accept_threshold"])
     assert E.read_eenn(out / "ball_stage1.eenn")[1]["exit_threshold"] == pytest.approx(r["exit_threshold"])
     assert EV.thresholds_of(out) == pytest.approx((r["exit_threshold"], r["accept_threshold"]))
+    # --accept: the acceptance threshold kept as given, the exit chosen by the rule at it
+    kept = 0.5 * (r["accept_threshold"] + float(o[:, 0].min()))
+    k = json.loads(run(["-m", "eeball.training.recalibrate", "--model", str(models), "--dataset", str(cal),
+                        "--out", str(tmp / "recal_kept"), "--accept", repr(kept), "--json"]))
+    assert k["accept_threshold"] == pytest.approx(kept) and "kept" in k["rule"]["accept"]
+    assert k["exit_threshold"] == C.exit_threshold(e, o[:, 0], d["label"].astype(int), k["accept_threshold"], 0.003)[0]
+    assert EV.thresholds_of(tmp / "recal_kept") == pytest.approx((k["exit_threshold"], k["accept_threshold"]))
+    bad = subprocess.run([PY, "-m", "eeball.training.recalibrate", "--model", str(models), "--dataset", str(cal),
+                          "--out", str(tmp / "recal_bad"), "--accept", "1.5"], cwd=ROOT, capture_output=True, text=True)
+    assert bad.returncode == 2 and "--accept" in bad.stderr

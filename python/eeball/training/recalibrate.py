@@ -2,7 +2,8 @@
 """Choose a trained network's thresholds again on a calibration split of its own, and export a copy
 of the network with them (docs/training.md, "Thresholds").
 
-    eeball-calibrate --model DIR --dataset DS [--split val] --out OUT [--max-recall-cost 0.3] [--json]
+    eeball-calibrate --model DIR --dataset DS [--split val] --out OUT [--max-recall-cost 0.3]
+                     [--accept T] [--json]
 
 DIR: a model folder (ball_stage1/2.eenn and ball_ee_cnn.keras, as eeball-train --export writes).
 DS/--split: the calibration patches, e.g. a stand-alone split of frames the robot would see
@@ -12,7 +13,9 @@ to choose between networks or to test one.
 The confidences come from the C++ engine (build/bin/cnn_infer), the code the robot runs; the
 rules are eeball-train's (eeball.training.calibrate): acceptance = the lowest threshold with no
 false positive on the split, exit = the largest threshold costing at most --max-recall-cost recall
-points on it. OUT gets the same network (weights unchanged) with the new thresholds in its engine
+points on it. --accept T keeps an acceptance threshold instead of choosing it (a network whose
+CNN is another's, frozen, with only its exit retrained, keeps that CNN's operating point) and
+chooses the exit at it. OUT gets the same network (weights unchanged) with the new thresholds in its engine
 files, its peers, test vectors from 1,024 of the split's patches, and thresholds.json recording the
 split and the rule. The new engine files are checked to give the same confidences as DIR's on
 every patch of the split (only the thresholds may differ); a mismatch is an error.
@@ -40,8 +43,11 @@ def main(argv=None):
     ap.add_argument("--split", default="val", help="split of --dataset to calibrate on (default: val)")
     ap.add_argument("--out", required=True, help="folder for the recalibrated copy (must not be --model)")
     ap.add_argument("--max-recall-cost", type=float, default=0.3, help="recall points the exit may cost")
+    ap.add_argument("--accept", type=float, help="keep this acceptance threshold (0 < T < 1); only the exit is chosen")
     ap.add_argument("--json", action="store_true")
     a = ap.parse_args(argv)
+    if a.accept is not None and not 0.0 < a.accept < 1.0:
+        ap.error(f"--accept {a.accept}: needs 0 < T < 1")
     from eeball.evaluation import evaluate as EV
     model, out = Path(a.model), Path(a.out)
     if not EV.has_engine_files(model) or not (model / "ball_ee_cnn.keras").is_file():
@@ -55,7 +61,11 @@ def main(argv=None):
     if (label == 0).sum() == 0 or (label == 1).sum() == 0:
         sys.exit(f"{a.dataset}/{a.split}: needs both positives and negatives")
     exit_conf, cnn_out, _ = EV.infer_engine(model, d["patches"])
-    et, accept, info = C.thresholds(exit_conf, cnn_out[:, 0], label, a.max_recall_cost)
+    if a.accept is None:
+        et, accept, info = C.thresholds(exit_conf, cnn_out[:, 0], label, a.max_recall_cost)
+    else:
+        accept = float(np.float32(a.accept))
+        et, info = C.exit_threshold(exit_conf, cnn_out[:, 0], label, accept, a.max_recall_cost / 100)
     old_et, old_accept = EV.thresholds_of(model)
 
     import keras
@@ -79,7 +89,8 @@ def main(argv=None):
            "max_recall_cost_points": a.max_recall_cost, "recalibrated_from": str(model),
            "previous": {"exit_threshold": old_et, "accept_threshold": old_accept},
            "confidences": "C++ engine (cnn_infer); the re-exported files checked equal on every patch",
-           "rule": C.rule(a.max_recall_cost)}
+           "rule": C.rule(a.max_recall_cost) if a.accept is None else
+                   {**C.rule(a.max_recall_cost), "accept": f"kept at {accept:.9g} (--accept)"}}
     (out / "thresholds.json").write_text(json.dumps(thr, indent=2))
     if a.json:
         print(json.dumps({**thr, "export": s}, default=float))
