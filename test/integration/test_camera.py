@@ -158,10 +158,17 @@ class StatePublisher:
 
 
 def test_video_without_pose_through_the_kinematics_path(sim_dir, tmp_path):
-    """--video, no pose in image_t: perception (default config) computes it from ROBOT_STATE."""
+    """--video, no pose in image_t: perception (the default graph) computes it from ROBOT_STATE."""
     video = tmp_path / "top.avi"
     n = write_video(sim_dir, video)
-    client, proc, log = start_perception(tmp_path, paths.config_dir() / "perception.modules.toml")
+    # the default config with a longer state age: the 100 Hz Python publisher below can stall past
+    # 30 ms on a loaded 2-core machine (a frame would then be state_stale, with no percept, as it
+    # should be; stale states are the subject of test_robot_state.py, not of this test)
+    default = (paths.config_dir() / "perception.modules.toml").read_text()
+    assert "maxStateAgeUs = 30000" in default
+    config = tmp_path / "perception.modules.toml"
+    config.write_text(default.replace("maxStateAgeUs = 30000", "maxStateAgeUs = 250000"))
+    client, proc, log = start_perception(tmp_path, config)
     states = StatePublisher(client)
     try:
         time.sleep(0.3)
