@@ -17,8 +17,8 @@ A diagnostic: run it on tuning seeds, never on a test seed.
 from __future__ import annotations
 
 import argparse
+import functools
 import json
-import math
 import platform
 import subprocess
 import sys
@@ -28,7 +28,7 @@ from pathlib import Path
 import numpy as np
 
 from eeball import paths
-from eeball.evaluation import evaluate_frames as ef
+from eeball.evaluation import evaluate as EV, evaluate_frames as ef
 from eeball.evaluation.matching import Truth, detectable, visible_share
 
 VISIBILITY_GROUPS = ((0.25, 0.5), (0.5, 0.75), (0.75, 1.01))
@@ -90,21 +90,10 @@ def summarise(balls: list[dict]) -> dict:
     }
 
 
-def score(patches: list[np.ndarray], models: Path, folder: Path) -> tuple[np.ndarray, dict]:
-    p, o = folder / "extra.u8", folder / "extra.f32"
-    np.stack(patches).astype(np.uint8).tofile(p)
-    return infer(p, o, models)
-
-
-def infer(patches: Path, out: Path, models: Path) -> tuple[np.ndarray, dict]:
-    exe = paths.bin_dir() / "cnn_infer"
-    if not exe.exists():
-        raise SystemExit(f"box_headroom: {exe} not found (build first, or set EEBALL_BUILD_DIR)")
-    r = subprocess.run([str(exe), str(models / "ball_stage1.eenn"), str(models / "ball_stage2.eenn"), str(patches),
-                        str(out)], capture_output=True, text=True)
-    if r.returncode != 0:
-        raise SystemExit(f"box_headroom: cnn_infer failed ({r.returncode}): {r.stderr.strip()[-500:]}")
-    return np.fromfile(out, dtype=np.float32).reshape(-1, 4), json.loads(r.stdout.strip().splitlines()[-1])
+def infer(models: Path, patches: np.ndarray) -> np.ndarray:
+    """The C++ engine's rows [exit confidence, confidence, x, y] (eeball-evaluate's call of cnn_infer)."""
+    exit_conf, out, _ = EV.infer_engine(models, patches)
+    return np.column_stack([exit_conf, out])
 
 
 def run(seed: int, frames: int, models: Path, workers: int, sim_dir: Path | None = None) -> dict:
@@ -126,47 +115,47 @@ def run(seed: int, frames: int, models: Path, workers: int, sim_dir: Path | None
         cands = [json.loads(line) for line in (tmp / "candidates.jsonl").read_text().splitlines() if line.strip()]
         if len(cands) != len(truth):
             raise SystemExit(f"box_headroom: {len(truth)} frames but {len(cands)} candidate records")
-        out, info = infer(tmp / "patches.u8", tmp / "out.f32", models)
-        exit_t, acc_t = info["exit_threshold"], info["accept_threshold"]
+        out = infer(models, np.fromfile(tmp / "patches.u8", np.uint8).reshape(-1, D.PATCH, D.PATCH, 3))
+    exit_t, acc_t = EV.thresholds_of(models)
+    # each image read once, by whichever of the two loops below needs it first
+    image = functools.lru_cache(maxsize=1)(lambda f: D.robot_ycrcb(cv2.imread(str(data / f), cv2.IMREAD_COLOR)))
 
-        balls, extra, border_negatives = [], [], []
-        no_candidate = 0
-        for fr, c in zip(truth, cands):
-            if not str(c.get("file", fr["file"])).endswith(fr["file"]):
-                raise SystemExit(f"box_headroom: frame order differs ({fr['file']} vs {c['file']})")
-            t = Truth(fr.get("ground_truth") or {})
-            w, h = fr["width"], fr["height"]
-            img = None
-            if detectable(t):
-                best = best_holding(c["candidates"], t, out, exit_t)
-                if best is None:
-                    no_candidate += 1
-                else:
-                    img = D.robot_ycrcb(cv2.imread(str(data / fr["file"]), cv2.IMREAD_COLOR))
-                    conf, box = best
-                    s = box[2]
-                    boxes = {"true_centre": D.box_for(t.center_x, t.center_y, s / 3.0),  # side = 3 r (patch_scale 1.5)
-                             "true_centre_true_side": D.box_for(t.center_x, t.center_y, t.radius_px)}
-                    if crosses_border(box, w, h):
-                        boxes["candidate_shifted_inside"] = shifted_inside(box, w, h)
-                    ball = {"visible": visible_share(t), "radius": t.radius_px, "border": cut_by_border(t, w, h),
-                            "accepted": {"candidate": conf >= acc_t}, "boxes": {}}
-                    for name, b in boxes.items():
-                        ball["boxes"][name] = len(extra)
-                        extra.append(D.extract_box(img, *b))
-                    balls.append(ball)
-            # negatives whose box crosses the border: would shifting them inside accept more?
-            for k in c["candidates"]:
-                box = tuple(int(v) for v in k["box"])
-                x0, y0, s = box
-                near = t.ball_visible and x0 - 0.5 * s <= t.center_x < x0 + 1.5 * s and y0 - 0.5 * s <= t.center_y < y0 + 1.5 * s
-                if not near and crosses_border(box, w, h):
-                    if img is None:
-                        img = D.robot_ycrcb(cv2.imread(str(data / fr["file"]), cv2.IMREAD_COLOR))
-                    border_negatives.append((confidence(out[k["patch"]], exit_t) >= acc_t, len(extra)))
-                    extra.append(D.extract_box(img, *shifted_inside(box, w, h)))
-        eo, _ = score(extra, models, tmp) if extra else (np.zeros((0, 4), np.float32), {})
-    accept = lambda i: bool(eo[i][0] >= exit_t and eo[i][1] >= acc_t)
+    balls, extra, border_negatives = [], [], []
+    no_candidate = 0
+    for fr, c in zip(truth, cands):
+        if not str(c.get("file", fr["file"])).endswith(fr["file"]):
+            raise SystemExit(f"box_headroom: frame order differs ({fr['file']} vs {c['file']})")
+        t = Truth(fr.get("ground_truth") or {})
+        w, h = fr["width"], fr["height"]
+        if detectable(t):
+            best = best_holding(c["candidates"], t, out, exit_t)
+            if best is None:
+                no_candidate += 1
+            else:
+                img = image(fr["file"])
+                conf, box = best
+                s = box[2]
+                boxes = {"true_centre": D.box_for(t.center_x, t.center_y, s / 3.0),  # side = 3 r (patch_scale 1.5)
+                         "true_centre_true_side": D.box_for(t.center_x, t.center_y, t.radius_px)}
+                if crosses_border(box, w, h):
+                    boxes["candidate_shifted_inside"] = shifted_inside(box, w, h)
+                ball = {"visible": visible_share(t), "radius": t.radius_px, "border": cut_by_border(t, w, h),
+                        "accepted": {"candidate": conf >= acc_t}, "boxes": {}}
+                for name, b in boxes.items():
+                    ball["boxes"][name] = len(extra)
+                    extra.append(D.extract_box(img, *b))
+                balls.append(ball)
+        # negatives whose box crosses the border: would shifting them inside accept more?
+        for k in c["candidates"]:
+            box = tuple(int(v) for v in k["box"])
+            x0, y0, s = box
+            near = t.ball_visible and x0 - 0.5 * s <= t.center_x < x0 + 1.5 * s and y0 - 0.5 * s <= t.center_y < y0 + 1.5 * s
+            if not near and crosses_border(box, w, h):
+                img = image(fr["file"])
+                border_negatives.append((confidence(out[k["patch"]], exit_t) >= acc_t, len(extra)))
+                extra.append(D.extract_box(img, *shifted_inside(box, w, h)))
+    eo = infer(models, np.stack(extra)) if extra else np.zeros((0, 4), np.float32)
+    accept = lambda i: confidence(eo[i], exit_t) >= acc_t  # the one decision rule of the candidates above
     rejected = []   # confidences of the balls that a box on the true centre does not save
     for b in balls:
         for name, i in b.pop("boxes").items():
