@@ -17,3 +17,4 @@ eeball_fuzzer(config_fuzz eeball_infrastructure
 eeball_fuzzer(model_loader_fuzz eeball_cnn)
 target_compile_definitions(model_loader_fuzz PRIVATE EEBALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 eeball_fuzzer(candidates_fuzz eeball_perception eeball_framework)
+eeball_fuzzer(ros2_cdr_fuzz eeball_ros2)

@@ -1,6 +1,6 @@
 # ctest: plain executables that return non-zero on failure (no gtest), and
 # integration scripts (Python over LCM) run in their own network namespace.
-foreach(d framework infrastructure messages kinematics perception cnn modeling behaviour camera integration)
+foreach(d framework infrastructure messages kinematics perception cnn modeling behaviour camera ros2 integration)
   add_subdirectory(${d})
 endforeach()
 

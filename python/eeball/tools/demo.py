@@ -12,7 +12,13 @@ camera matrix from ROBOT_STATE (CameraMatrixProvider), localization moves the ba
 odometry. --pose-in-image runs the old path: the simulator writes the rendered pose into
 every image_t and perception takes it from there (config/perception.pose_in_image.modules.toml).
 
-    eeball-demo [--duration 20] [--scenario walk_rolling] [--pose-in-image] [--record] [--report DIR]
+--ros2 runs the ROS 2 path (docs/ros2.md): the simulator's frames go out as a ROS 2 robot's
+topics over DDS (sensor_msgs/Image, CameraInfo, /tf, /tf_static through the Fast DDS peer), the
+bridge (ros2_bridge, Cyclone DDS) gives perception each image with its pose from the transform
+tree, and the percepts come back as eeball_msgs/BallPercept over DDS, counted by a Fast DDS
+subscriber here. Localization's odometry still comes from the simulator's ROBOT_STATE over LCM.
+
+    eeball-demo [--duration 20] [--scenario walk_rolling] [--pose-in-image | --ros2] [--record] [--report DIR]
 
 Use ./scripts/demo.sh, which sets up the build and a private network namespace.
 Ctrl-C ends the demo early (the report is still written); every process it
@@ -36,6 +42,7 @@ from eeball.bus.process import Process, binary
 from eeball.evaluation.matching import confusion, percentile
 
 URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608"
+SIM_URL = "udpm://239.255.76.68:7668?ttl=0&recv_buf_size=8388608"   # --ros2: the simulator's own bus
 
 
 def pose_in_image_config() -> Path:
@@ -49,7 +56,11 @@ DECISION_NAMES = {0: "not run", 1: "early exit", 2: "rejected", 3: "accepted"}
 class Collector:
     """Subscribes to every channel of the stack and keeps what the report needs."""
 
-    def __init__(self, lc):
+    def __init__(self, lc, key_by_utime: bool = False):
+        # --ros2: the bridge numbers the frames itself; an image, its truth and its percept share
+        # (camera, capture utime) instead of (camera, frame_id)
+        self.key_by_utime = key_by_utime
+        self.bridge = None                # the last ROS2_BRIDGE_TIMING (timing_t of ros2_bridge)
         self.lock = threading.Lock()
         self.gt = {}                      # (camera, frame_id) -> sim_ground_truth_t
         self.percepts = {}                # (camera, frame_id) -> (ball_percept_t, receipt µs)
@@ -64,7 +75,8 @@ class Collector:
         types = {"SIM_GROUND_TRUTH": spl().sim_ground_truth_t, "BALL_PERCEPT": spl().ball_percept_t,
                  "BALL_CANDIDATES": spl().ball_candidates_t, "PERCEPTION_TIMING": spl().timing_t,
                  "BALL_MODEL": spl().ball_model_t, "BEHAVIOUR_STATUS": spl().behaviour_status_t,
-                 "CAMERA_TOP": spl().image_t, "CAMERA_BOTTOM": spl().image_t}
+                 "CAMERA_TOP": spl().image_t, "CAMERA_BOTTOM": spl().image_t,
+                 "ROS2_BRIDGE_TIMING": spl().timing_t}
         self.types = types
         for ch in types:
             lc.subscribe(ch, self.on_message)
@@ -73,19 +85,21 @@ class Collector:
         now = int(time.time() * 1e6)
         msg = self.types[channel].decode(data)
         with self.lock:
+            if channel == "ROS2_BRIDGE_TIMING":
+                self.bridge = msg
+                return
+            key = (msg.camera, msg.utime if self.key_by_utime else msg.frame_id) if hasattr(msg, "camera") else None
             if channel.startswith("CAMERA_"):
-                key = (msg.camera, msg.frame_id)
                 self.publish_utime[key] = msg.utime
                 self.image_arrival[key] = now
                 self.images[key] = msg
                 while len(self.images) > 90:
                     self.images.popitem(last=False)
             elif channel == "SIM_GROUND_TRUTH":
-                self.gt[(msg.camera, msg.frame_id)] = msg
+                self.gt[key] = msg
             elif channel == "BALL_PERCEPT":
-                self.percepts[(msg.camera, msg.frame_id)] = (msg, now)
+                self.percepts[key] = (msg, now)
             elif channel == "BALL_CANDIDATES":
-                key = (msg.camera, msg.frame_id)
                 self.candidates[key] = msg
                 self.keep_for_annotation(key)
             elif channel == "PERCEPTION_TIMING":
@@ -197,7 +211,31 @@ def annotate(path: Path, image, cands, percept):
     cv2.imwrite(str(path), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
 
 
-def write_report(c: Collector, out: Path, args) -> dict:
+def ros2_summary(c: Collector, summary: dict, ros2_out: dict) -> dict:
+    """What crossed the ROS 2 side and whether every frame is accounted for: each image the
+    simulator rendered reached the bridge, which forwarded or rejected it (by reason); perception
+    processed, dropped or rejected each forwarded one; each processed one came back over DDS."""
+    with c.lock:
+        b = c.bridge
+        rendered = len(c.gt)
+    out = {"images_rendered": rendered, **ros2_out}
+    if b is not None:
+        out["bridge"] = {"images_received": b.frames_received, "images_forwarded": b.frames_processed,
+                         "rejected": dict(zip(b.reject_reasons, b.reject_counts))}
+    frames = summary.get("frames", {})
+    if b is not None and frames:
+        perception_in = frames.get("received", 0)
+        out["unaccounted"] = {
+            "rendered_not_received_by_bridge": rendered - b.frames_received,
+            "received_not_forwarded_or_rejected": b.frames_received - b.frames_processed - b.messages_rejected,
+            "forwarded_not_received_by_perception": b.frames_processed - perception_in,
+            "received_not_processed_dropped_or_rejected": perception_in - frames.get("processed", 0)
+            - frames.get("dropped", 0) - frames.get("rejected", 0),
+            "processed_without_percept_over_dds": frames.get("processed", 0) - ros2_out.get("percepts_over_dds", 0)}
+    return out
+
+
+def write_report(c: Collector, out: Path, args, ros2_out: dict | None = None) -> dict:
     import matplotlib
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
@@ -213,8 +251,9 @@ def write_report(c: Collector, out: Path, args) -> dict:
         kept = dict(c.kept)
         models = list(c.models)
         gts = sorted(((k[1], g) for k, g in c.gt.items() if k[0] == 0), key=lambda x: x[0])
+    pose_source = "tf" if args.ros2 else "image" if args.pose_in_image else "kinematics"
     summary = {"duration_s": args.duration, "scenario": args.scenario, "prerendered": bool(args.prerender),
-               "pose_source": "image" if args.pose_in_image else "kinematics", "frames_with_truth": len(pairs)}
+               "pose_source": pose_source, "frames_with_truth": len(pairs)}
     summary["detection"] = detection_counts(pairs)
     # image arrival (here, next to perception) -> percept arrival; and from the capture time
     # (image_t.utime; the simulator publishes 12 ms after it, as a camera delivers late)
@@ -249,6 +288,8 @@ def write_report(c: Collector, out: Path, args) -> dict:
         if hasattr(last, "robot_states_received"):
             summary["robot_states"] = {"received": last.robot_states_received,
                                        "rejected": last.robot_states_rejected}
+    if args.ros2:
+        summary["ros2"] = ros2_summary(c, summary, ros2_out or {})
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
 
     lines = [f"# Demo report ({args.scenario}, {args.duration:.0f} s, camera pose from {summary['pose_source']})", ""]
@@ -300,10 +341,58 @@ def write_report(c: Collector, out: Path, args) -> dict:
     return summary
 
 
+class Ros2Side:
+    """--ros2: the bridge, the simulator as a ROS 2 robot, and a Fast DDS subscriber of the percepts."""
+
+    def __init__(self, report: Path):
+        import os
+        from eeball.ros2.pipe import CdrPipe, Topic, dds_loopback_env
+        from eeball.ros2 import schemas
+        os.environ.update(dds_loopback_env())      # every DDS process started from here stays on lo
+        self.report = report
+        self.stamps_ok = self.stamps_bad = 0
+        self.lock = threading.Lock()
+        self.sub = CdrPipe(subscribe=[Topic("/eeball/ball_percept", schemas.BALL_PERCEPT, "reliable")],
+                           on_sample=self._on_percept, log_path=report / "ros2_subscriber.log")
+        from eeball.ros2.cdr import decoder
+        self.decode = decoder(schemas.BALL_PERCEPT)
+        self.percepts = self.seen = 0
+
+    def _on_percept(self, index, data):
+        p = self.decode(data)
+        with self.lock:
+            self.percepts += 1
+            self.seen += bool(p.seen)
+            ok = p.header.frame_id == "base_footprint" and p.header.stamp.sec > 0
+            self.stamps_ok += ok
+            self.stamps_bad += not ok
+
+    def start_bridge(self):
+        return [Process([binary("ros2_bridge"), "--config", paths.config_dir() / "ros2" / "generic.toml",
+                         "--url", URL, "--quiet"], log_path=self.report / "ros2_bridge.log")]
+
+    def start_robot(self):
+        log = self.report / "ros2_publisher.log"
+        p = Process([sys.executable, "-m", "eeball.ros2.sim_robot", "--sim-url", SIM_URL, "--url", URL,
+                     "--log", log], log_path=self.report / "ros2_sim_robot.log")
+        end = time.monotonic() + 8
+        while time.monotonic() < end and "matched" not in (log.read_text() if log.exists() else ""):
+            time.sleep(0.1)
+        return [p]
+
+    def finish(self) -> dict:
+        self.sub.close()
+        return {"percepts_over_dds": self.percepts, "percepts_seen_over_dds": self.seen,
+                "percepts_with_bad_header": self.stamps_bad}
+
+
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--duration", type=float, default=20.0, help="seconds (default 20)")
     ap.add_argument("--scenario", default="walk_rolling", help="simulator scenario (see eeball-simulate)")
+    ap.add_argument("--ros2", action="store_true",
+                    help="the ROS 2 path: simulator -> ROS 2 topics over DDS -> ros2_bridge -> perception (pose from "
+                         "/tf) -> localization -> ROS 2 percepts (docs/ros2.md)")
     ap.add_argument("--pose-in-image", action="store_true",
                     help="the old path: images carry their pose, perception takes it from image_t "
                          "(default: perception computes it from ROBOT_STATE)")
@@ -315,11 +404,14 @@ def main(argv=None) -> int:
     ap.add_argument("--report", type=Path, default=paths.reports_dir() / "demo")
     ap.add_argument("--host-network", action="store_true", help="(handled by demo.sh)")
     args = ap.parse_args(argv)
+    if args.ros2 and args.pose_in_image:
+        ap.error("--ros2 takes the pose from /tf; it cannot be combined with --pose-in-image")
 
     import lcm
     args.report.mkdir(parents=True, exist_ok=True)
     lc = lcm.LCM(URL)
-    collector = Collector(lc)
+    collector = Collector(lc, key_by_utime=args.ros2)
+    ros2 = Ros2Side(args.report) if args.ros2 else None
     procs = []
     stop = threading.Event()
 
@@ -334,19 +426,24 @@ def main(argv=None) -> int:
             bin_dir = Path(lcm.__file__).resolve().parents[1] / "bin"
             procs.append(Process([bin_dir / "lcm-logger", "-q", "-f", "-l", URL, args.report / "demo.lcmlog"],
                                  log_path=args.report / "logger.log"))
-        config = {"perception": ["--config", str(pose_in_image_config())]} if args.pose_in_image else {}
+        config = {"perception": ["--config", str(pose_in_image_config())]} if args.pose_in_image or args.ros2 else {}
+        if ros2:
+            procs += ros2.start_bridge()
         for name in ("perception", "localization", "behaviour"):
             procs.append(Process([binary(name), *config.get(name, []), "--url", URL],
                                  log_path=args.report / f"{name}.log"))
         time.sleep(0.5)
+        if ros2:
+            procs += ros2.start_robot()
         for p in procs:
             if not p.alive():
                 print(f"demo: {Path(p.args[0]).name} exited early; see {args.report}", file=sys.stderr)
                 return 1
         n_ticks = int(round(args.duration * args.rate))     # --prerender: the whole run, played once
         sim = Process([sys.executable, "-m", "eeball.sim.simulate", "--publish", "--scenario", args.scenario,
-                       "--rate", str(args.rate), "--duration", str(args.duration), "--url", URL, "--quiet",
-                       "--pose-in-image" if args.pose_in_image else "--no-pose-in-image",
+                       "--rate", str(args.rate), "--duration", str(args.duration),
+                       "--url", SIM_URL if args.ros2 else URL, "--quiet",
+                       "--pose-in-image" if args.pose_in_image or args.ros2 else "--no-pose-in-image",
                        *(["--pool", str(n_ticks), "--frames", str(n_ticks), "--workers", "2"] if args.prerender else [])],
                       log_path=args.report / "simulator.log")
         procs.append(sim)
@@ -370,7 +467,7 @@ def main(argv=None) -> int:
         if sim.proc.returncode not in (0, None):
             print(f"\ndemo: the simulator failed; see {args.report / 'simulator.log'}", file=sys.stderr)
             return 1
-        time.sleep(0.5)  # let the last percepts arrive
+        time.sleep(1.5 if ros2 else 0.5)  # let the last percepts arrive (and the bridge's next counters)
         print("\r" + status_line(collector, t0)[:180].ljust(180))
     except KeyboardInterrupt:
         print("\ndemo: interrupted, writing the report")
@@ -379,7 +476,8 @@ def main(argv=None) -> int:
             p.stop()
         stop.set()
         pump_thread.join()
-    summary = write_report(collector, args.report, args)
+        ros2_out = ros2.finish() if ros2 else None
+    summary = write_report(collector, args.report, args, ros2_out)
     print((args.report / "summary.md").read_text())
     print(f"report: {args.report}/ (summary.md, summary.json, timing_histogram.png, ball_track.png, frame_*.png)")
     return 0 if summary.get("frames", {}).get("processed", 0) > 0 else 1
