@@ -41,7 +41,8 @@ class CdrPipe:
     subscribe[j] go to on_sample(j, bytes) on a reader thread."""
 
     def __init__(self, publish=(), subscribe=(), on_sample=None, *, wait_match_ms: int = 0,
-                 log_path: Path | None = None, domain: int | None = None, linger_ms: int = 500):
+                 log_path: Path | None = None, domain: int | None = None, linger_ms: int = 500,
+                 settle_ms: int | None = None):
         self.publish_topics, self.subscribe_topics = list(publish), list(subscribe)
         args = [str(binary("ros2_cdr_pipe")), "--interface", LOOPBACK, "--linger-ms", str(linger_ms)]
         for t in self.publish_topics:
@@ -49,7 +50,10 @@ class CdrPipe:
         for t in self.subscribe_topics:
             args += ["--subscribe", t.spec()]
         if wait_match_ms:
-            args += ["--wait-match-ms", str(wait_match_ms)]
+            # the bridge (Cyclone) learns of our writers up to a heartbeat period (~1 s) after we
+            # matched its readers: what is written before that is lost
+            args += ["--wait-match-ms", str(wait_match_ms), "--settle-ms",
+                     str(1500 if settle_ms is None else settle_ms)]
         if domain is not None:
             args += ["--domain", str(domain)]
         self.log = open(log_path, "ab") if log_path else None

@@ -376,7 +376,7 @@ class Ros2Side:
         p = Process([sys.executable, "-m", "eeball.ros2.sim_robot", "--sim-url", SIM_URL, "--url", URL,
                      "--log", log], log_path=self.report / "ros2_sim_robot.log")
         end = time.monotonic() + 8
-        while time.monotonic() < end and "matched" not in (log.read_text() if log.exists() else ""):
+        while time.monotonic() < end and "ready" not in (log.read_text() if log.exists() else ""):
             time.sleep(0.1)
         return [p]
 

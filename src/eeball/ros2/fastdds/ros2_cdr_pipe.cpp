@@ -39,7 +39,7 @@
 
 namespace
 {
-namespace dds = eprosima::fastdds::dds;
+namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::rtps::SerializedPayload_t;
 
 const char* kUsage =
@@ -53,6 +53,8 @@ const char* kUsage =
   "  --domain N           DDS domain (default ROS_DOMAIN_ID or 0)\n"
   "  --interface ADDR     UDPv4 only, on this interface (e.g. 127.0.0.1); default: Fast DDS's transports\n"
   "  --wait-match-ms MS   before reading stdin, wait up to MS for every publisher to match a reader\n"
+  "  --settle-ms MS       after the match (or its timeout), wait this long before reading stdin: the\n"
+  "                       other side may discover our writers later than we discover its readers (default 0)\n"
   "  --linger-ms MS       after stdin ends, keep running this long (reliable data, late samples; default 500)\n"
   "exit codes: 0 stdin ended or SIGINT/SIGTERM; 1 DDS failure or a bad record; 2 usage error.\n";
 
@@ -65,7 +67,7 @@ struct RawSample
   std::vector<uint8_t> bytes;
 };
 
-class RawType : public dds::TopicDataType
+class RawType : public fdds::TopicDataType
 {
 public:
   explicit RawType(const std::string& name)
@@ -128,9 +130,9 @@ std::string ddsName(const std::string& ros) { return ros.rfind('/', 0) == 0 ? "r
 template<class Qos> void applyQos(Qos& q, const std::string& name)
 {
   const bool reliable = name != "sensor";
-  q.reliability().kind = reliable ? dds::RELIABLE_RELIABILITY_QOS : dds::BEST_EFFORT_RELIABILITY_QOS;
-  q.durability().kind = name == "latched" ? dds::TRANSIENT_LOCAL_DURABILITY_QOS : dds::VOLATILE_DURABILITY_QOS;
-  q.history().kind = dds::KEEP_LAST_HISTORY_QOS;
+  q.reliability().kind = reliable ? fdds::RELIABLE_RELIABILITY_QOS : fdds::BEST_EFFORT_RELIABILITY_QOS;
+  q.durability().kind = name == "latched" ? fdds::TRANSIENT_LOCAL_DURABILITY_QOS : fdds::VOLATILE_DURABILITY_QOS;
+  q.history().kind = fdds::KEEP_LAST_HISTORY_QOS;
   q.history().depth = name == "sensor" ? 5 : 100;
   q.endpoint().history_memory_policy = eprosima::fastrtps::rtps::DYNAMIC_RESERVE_MEMORY_MODE;
 }
@@ -163,14 +165,14 @@ bool readAll(int fd, void* data, std::size_t n)
   return true;
 }
 
-class ReaderListener : public dds::DataReaderListener
+class ReaderListener : public fdds::DataReaderListener
 {
 public:
   explicit ReaderListener(uint8_t index) : index_(index) {}
-  void on_data_available(dds::DataReader* reader) override
+  void on_data_available(fdds::DataReader* reader) override
   {
     RawSample s;
-    dds::SampleInfo info;
+    fdds::SampleInfo info;
     while(reader->take_next_sample(&s, &info) == ReturnCode_t::RETCODE_OK)
     {
       if(!info.valid_data)
@@ -189,10 +191,10 @@ private:
   uint8_t index_;
 };
 
-class WriterListener : public dds::DataWriterListener
+class WriterListener : public fdds::DataWriterListener
 {
 public:
-  void on_publication_matched(dds::DataWriter*, const dds::PublicationMatchedStatus& s) override
+  void on_publication_matched(fdds::DataWriter*, const fdds::PublicationMatchedStatus& s) override
   {
     matched = s.current_count;
   }
@@ -213,7 +215,7 @@ int main(int argc, char** argv)
   if(const char* env = std::getenv("ROS_DOMAIN_ID"); env && *env)
     domain = std::atoi(env);
   std::string interface;
-  int waitMatchMs = 0, lingerMs = 500;
+  int waitMatchMs = 0, lingerMs = 500, settleMs = 0;
   try
   {
     for(int i = 1; i < argc; ++i)
@@ -239,6 +241,8 @@ int main(int argc, char** argv)
         interface = value();
       else if(a == "--wait-match-ms")
         waitMatchMs = std::stoi(value());
+      else if(a == "--settle-ms")
+        settleMs = std::stoi(value());
       else if(a == "--linger-ms")
         lingerMs = std::stoi(value());
       else
@@ -255,7 +259,7 @@ int main(int argc, char** argv)
   std::signal(SIGTERM, onSignal);
   std::signal(SIGPIPE, SIG_IGN);
 
-  dds::DomainParticipantQos pq;
+  fdds::DomainParticipantQos pq;
   pq.name("eeball_ros2_cdr_pipe");
   if(!interface.empty())
   {
@@ -265,35 +269,35 @@ int main(int argc, char** argv)
     pq.transport().use_builtin_transports = false;
     pq.transport().user_transports.push_back(udp);
   }
-  auto* factory = dds::DomainParticipantFactory::get_instance();
-  dds::DomainParticipant* participant = factory->create_participant(domain, pq);
+  auto* factory = fdds::DomainParticipantFactory::get_instance();
+  fdds::DomainParticipant* participant = factory->create_participant(domain, pq);
   if(!participant)
   {
     std::fprintf(stderr, "ros2_cdr_pipe: cannot create a participant on domain %d\n", domain);
     return 1;
   }
-  dds::Publisher* publisher = participant->create_publisher(dds::PUBLISHER_QOS_DEFAULT);
-  dds::Subscriber* subscriber = participant->create_subscriber(dds::SUBSCRIBER_QOS_DEFAULT);
-  auto topicOf = [&](const TopicSpec& s) -> dds::Topic* {
-    if(!participant->find_type(s.type).empty() || dds::TypeSupport(new RawType(s.type)).register_type(participant) ==
+  fdds::Publisher* publisher = participant->create_publisher(fdds::PUBLISHER_QOS_DEFAULT);
+  fdds::Subscriber* subscriber = participant->create_subscriber(fdds::SUBSCRIBER_QOS_DEFAULT);
+  auto topicOf = [&](const TopicSpec& s) -> fdds::Topic* {
+    if(!participant->find_type(s.type).empty() || fdds::TypeSupport(new RawType(s.type)).register_type(participant) ==
                                                     ReturnCode_t::RETCODE_OK)
     {
       if(auto* d = participant->lookup_topicdescription(ddsName(s.rosName)))
-        return dynamic_cast<dds::Topic*>(d);
-      return participant->create_topic(ddsName(s.rosName), s.type, dds::TOPIC_QOS_DEFAULT);
+        return dynamic_cast<fdds::Topic*>(d);
+      return participant->create_topic(ddsName(s.rosName), s.type, fdds::TOPIC_QOS_DEFAULT);
     }
     return nullptr;
   };
-  std::vector<dds::DataWriter*> writers;
+  std::vector<fdds::DataWriter*> writers;
   std::vector<std::unique_ptr<WriterListener>> writerListeners;
   for(const TopicSpec& s : pubs)
   {
-    dds::Topic* t = topicOf(s);
-    dds::DataWriterQos q = dds::DATAWRITER_QOS_DEFAULT;
+    fdds::Topic* t = topicOf(s);
+    fdds::DataWriterQos q = fdds::DATAWRITER_QOS_DEFAULT;
     applyQos(q, s.qos);
-    q.publish_mode().kind = dds::ASYNCHRONOUS_PUBLISH_MODE;  // large samples go out in fragments
+    q.publish_mode().kind = fdds::ASYNCHRONOUS_PUBLISH_MODE;  // large samples go out in fragments
     writerListeners.push_back(std::make_unique<WriterListener>());
-    dds::DataWriter* w = t ? publisher->create_datawriter(t, q, writerListeners.back().get()) : nullptr;
+    fdds::DataWriter* w = t ? publisher->create_datawriter(t, q, writerListeners.back().get()) : nullptr;
     if(!w)
     {
       std::fprintf(stderr, "ros2_cdr_pipe: cannot publish %s as %s\n", s.rosName.c_str(), s.type.c_str());
@@ -304,8 +308,8 @@ int main(int argc, char** argv)
   std::vector<std::unique_ptr<ReaderListener>> readerListeners;
   for(std::size_t i = 0; i < subs.size(); ++i)
   {
-    dds::Topic* t = topicOf(subs[i]);
-    dds::DataReaderQos q = dds::DATAREADER_QOS_DEFAULT;
+    fdds::Topic* t = topicOf(subs[i]);
+    fdds::DataReaderQos q = fdds::DATAREADER_QOS_DEFAULT;
     applyQos(q, subs[i].qos);
     readerListeners.push_back(std::make_unique<ReaderListener>(static_cast<uint8_t>(i)));
     if(!t || !subscriber->create_datareader(t, q, readerListeners.back().get()))
@@ -327,6 +331,10 @@ int main(int argc, char** argv)
       std::this_thread::sleep_for(std::chrono::milliseconds(10));
     std::fprintf(stderr, "ros2_cdr_pipe: %s\n", allMatched() ? "every publisher matched" : "not every publisher matched");
   }
+  for(int waited = 0; waited < settleMs && !stopFlag; waited += 10)
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  if(settleMs > 0)
+    std::fprintf(stderr, "ros2_cdr_pipe: ready\n");
   int rc = 0;
   long published = 0;
   RawSample sample;
