@@ -147,7 +147,8 @@ def publish_one(pub, ts, camera, stamp_ns, encoding, yuyv, *, frame=None, tf=Tru
     h, w = yuyv.shape[0], yuyv.shape[1] // 2
     rot = np.eye(3)
     t_msg, i_msg, img = robot.frame_messages(camera, stamp_ns, w, h, (50.0, 50.0, w / 2, h / 2), rot,
-                                             (0.0, 0.0, 0.5), encoding, yuyv=yuyv)
+                                             (0.0, 0.0, 0.5), encoding if encoding in robot.ENCODINGS else "yuyv",
+                                             yuyv=yuyv)
     if tf:
         pub.publish(len(ts) - 2, tf_bytes or t_msg)
     if info:
@@ -187,7 +188,8 @@ def test_every_encoding_and_bad_input_counted(tmp_path):
         good = bad + 30 * 1_000_000_000
         sent[good // 1000] = "yuyv"
         publish_one(pub, ts, 0, good, "yuyv", yuyv)                                          # still working
-        assert wait_for(lambda: len(client.messages("CAMERA_TOP")) >= len(sent), 10)
+        assert wait_for(lambda: len(client.messages("CAMERA_TOP")) >= len(sent), 10), \
+            (sorted(sent), sorted(m.utime for m in client.messages("CAMERA_TOP")))
         time.sleep(0.3)
     finally:
         pub.close()

@@ -50,10 +50,10 @@ class CdrPipe:
         for t in self.subscribe_topics:
             args += ["--subscribe", t.spec()]
         if wait_match_ms:
-            # the bridge (Cyclone) learns of our writers up to a heartbeat period (~1 s) after we
+            # the bridge (Cyclone) learns of our writers up to a heartbeat period (1-3 s) after we
             # matched its readers: what is written before that is lost
             args += ["--wait-match-ms", str(wait_match_ms), "--settle-ms",
-                     str(1500 if settle_ms is None else settle_ms)]
+                     str(3000 if settle_ms is None else settle_ms)]
         if domain is not None:
             args += ["--domain", str(domain)]
         self.log = open(log_path, "ab") if log_path else None
@@ -61,9 +61,15 @@ class CdrPipe:
                                      stderr=self.log if self.log else None, cwd=paths.root(), bufsize=0)
         self.on_sample = on_sample
         self.received = 0
+        self.ready = threading.Event()
         self._lock = threading.Lock()
         self._reader = threading.Thread(target=self._read, daemon=True)
         self._reader.start()
+        # records written before the peer is ready would arrive as one burst (and overrun the
+        # writers' keep-last history): wait for its ready record
+        if not self.ready.wait(wait_match_ms / 1000 + 20):
+            self.close(1)
+            raise RuntimeError("ros2_cdr_pipe did not get ready" + (f" (see {log_path})" if log_path else ""))
 
     def _read(self):
         out = self.proc.stdout
@@ -72,6 +78,9 @@ class CdrPipe:
             if len(head) < 5:
                 return
             index, n = head[0], struct.unpack("<I", head[1:])[0]
+            if index == 255 and n == 0:
+                self.ready.set()
+                continue
             data = out.read(n)
             if len(data) < n:
                 return

@@ -8,7 +8,9 @@
 //                 [--domain N] [--interface 127.0.0.1] [--wait-match-ms MS]
 //
 // A record on either pipe: uint8 index (of the --publish / --subscribe option, from 0),
-// uint32 little-endian length, the serialized sample (encapsulation header first).
+// uint32 little-endian length, the serialized sample (encapsulation header first). Once the
+// publishers matched (--wait-match-ms) and settled (--settle-ms), stdout gets the record
+// 255 with no bytes: write to stdin after it.
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -48,7 +50,8 @@ const char* kUsage =
   "subscribed topics to stdout, over Fast DDS (docs/ros2.md). TOPIC is the ROS name (/tf: DDS topic\n"
   "rt/tf), TYPE the ROS 2 DDS type name (tf2_msgs::msg::dds_::TFMessage_), QOS one of sensor (best\n"
   "effort, keep last 5; the default), reliable (keep last 100), latched (reliable, transient local).\n"
-  "A record, both ways: uint8 index of the topic's option, uint32 little-endian length, the bytes.\n"
+  "A record, both ways: uint8 index of the topic's option, uint32 little-endian length, the bytes;\n"
+  "stdout starts with the record 255 of no bytes once the publishers are ready.\n"
   "\n"
   "  --domain N           DDS domain (default ROS_DOMAIN_ID or 0)\n"
   "  --interface ADDR     UDPv4 only, on this interface (e.g. 127.0.0.1); default: Fast DDS's transports\n"
@@ -333,8 +336,14 @@ int main(int argc, char** argv)
   }
   for(int waited = 0; waited < settleMs && !stopFlag; waited += 10)
     std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  if(settleMs > 0)
-    std::fprintf(stderr, "ros2_cdr_pipe: ready\n");
+  // "ready" on both pipes: a record of index 255 and no bytes on stdout, a line on stderr; what
+  // is written to stdin before it waits there (a burst could overrun the writers' keep-last history)
+  {
+    const uint8_t ready[5] = {255, 0, 0, 0, 0};
+    std::lock_guard<std::mutex> lock(outMutex);
+    writeAll(STDOUT_FILENO, ready, 5);
+  }
+  std::fprintf(stderr, "ros2_cdr_pipe: ready\n");
   int rc = 0;
   long published = 0;
   RawSample sample;
