@@ -1,6 +1,13 @@
 # ctest: plain executables that return non-zero on failure (no gtest), and
 # integration scripts (Python over LCM) run in their own network namespace.
-foreach(d framework infrastructure messages kinematics perception cnn modeling behaviour camera ros2 integration)
+# eeball_expect_exit(NAME CODE REGEX COMMAND...): a test that passes when COMMAND exits with exactly
+# CODE (a crash does not) and its output matches REGEX: negative tests (test harness, usage errors).
+set(EEBALL_EXPECT_EXIT_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/common/expect_exit.cmake)
+function(eeball_expect_exit name code regex)
+  add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DEXPECT_EXIT=${code} "-DEXPECT_OUTPUT=${regex}"
+                                -P ${EEBALL_EXPECT_EXIT_SCRIPT} -- ${ARGN})
+endfunction()
+foreach(d framework infrastructure messages kinematics perception cnn modeling behaviour camera ros2 integration common)
   add_subdirectory(${d})
 endforeach()
 

@@ -86,11 +86,8 @@ void testLostBallSearchesAgain()
 
 int main(int argc, char** argv)
 {
-  const std::map<std::string, void (*)()> cases = {
+  const testing_support::Cases cases = {
       {"search", testSearchSweeps}, {"approach", testTrackThenApproachThenStop}, {"fast_ball", testFastBallIsOnlyTracked},
       {"lost", testLostBallSearchesAgain}};
-  if(argc != 2 || !cases.count(argv[1]))
-    return 2;
-  cases.at(argv[1])();
-  return testing_support::finish(argv[1]);
+  return testing_support::runCases(argc, argv, cases);
 }

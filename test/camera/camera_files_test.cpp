@@ -226,22 +226,8 @@ void testVideo()
 
 int main(int argc, char** argv)
 {
-  const std::map<std::string, void (*)()> cases = {
+  const testing_support::Cases cases = {
       {"shipped_files", testShippedFiles}, {"scaling", testScaling},   {"config_errors", testConfigErrors},
       {"folder_sidecars", testFolderSidecars}, {"frames_jsonl", testFramesJsonl}, {"video", testVideo}};
-  if(argc != 2 || !cases.count(argv[1]))
-  {
-    std::fprintf(stderr, "usage: camera_files_test <case>\n");
-    return 2;
-  }
-  try
-  {
-    cases.at(argv[1])();
-  }
-  catch(const std::exception& e)
-  {
-    std::fprintf(stderr, "unexpected exception: %s\n", e.what());
-    return 1;
-  }
-  return testing_support::finish(argv[1]);
+  return testing_support::runCases(argc, argv, cases);
 }

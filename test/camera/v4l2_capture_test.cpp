@@ -309,24 +309,10 @@ void testStopDuringBackoff()
 
 int main(int argc, char** argv)
 {
-  const std::map<std::string, void (*)()> cases = {
+  const testing_support::Cases cases = {
       {"negotiation", testNegotiation}, {"other_size", testOtherSize}, {"unsupported", testUnsupported},
       {"controls", testControls},       {"buffer_cycle", testBufferCycle}, {"timestamps", testTimestamps},
       {"stall_reopen", testStallReopens}, {"device_loss_reopen", testDeviceLoss},
       {"stop_during_backoff", testStopDuringBackoff}};
-  if(argc != 2 || !cases.count(argv[1]))
-  {
-    std::fprintf(stderr, "usage: v4l2_capture_test <case>\n");
-    return 2;
-  }
-  try
-  {
-    cases.at(argv[1])();
-  }
-  catch(const std::exception& e)
-  {
-    std::fprintf(stderr, "unexpected exception: %s\n", e.what());
-    return 1;
-  }
-  return testing_support::finish(argv[1]);
+  return testing_support::runCases(argc, argv, cases);
 }

@@ -1,10 +1,15 @@
 #pragma once
-// Minimal checks for the plain test executables: count failures, print where.
+// Minimal checks for the plain test executables: count failures, print where; and the one way a
+// test program runs its cases (runCases): an unknown case name is a usage error (exit 2), a case
+// that ran no check fails, an exception escaping a case fails.
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 #include <exception>
 #include <functional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace testing_support
 {
@@ -41,7 +46,82 @@ inline int finish(const char* name)
   std::printf("%s: %d checks, %d failed\n", name, checks(), failures());
   return failures() == 0 ? 0 : 1;
 }
+
+using Cases = std::vector<std::pair<std::string, std::function<void()>>>;
+
+/// The cases registered with TEST_CASE (in any file of the program), in registration order.
+inline Cases& registeredCases()
+{
+  static Cases c;
+  return c;
+}
+inline bool registerCase(const char* name, void (*fn)())
+{
+  registeredCases().emplace_back(name, fn);
+  return true;
+}
+
+/// Runs the case named argv[1], or every case when there is no argument. Exit code: 0 when every
+/// check passed; 1 when a check failed, a case threw or a case ran no check at all (a case that
+/// checks nothing tests nothing); 2 for an unknown case name (the known ones are listed).
+/// extraArgs: how many arguments after the case name the program's cases read themselves.
+inline int runCases(int argc, char** argv, const Cases& cases, int extraArgs = 0)
+{
+  const char* program = argc > 0 ? argv[0] : "test";
+  if(const char* slash = std::strrchr(program, '/'))
+    program = slash + 1;
+  if(argc > 2 + extraArgs)
+  {
+    std::fprintf(stderr, "%s: too many arguments\nusage: %s [CASE]\n", program, program);
+    return 2;
+  }
+  std::vector<const std::pair<std::string, std::function<void()>>*> run;
+  for(const auto& c : cases)
+    if(argc < 2 || c.first == argv[1])
+      run.push_back(&c);
+  if(run.empty())
+  {
+    std::fprintf(stderr, "%s: unknown case '%s'; cases:", program, argc > 1 ? argv[1] : "");
+    for(const auto& c : cases)
+      std::fprintf(stderr, " %s", c.first.c_str());
+    std::fprintf(stderr, "\n");
+    return 2;
+  }
+  for(const auto* c : run)
+  {
+    const int before = checks(), failedBefore = failures();
+    bool threw = true;
+    try
+    {
+      c->second();
+      threw = false;
+    }
+    catch(const std::exception& e)
+    {
+      fail(__FILE__, __LINE__, c->first + ": unexpected exception: " + e.what());
+    }
+    catch(...)
+    {
+      fail(__FILE__, __LINE__, c->first + ": unexpected exception");
+    }
+    if(!threw && checks() == before && failures() == failedBefore)
+      fail(__FILE__, __LINE__, c->first + ": ran no check");
+  }
+  return finish(argc > 1 ? argv[1] : program);
+}
+/// runCases over the TEST_CASE registrations.
+inline int runRegisteredCases(int argc, char** argv, int extraArgs = 0)
+{
+  return runCases(argc, argv, registeredCases(), extraArgs);
+}
 } // namespace testing_support
+
+/// A case of the program, run by runRegisteredCases under its name:  TEST_CASE(first_accept_ends_frame) { ... }
+#define TEST_CASE(name)                                                                    \
+  static void test_case_##name();                                                          \
+  [[maybe_unused]] static const bool test_case_registered_##name =                         \
+      testing_support::registerCase(#name, test_case_##name);                              \
+  static void test_case_##name()
 
 #define CHECK(cond)                                                     \
   do                                                                    \

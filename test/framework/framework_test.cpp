@@ -182,18 +182,9 @@ void testExternal()
 
 int main(int argc, char** argv)
 {
-  const std::map<std::string, void (*)()> cases = {
+  const testing_support::Cases cases = {
       {"order", testOrder},         {"cycle", testCycle},           {"missing_provider", testMissingProvider},
       {"unknown_module", testUnknownModule}, {"unknown_representation", testUnknownRepresentation},
       {"duplicate_provider", testDuplicateProvider}, {"parameters", testParameters}, {"external", testExternal}};
-  if(argc != 2 || !cases.count(argv[1]))
-  {
-    std::fprintf(stderr, "usage: framework_test <case>; cases:");
-    for(const auto& [name, fn] : cases)
-      std::fprintf(stderr, " %s", name.c_str());
-    std::fprintf(stderr, "\n");
-    return 2;
-  }
-  cases.at(argv[1])();
-  return testing_support::finish(argv[1]);
+  return testing_support::runCases(argc, argv, cases);
 }

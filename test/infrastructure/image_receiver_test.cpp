@@ -254,14 +254,8 @@ void testPose()
 
 int main(int argc, char** argv)
 {
-  const std::map<std::string, void (*)()> cases = {
+  const testing_support::Cases cases = {
       {"length_fields", testLengthFields}, {"yuyv_stride", testYuyvWithStride}, {"yuyv_in_place", testYuyvInPlace}, {"formats", testRgbFormats},
       {"checks", testChecks},              {"frame_ids", testFrameIds},         {"pose", testPose}};
-  if(argc != 2 || !cases.count(argv[1]))
-  {
-    std::fprintf(stderr, "usage: image_receiver_test <case>\n");
-    return 2;
-  }
-  cases.at(argv[1])();
-  return testing_support::finish(argv[1]);
+  return testing_support::runCases(argc, argv, cases);
 }

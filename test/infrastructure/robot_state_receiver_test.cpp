@@ -133,9 +133,6 @@ void testOrderAndRestart()
 
 int main(int argc, char** argv)
 {
-  const std::map<std::string, void (*)()> cases = {{"decode", testDecode}, {"order_restart", testOrderAndRestart}};
-  for(const auto& [name, fn] : cases)
-    if(argc < 2 || name == argv[1])
-      fn();
-  return testing_support::finish("robot_state_receiver_test");
+  const testing_support::Cases cases = {{"decode", testDecode}, {"order_restart", testOrderAndRestart}};
+  return testing_support::runCases(argc, argv, cases);
 }

@@ -271,27 +271,15 @@ void cli(const std::string& binary, const std::string& dir)
 
 int main(int argc, char** argv)
 {
-  const std::string which = argc > 1 ? argv[1] : "all";
+  // cli: the camera_matrix binary as the argument after the case name
   const std::string binary = argc > 2 ? argv[2] : "";
   const std::string dir = TEST_TMP_DIR;
-  if(which == "zero_posture")
-    zeroPosture();
-  else if(which == "head")
-    headTurnedAndTilted();
-  else if(which == "knees_bent")
-    kneesBent();
-  else if(which == "torso_tilted")
-    torsoTilted();
-  else if(which == "buffer")
-    buffer();
-  else if(which == "calibration_file")
-    calibrationFile(dir);
-  else if(which == "cli")
-    cli(binary, dir);
-  else
-  {
-    std::fprintf(stderr, "unknown case %s\n", which.c_str());
-    return 2;
-  }
-  return testing_support::finish(("kinematics_test " + which).c_str());
+  const testing_support::Cases cases = {{"zero_posture", zeroPosture},
+                                        {"head", headTurnedAndTilted},
+                                        {"knees_bent", kneesBent},
+                                        {"torso_tilted", torsoTilted},
+                                        {"buffer", buffer},
+                                        {"calibration_file", [&] { calibrationFile(dir); }},
+                                        {"cli", [&] { cli(binary, dir); }}};
+  return testing_support::runCases(argc, argv, cases, 1);
 }

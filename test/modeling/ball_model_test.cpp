@@ -567,13 +567,10 @@ void testRobotStateDecode()
 
 int main(int argc, char** argv)
 {
-  const std::map<std::string, void (*)()> cases = {
+  const testing_support::Cases cases = {
       {"rolling", testRollingBall}, {"outlier", testOutlierRejected}, {"teleport", testTeleportRestartsTrack},
       {"timeout", testTimeout}, {"walk_towards", testWalkTowardsStaticBall}, {"turn_in_place", testTurnInPlace},
       {"rolling_to_stop", testRollingToAStop}, {"stopped_stays", testStoppedBallStaysStopped},
       {"odometry_restart", testOdometryRestartAndJump}, {"robot_state_decode", testRobotStateDecode}};
-  if(argc != 2 || !cases.count(argv[1]))
-    return 2;
-  cases.at(argv[1])();
-  return testing_support::finish(argv[1]);
+  return testing_support::runCases(argc, argv, cases);
 }

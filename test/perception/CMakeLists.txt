@@ -29,7 +29,8 @@ foreach(c defaults same_results config)
 endforeach()
 
 # EarlyExitBallDetector on hand-built candidates and patches from config/models/test_vectors.bin
-add_executable(perception_detector_test detector_test.cpp)
+add_executable(perception_detector_test detector/main.cpp detector/DetectorFixture.cpp detector/search_test.cpp
+               detector/guards_test.cpp detector/parameters_test.cpp detector/batching_test.cpp)
 target_link_libraries(perception_detector_test PRIVATE eeball_perception eeball_framework)
 target_compile_definitions(perception_detector_test PRIVATE EEBALL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../..")
 foreach(c first_accept_ends_frame no_early_exit all_rejected no_candidates invalid_frame above_horizon thresholds

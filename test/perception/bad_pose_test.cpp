@@ -8,7 +8,9 @@
 
 using namespace eeball;
 
-int main()
+namespace
+{
+void badPoses()
 {
   synthetic::Scene s;
   s.balls.push_back({Eigen::Vector3d(2.0, 0.0, 0.05), 0.05});
@@ -80,5 +82,7 @@ int main()
     CHECK(!p.color.valid);
     CHECK(p.candidates.candidates.empty());
   }
-  return testing_support::finish("perception bad_pose_test");
 }
+} // namespace
+
+int main(int argc, char** argv) { return testing_support::runCases(argc, argv, {{"bad_poses", badPoses}}); }

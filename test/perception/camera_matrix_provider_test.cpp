@@ -272,12 +272,9 @@ void testWithImageReceiver()
 
 int main(int argc, char** argv)
 {
-  const std::map<std::string, void (*)()> cases = {{"interpolated", testInterpolated},
+  const testing_support::Cases cases = {{"interpolated", testInterpolated},
                                                    {"missing_stale_invalid", testMissingStaleInvalid},
                                                    {"calibration", testCalibration},
                                                    {"with_image_receiver", testWithImageReceiver}};
-  for(const auto& [name, fn] : cases)
-    if(argc < 2 || name == argv[1])
-      fn();
-  return testing_support::finish("camera_matrix_provider_test");
+  return testing_support::runCases(argc, argv, cases);
 }

@@ -315,19 +315,12 @@ void scanLinesReference()
 
 int main(int argc, char** argv)
 {
-  const char* which = argc > 1 ? argv[1] : "all";
-  auto want = [&](const char* n) { return !std::strcmp(which, "all") || !std::strcmp(which, n); };
-  if(want("balls"))
-    ballCases();
-  if(want("empty"))
-    emptyField();
-  if(want("boundary"))
-    boundary();
-  if(want("prediction"))
-    prediction();
-  if(want("cap"))
-    cap();
-  if(want("scan_lines_reference"))
-    scanLinesReference();
-  return testing_support::finish("perception candidates_test");
+  const testing_support::Cases cases = {
+      {"balls", ballCases},
+      {"empty", emptyField},
+      {"boundary", boundary},
+      {"prediction", prediction},
+      {"cap", cap},
+      {"scan_lines_reference", scanLinesReference}};
+  return testing_support::runCases(argc, argv, cases);
 }

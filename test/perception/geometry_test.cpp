@@ -239,17 +239,11 @@ static void invalidPoses()
 
 int main(int argc, char** argv)
 {
-  const char* which = argc > 1 ? argv[1] : "all";
-  auto want = [&](const char* n) { return !std::strcmp(which, "all") || !std::strcmp(which, n); };
-  if(want("round_trip"))
-    roundTrip();
-  if(want("radius"))
-    expectedRadius();
-  if(want("column_radius"))
-    columnRadius();
-  if(want("horizon"))
-    horizon();
-  if(want("invalid"))
-    invalidPoses();
-  return testing_support::finish("perception geometry_test");
+  const testing_support::Cases cases = {
+      {"round_trip", roundTrip},
+      {"radius", expectedRadius},
+      {"column_radius", columnRadius},
+      {"horizon", horizon},
+      {"invalid", invalidPoses}};
+  return testing_support::runCases(argc, argv, cases);
 }

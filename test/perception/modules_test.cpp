@@ -180,13 +180,9 @@ void configFile()
 
 int main(int argc, char** argv)
 {
-  const char* which = argc > 1 ? argv[1] : "all";
-  auto want = [&](const char* n) { return !std::strcmp(which, "all") || !std::strcmp(which, n); };
-  if(want("defaults"))
-    defaults();
-  if(want("same_results"))
-    sameResults();
-  if(want("config"))
-    configFile();
-  return testing_support::finish("perception modules_test");
+  const testing_support::Cases cases = {
+      {"defaults", defaults},
+      {"same_results", sameResults},
+      {"config", configFile}};
+  return testing_support::runCases(argc, argv, cases);
 }

@@ -154,13 +154,9 @@ void borders()
 
 int main(int argc, char** argv)
 {
-  const char* which = argc > 1 ? argv[1] : "all";
-  auto want = [&](const char* n) { return !std::strcmp(which, "all") || !std::strcmp(which, n); };
-  if(want("conversion"))
-    conversion();
-  if(want("inside"))
-    inside();
-  if(want("borders"))
-    borders();
-  return testing_support::finish("perception patches_test");
+  const testing_support::Cases cases = {
+      {"conversion", conversion},
+      {"inside", inside},
+      {"borders", borders}};
+  return testing_support::runCases(argc, argv, cases);
 }

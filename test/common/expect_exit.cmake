@@ -1,0 +1,26 @@
+# cmake -DEXPECT_EXIT=N [-DEXPECT_OUTPUT=REGEX] -P expect_exit.cmake -- COMMAND [ARGS...]
+# Runs the command and passes only when it exits with exactly N (not a crash, not another failure)
+# and, where given, its stdout + stderr match REGEX: the negative tests of the test harness and of
+# the command lines (usage errors exit 2).
+set(cmd "")
+set(after_dashes FALSE)
+foreach(i RANGE ${CMAKE_ARGC})
+  if(after_dashes AND DEFINED CMAKE_ARGV${i})
+    list(APPEND cmd "${CMAKE_ARGV${i}}")
+  elseif("${CMAKE_ARGV${i}}" STREQUAL "--")
+    set(after_dashes TRUE)
+  endif()
+endforeach()
+if(NOT cmd OR NOT DEFINED EXPECT_EXIT)
+  message(FATAL_ERROR "usage: cmake -DEXPECT_EXIT=N [-DEXPECT_OUTPUT=REGEX] -P expect_exit.cmake -- COMMAND...")
+endif()
+execute_process(COMMAND ${cmd} RESULT_VARIABLE rc OUTPUT_VARIABLE out ERROR_VARIABLE err)
+string(JOIN " " shown ${cmd})
+if(NOT "${rc}" STREQUAL "${EXPECT_EXIT}")
+  message(FATAL_ERROR "'${shown}' exited with '${rc}', expected ${EXPECT_EXIT}\nstdout:\n${out}\nstderr:\n${err}")
+endif()
+if(DEFINED EXPECT_OUTPUT AND NOT "${out}${err}" MATCHES "${EXPECT_OUTPUT}")
+  message(FATAL_ERROR "'${shown}' exited with ${rc} as expected, but its output does not match '${EXPECT_OUTPUT}'\n"
+                      "stdout:\n${out}\nstderr:\n${err}")
+endif()
+message(STATUS "'${shown}': exit ${rc} as expected")
