@@ -18,3 +18,13 @@ add_executable(v4l2_device_test v4l2_device_test.cpp)
 target_link_libraries(v4l2_device_test PRIVATE eeball_camera)
 add_test(NAME camera.v4l2.real_device COMMAND v4l2_device_test)
 set_tests_properties(camera.v4l2.real_device PROPERTIES SKIP_RETURN_CODE 77)
+
+# the process's parts outside main(): options, camera files, image_t fields, summary, and frame ids,
+# acknowledgements and poses from ROBOT_STATE on an in-process LCM (memq://)
+add_executable(camera_process_test camera_process_test.cpp)
+target_link_libraries(camera_process_test PRIVATE eeball_camera)
+target_compile_definitions(camera_process_test PRIVATE EEBALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+foreach(c options_sources options_ranges options_combinations config_set image_fields summary publisher_frame_ids acks
+          state_pose)
+  add_test(NAME camera.process.${c} COMMAND camera_process_test ${c})
+endforeach()
