@@ -2,7 +2,8 @@
 // boundary, candidates, patches) on arbitrary images and camera poses. The
 // input's first bytes choose the image size, the intrinsics and the pose
 // (any doubles: NaN, infinities, non-rotations, cameras below the ground or
-// looking at the sky); the rest are the YUYV pixels (repeated to fill).
+// looking at the sky) and the image layout (bit 1 of the pose's valid byte: NV12, its height
+// rounded up to even, else YUYV); the rest are the pixels (repeated to fill).
 // Must never crash; candidates must stay within the cap and finite.
 #include <cmath>
 #include <cstdint>
@@ -72,7 +73,9 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
     t(i) = take<double>(p, n);
   matrix.cameraToRobot.linear() = r;
   matrix.cameraToRobot.translation() = t;
-  matrix.valid = take<uint8_t>(p, n) & 1;
+  const uint8_t flags = take<uint8_t>(p, n);
+  matrix.valid = flags & 1;
+  const bool nv12 = flags & 2;
   BallPrediction& prediction = bb.get<BallPrediction>("BallPrediction");
   prediction.valid = take<uint8_t>(p, n) & 1;
   prediction.x = take<float>(p, n);
@@ -80,10 +83,25 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, size_t size)
   prediction.radius = take<float>(p, n);
   Image& image = bb.get<Image>("Image");
   image.valid = true;
-  image.yuyv.create(height, width, CV_8UC2);
-  const size_t bytes = static_cast<size_t>(width) * height * 2;
-  for(size_t i = 0; i < bytes; ++i)
-    image.yuyv.data[i] = n ? p[i % n] : static_cast<uint8_t>(i * 37);
+  if(nv12)
+  {
+    // one buffer as a camera delivers it: the Y plane, then the U V plane (the same stride)
+    const int h = (height + 1) & ~1;
+    info.height = h;
+    static cv::Mat buffer;
+    buffer.create(h * 3 / 2, width, CV_8UC1);
+    for(size_t i = 0; i < buffer.total(); ++i)
+      buffer.data[i] = n ? p[i % n] : static_cast<uint8_t>(i * 37);
+    image.setNv12(buffer.rowRange(0, h), cv::Mat(h / 2, width / 2, CV_8UC2, buffer.ptr(h), buffer.step[0]));
+  }
+  else
+  {
+    cv::Mat yuyv(height, width, CV_8UC2);
+    const size_t bytes = static_cast<size_t>(width) * height * 2;
+    for(size_t i = 0; i < bytes; ++i)
+      yuyv.data[i] = n ? p[i % n] : static_cast<uint8_t>(i * 37);
+    image.setYuyv(yuyv);
+  }
   mm.runFrame();
   const BallCandidates& candidates = bb.get<BallCandidates>("BallCandidates");
   const BallPatches& patches = bb.get<BallPatches>("BallPatches");

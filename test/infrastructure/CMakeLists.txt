@@ -2,7 +2,7 @@ add_executable(image_receiver_test image_receiver_test.cpp)
 target_link_libraries(image_receiver_test PRIVATE eeball_infrastructure eeball_framework)
 file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/tmp)
 target_compile_definitions(image_receiver_test PRIVATE TEST_TMP_DIR="${CMAKE_CURRENT_BINARY_DIR}/tmp")
-foreach(c length_fields yuyv_stride yuyv_in_place formats checks frame_ids pose)
+foreach(c length_fields yuyv_stride yuyv_in_place formats checks frame_ids pose nv12 nv12_checks)
   add_test(NAME image_receiver.${c} COMMAND image_receiver_test ${c})
 endforeach()
 

@@ -250,12 +250,93 @@ void testPose()
   CHECK_NEAR(cm.cameraToRobot.translation().x(), 0.05, 1e-12);
 }
 
+/// An NV12 message of width x height with row_stride bytes per row of both planes; Y(x, y) = 3x + 7y,
+/// U = 100 + bx + 2by, V = 200 - bx - by of block (bx, by); padding bytes 0xEE.
+spl::image_t makeNv12(int64_t frameId, int width, int height, int stride)
+{
+  spl::image_t m = makeImage(frameId, width, height);
+  m.pixel_format = spl::image_t::FORMAT_NV12;
+  m.row_stride = stride;
+  m.size = stride * height * 3 / 2;
+  m.data.assign(static_cast<std::size_t>(m.size), 0xEE);
+  for(int y = 0; y < height; ++y)
+    for(int x = 0; x < width; ++x)
+      m.data[static_cast<std::size_t>(y * stride + x)] = static_cast<uint8_t>(3 * x + 7 * y);
+  for(int by = 0; by < height / 2; ++by)
+    for(int bx = 0; bx < width / 2; ++bx)
+    {
+      const std::size_t at = static_cast<std::size_t>((height + by) * stride + 2 * bx);
+      m.data[at] = static_cast<uint8_t>(100 + bx + 2 * by);
+      m.data[at + 1] = static_cast<uint8_t>(200 - bx - by);
+    }
+  return m;
+}
+
+void testNv12()
+{
+  // both planes are the message's bytes (no copy), padded rows included; every pixel of a 2 x 2
+  // block has the block's chroma
+  Receiver r;
+  const auto bytes = Receiver::encode(makeNv12(1, 8, 6, 12));
+  const ImageStatus& s = r.feed(bytes);
+  CHECK(s.accepted);
+  const Image& img = r.image();
+  CHECK(img.valid && img.isNv12() && img.hasPixels() && img.width() == 8 && img.height() == 6);
+  CHECK(img.yuyv.empty());
+  const uint8_t* pixels = bytes.data() + (bytes.size() - 12 * 9);
+  CHECK(img.nv12Y.data == pixels && img.nv12Y.step[0] == 12);
+  CHECK(img.nv12UV.data == pixels + 12 * 6 && img.nv12UV.step[0] == 12 && img.nv12UV.cols == 4 && img.nv12UV.rows == 3);
+  bool same = true;
+  for(int y = 0; y < 6; ++y)
+    for(int x = 0; x < 8; ++x)
+      same = same && img.y(x, y) == uint8_t(3 * x + 7 * y) && img.u(x, y) == uint8_t(100 + x / 2 + 2 * (y / 2)) &&
+             img.v(x, y) == uint8_t(200 - x / 2 - y / 2);
+  CHECK(same);
+  // a YUYV frame after it: the layout switches back and the planes are gone
+  CHECK(r.feed(makeImage(2)).accepted && !img.isNv12() && img.nv12Y.empty() && img.width() == 8 && img.height() == 4);
+  CHECK(r.feed(makeNv12(3, 8, 6, 8)).accepted && img.isNv12() && img.nv12Y.step[0] == 8);
+  CHECK(!r.feed(std::vector<uint8_t>{1, 2, 3}).accepted);
+  CHECK(!img.valid && img.nv12Y.empty() && img.nv12UV.empty());
+}
+
+void testNv12Checks()
+{
+  // every NV12 rule rejects with its reason (the process counts rejections by reason) and a detail
+  Receiver r;
+  auto expect = [&](const spl::image_t& m, RejectReason reason) {
+    const ImageStatus& s = r.feed(m);
+    CHECK(!s.accepted && s.reason == reason && !s.detail.empty());
+    CHECK(!r.image().valid);
+  };
+  spl::image_t m = makeNv12(1, 8, 6, 8);
+  m.height = 5; m.cy = 2.5;  // odd height: no whole 2 x 2 blocks (size as 8 * 5 * 3 / 2 would be)
+  m.size = 60; m.data.resize(60);
+  expect(m, RejectReason::badDimensions);
+  m = makeNv12(1, 8, 6, 8);
+  m.width = 7; m.cx = 3.5; m.row_stride = 7; m.size = 63; m.data.resize(63);
+  expect(m, RejectReason::badDimensions);
+  m = makeNv12(1, 8, 6, 8);
+  m.row_stride = 6; m.size = 54; m.data.resize(54);  // stride shorter than a row
+  expect(m, RejectReason::badStride);
+  m = makeNv12(1, 8, 6, 8);
+  m.size = 8 * 6; m.data.resize(48);  // the Y plane alone
+  expect(m, RejectReason::sizeMismatch);
+  m = makeNv12(1, 8, 6, 8);
+  m.size = 8 * 6 * 2; m.data.resize(96);  // YUYV's size
+  expect(m, RejectReason::sizeMismatch);
+  m = makeNv12(1, 8, 6, 10);
+  m.size = 8 * 6 * 3 / 2; m.data.resize(72);  // size of stride 8 with stride 10
+  expect(m, RejectReason::sizeMismatch);
+  CHECK(r.feed(makeNv12(1, 8, 6, 10)).accepted);  // and a good one after them
+}
+
 } // namespace
 
 int main(int argc, char** argv)
 {
   const testing_support::Cases cases = {
       {"length_fields", testLengthFields}, {"yuyv_stride", testYuyvWithStride}, {"yuyv_in_place", testYuyvInPlace}, {"formats", testRgbFormats},
-      {"checks", testChecks},              {"frame_ids", testFrameIds},         {"pose", testPose}};
+      {"checks", testChecks},              {"frame_ids", testFrameIds},         {"pose", testPose},
+      {"nv12", testNv12},                  {"nv12_checks", testNv12Checks}};
   return testing_support::runCases(argc, argv, cases);
 }

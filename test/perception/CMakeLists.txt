@@ -7,13 +7,13 @@ endforeach()
 
 add_executable(perception_candidates_test candidates_test.cpp)
 target_link_libraries(perception_candidates_test PRIVATE eeball_perception_core)
-foreach(c balls empty boundary prediction cap scan_lines_reference)
+foreach(c balls empty boundary prediction cap scan_lines_reference nv12)
   add_test(NAME perception.candidates.${c} COMMAND perception_candidates_test ${c})
 endforeach()
 
 add_executable(perception_patches_test patches_test.cpp)
 target_link_libraries(perception_patches_test PRIVATE eeball_perception_core)
-foreach(c conversion inside borders)
+foreach(c conversion inside borders nv12)
   add_test(NAME perception.patches.${c} COMMAND perception_patches_test ${c})
 endforeach()
 

@@ -9,6 +9,7 @@
 #include "eeball/perception/CandidatePipeline.h"
 #include "eeball/perception/FieldColorEstimator.h"
 #include "eeball/perception/ScanLineScanner.h"
+#include "eeball/image/Nv12Conversion.h"
 
 using namespace eeball;
 
@@ -233,8 +234,8 @@ void referenceScan(const ScanLineParams& params, const Image& image, const geome
         yStep = clampedInt(params.yStepPerRadius * rr, 1, std::max(1, params.maxYStep));
         nextCheck = y + 16;
       }
-      const cv::Vec2b* row = image.yuyv.ptr<cv::Vec2b>(y);
-      const uint8_t c = static_cast<uint8_t>(color.classify(row[x][0], row[x & ~1][1], row[x | 1][1]));
+      // Image's accessors: either layout, pixel by pixel
+      const uint8_t c = static_cast<uint8_t>(color.classify(image.y(x, y), image.u(x, y), image.v(x, y)));
       if(c != current)
       {
         if(current != 255)
@@ -311,6 +312,81 @@ void scanLinesReference()
   std::printf("scan lines: %d poses x parameter sets compared, %d segments\n", compared, segments);
   CHECK(segments > 1000);  // the poses that look at the field gave lines to compare
 }
+bool sameLines(const ScanLines& a, const ScanLines& b)
+{
+  bool same = a.lines.size() == b.lines.size() && a.segments.size() == b.segments.size() && a.spacing == b.spacing &&
+              a.valid == b.valid;
+  for(size_t i = 0; same && i < a.lines.size(); ++i)
+    same = a.lines[i].x == b.lines[i].x && a.lines[i].yTop == b.lines[i].yTop && a.lines[i].yBottom == b.lines[i].yBottom &&
+           a.lines[i].level == b.lines[i].level && a.lines[i].firstSegment == b.lines[i].firstSegment &&
+           a.lines[i].segmentCount == b.lines[i].segmentCount;
+  for(size_t i = 0; same && i < a.segments.size(); ++i)
+    same = a.segments[i].yStart == b.segments[i].yStart && a.segments[i].yEnd == b.segments[i].yEnd &&
+           a.segments[i].color == b.segments[i].color;
+  return same;
+}
+
+/// The candidate stage on an NV12 image gives what it gives on the YUYV image of the same pixels
+/// (the same Y plane, each 2 x 2 block's chroma on both rows): field colour, scan lines, field
+/// boundary, candidates and patches, exactly; and the scan lines equal the pixel-by-pixel walk on NV12.
+void nv12()
+{
+  synthetic::Scene s;
+  s.balls.push_back({{1.2, 0.1, 0.05}, 0.05});
+  s.balls.push_back({{3.0, -0.6, 0.05}, 0.05});
+  s.balls.push_back({{0.6, 0.3, 0.05}, 0.05});
+  const CameraInfo ci = synthetic::info();
+  int poses = 0, segments = 0, candidates = 0, patches = 0;
+  for(double pitch : {0.0, 0.12, 0.45, 0.9})
+    for(double roll : {0.0, 0.25})
+      for(double light : {1.0, 0.5})
+      {
+        s.light = light;
+        const CameraMatrix cm = synthetic::pose(0.5, pitch, 0.1, roll);
+        const Image rendered = synthetic::render(s, ci, cm);
+        Nv12Planes planes;
+        yuyvToNv12(rendered.yuyv, planes);
+        Image nv12, yuyv;
+        nv12.setNv12(planes.y, planes.uv);
+        cv::Mat packed;
+        nv12ToYuyv(planes, packed);
+        yuyv.setYuyv(packed);
+        nv12.valid = yuyv.valid = true;
+        CandidatePipeline a, b;
+        a.run(nv12, ci, cm);
+        b.run(yuyv, ci, cm);
+        CHECK(a.color.valid == b.color.valid && a.color.y == b.color.y && a.color.u == b.color.u &&
+              a.color.v == b.color.v && a.color.samples == b.color.samples && a.color.support == b.color.support);
+        CHECK(sameLines(a.lines, b.lines));
+        bool sameBoundary = a.boundary.valid == b.boundary.valid && a.boundary.points.size() == b.boundary.points.size();
+        for(size_t i = 0; sameBoundary && i < a.boundary.points.size(); ++i)
+          sameBoundary = a.boundary.points[i].x == b.boundary.points[i].x && a.boundary.points[i].y == b.boundary.points[i].y;
+        CHECK(sameBoundary);
+        bool sameCandidates = a.candidates.candidates.size() == b.candidates.candidates.size() &&
+                              a.candidates.rawCount == b.candidates.rawCount;
+        for(size_t i = 0; sameCandidates && i < a.candidates.candidates.size(); ++i)
+        {
+          const BallCandidate &p = a.candidates.candidates[i], &q = b.candidates.candidates[i];
+          sameCandidates = p.x == q.x && p.y == q.y && p.radius == q.radius && p.score == q.score && p.source == q.source;
+        }
+        CHECK(sameCandidates);
+        bool samePatches = a.ballPatches.patches.size() == b.ballPatches.patches.size();
+        for(size_t i = 0; samePatches && i < a.ballPatches.patches.size(); ++i)
+          samePatches = a.ballPatches.patches[i].rgb == b.ballPatches.patches[i].rgb;
+        CHECK(samePatches);
+        ScanLines walk;
+        referenceScan(ScanLineParams{}, nv12, a.camera, a.color.valid ? a.color : FieldColor{}, walk);
+        if(a.color.valid)
+          CHECK(sameLines(a.lines, walk));
+        ++poses;
+        segments += static_cast<int>(a.lines.segments.size());
+        candidates += static_cast<int>(a.candidates.candidates.size());
+        patches += static_cast<int>(a.ballPatches.patches.size());
+      }
+  std::printf("nv12: %d poses, %d segments, %d candidates, %d patches, the same as on YUYV\n", poses, segments,
+              candidates, patches);
+  CHECK(segments > 1000 && candidates > 10 && patches == candidates);  // the comparison saw real work
+}
 }  // namespace
 
 int main(int argc, char** argv)
@@ -321,6 +397,7 @@ int main(int argc, char** argv)
       {"boundary", boundary},
       {"prediction", prediction},
       {"cap", cap},
-      {"scan_lines_reference", scanLinesReference}};
+      {"scan_lines_reference", scanLinesReference},
+      {"nv12", nv12}};
   return testing_support::runCases(argc, argv, cases);
 }

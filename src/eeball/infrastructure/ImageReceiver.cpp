@@ -5,6 +5,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <string>
 
+#include "eeball/image/Nv12Conversion.h"
 #include "eeball/image/YuyvConversion.h"
 
 namespace
@@ -99,7 +100,8 @@ RejectReason ImageReceiver::validate(const spl::image_t& m, std::string& detail)
     return RejectReason::cameraMismatch;
   }
   const int bpp = bytesPerPixel(m.pixel_format);
-  if(bpp == 0 && m.pixel_format != spl::image_t::FORMAT_MJPEG)
+  const bool nv12 = m.pixel_format == spl::image_t::FORMAT_NV12;
+  if(bpp == 0 && m.pixel_format != spl::image_t::FORMAT_MJPEG && !nv12)
   {
     detail = "pixel_format " + std::to_string(m.pixel_format);
     return RejectReason::unknownFormat;
@@ -110,7 +112,28 @@ RejectReason ImageReceiver::validate(const spl::image_t& m, std::string& detail)
              std::to_string(maxWidth) + " x 2.." + std::to_string(maxHeight) + ")";
     return RejectReason::badDimensions;
   }
-  if(bpp > 0)
+  if(nv12)
+  {
+    // 4:2:0: one chroma pair per 2 x 2 block, so the height must be even too
+    if(m.height % 2 != 0)
+    {
+      detail = "NV12 " + std::to_string(m.width) + "x" + std::to_string(m.height) + " (need even width and height)";
+      return RejectReason::badDimensions;
+    }
+    if(m.row_stride < m.width)
+    {
+      detail = "row_stride " + std::to_string(m.row_stride) + " < NV12 row of " + std::to_string(m.width) + " bytes";
+      return RejectReason::badStride;
+    }
+    const int64_t expected = int64_t(m.row_stride) * m.height * 3 / 2;  // Y plane, then the UV plane
+    if(int64_t(m.size) != expected)
+    {
+      detail = "size " + std::to_string(m.size) + " != NV12 row_stride " + std::to_string(m.row_stride) +
+               " * height " + std::to_string(m.height) + " * 3 / 2";
+      return RejectReason::sizeMismatch;
+    }
+  }
+  else if(bpp > 0)
   {
     const int64_t row = int64_t(m.width) * bpp;
     if(m.row_stride < row)
@@ -165,10 +188,21 @@ RejectReason ImageReceiver::validate(const spl::image_t& m, std::string& detail)
 
 bool ImageReceiver::convertPixels(const spl::image_t& m, const uint8_t* px, std::string& detail)
 {
+  nv12Y_.release();  // they would point into the previous message's bytes
+  nv12UV_.release();
   if(m.pixel_format == spl::image_t::FORMAT_YUYV)
   {
     // the camera's own format: the image is the message's bytes (row stride kept), no copy
     yuyv_ = cv::Mat(m.height, m.width, CV_8UC2, const_cast<uint8_t*>(px), std::size_t(m.row_stride));
+    return true;
+  }
+  if(m.pixel_format == spl::image_t::FORMAT_NV12)
+  {
+    // the other camera layout the modules read: both planes stay in the message's bytes
+    const eeball::Nv12Planes p = eeball::nv12View(const_cast<uint8_t*>(px), m.width, m.height, std::size_t(m.row_stride));
+    nv12Y_ = p.y;
+    nv12UV_ = p.uv;
+    yuyv_.release();
     return true;
   }
   // the other formats are converted into a buffer of our own, reused across frames (yuyv_ may point
@@ -276,13 +310,17 @@ void ImageReceiver::update(Image& image)
   image.valid = accepted_;
   if(!accepted_)
   {
-    image.yuyv.release();  // it may point into the previous message's bytes, which are gone
-    return;                // valid=false tells every consumer to skip
+    image.releasePixels();  // they may point into the previous message's bytes, which are gone
+    return;                 // valid=false tells every consumer to skip
   }
   image.utime = msg_.utime;
   image.frameId = msg_.frame_id;
   image.camera = static_cast<CameraId>(msg_.camera);
-  image.yuyv = yuyv_;  // a header: the pixels stay where they are (the message, or owned_)
+  // headers: the pixels stay where they are (the message, or owned_)
+  if(msg_.pixel_format == spl::image_t::FORMAT_NV12)
+    image.setNv12(nv12Y_, nv12UV_);
+  else
+    image.setYuyv(yuyv_);
 }
 
 void ImageReceiver::update(CameraInfo& info)

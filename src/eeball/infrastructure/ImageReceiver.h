@@ -1,6 +1,7 @@
 #pragma once
 // Decodes and validates one image_t from the wire and provides the image, its
-// intrinsics and its camera pose. A message that fails any check is rejected
+// intrinsics and its camera pose. YUYV and NV12 frames are provided as the message's bytes
+// (no copy); RGB, BGR, grey and MJPEG are converted to YUYV. A message that fails any check is rejected
 // with a reason (ImageStatus) and every later module sees invalid inputs.
 // The pose fields are checked only where the config chooses ImageReceiver to provide
 // CameraMatrix (the pose-in-image path); with CameraMatrixProvider (the kinematics path) an
@@ -55,6 +56,7 @@ private:
   spl::image_t msg_;          ///< the fields of the current message (no pixels: see decode)
   const uint8_t* pixels_ = nullptr;  ///< its pixel bytes, inside IncomingImage (valid for the frame)
   cv::Mat yuyv_;              ///< the accepted frame, packed YUYV: the message's bytes or owned_
+  cv::Mat nv12Y_, nv12UV_;    ///< the accepted NV12 frame's planes, in the message's bytes
   cv::Mat owned_;             ///< YUYV converted from the other formats, reused across frames
   cv::Mat scratch_;           ///< conversion buffer (MJPEG decode)
   bool accepted_ = false;

@@ -5,6 +5,8 @@
 #include <cstdio>
 #include <cstdlib>
 
+#include "eeball/perception/ImageLines.h"
+
 namespace eeball
 {
 namespace
@@ -20,8 +22,9 @@ float fit(float ratio, float sigma = 0.35f)
 }
 }  // namespace
 
-/// Compiled once per direction: along a row the pixel pair moves, along a column the row.
-template<bool H>
+/// Compiled once per direction and image layout (image_lines: YUYV or NV12): along a row the pixel
+/// moves, along a column the row.
+template<bool H, class Layout>
 BallCandidateDetector::Extent BallCandidateDetector::scanAlong(const Image& image, const FieldColor& color, int x, int y,
                                                                int limit, int step, int stopPx)
 {
@@ -29,13 +32,10 @@ BallCandidateDetector::Extent BallCandidateDetector::scanAlong(const Image& imag
   const int start = H ? x : y;
   const int size = H ? image.width() : image.height();
   const FieldColor fc = color;  // a local copy: the thresholds stay in registers
-  const size_t rowStep = image.yuyv.step[0];
-  // H: the row's first byte, pixel p's pair at 4 * (p >> 1); else: column x's pair in row 0, row p at p * rowStep
-  const uint8_t* line = H ? image.yuyv.data + static_cast<size_t>(y) * rowStep : image.yuyv.data + 4 * (x >> 1);
-  const int yByte = H ? 0 : (x & 1) << 1;
+  // H: row y, indexed by the pixel; else: column x, indexed by the row
+  const typename Layout::template Line<H> line(image, x, y);
   auto cls = [&](int p) {
-    const uint8_t* pair = H ? line + 4 * (p >> 1) : line + static_cast<size_t>(p) * rowStep;
-    return static_cast<uint8_t>(fc.classify(pair[H ? (p & 1) << 1 : yByte], pair[1], pair[3]));
+    return line.at(p, [&](int Y, int U, int V) { return static_cast<uint8_t>(fc.classify(Y, U, V)); });
   };
   const int stopNeed = std::max(2, (stopPx + step - 1) / step);
   for(int dir = -1; dir <= 1; dir += 2)
@@ -89,8 +89,11 @@ BallCandidateDetector::Extent BallCandidateDetector::scanAlong(const Image& imag
 BallCandidateDetector::Extent BallCandidateDetector::scan(int x, int y, bool horizontal, int limit, int step,
                                                           int stopPx) const
 {
-  return horizontal ? scanAlong<true>(*image, *color, x, y, limit, step, stopPx)
-                    : scanAlong<false>(*image, *color, x, y, limit, step, stopPx);
+  if(image->isNv12())
+    return horizontal ? scanAlong<true, image_lines::Nv12Layout>(*image, *color, x, y, limit, step, stopPx)
+                      : scanAlong<false, image_lines::Nv12Layout>(*image, *color, x, y, limit, step, stopPx);
+  return horizontal ? scanAlong<true, image_lines::YuyvLayout>(*image, *color, x, y, limit, step, stopPx)
+                    : scanAlong<false, image_lines::YuyvLayout>(*image, *color, x, y, limit, step, stopPx);
 }
 
 void BallCandidateDetector::tryHypothesis(float x, float yc, bool /*cutBottom*/, std::optional<double> radiusHere)
@@ -277,7 +280,7 @@ void BallCandidateDetector::detect(const Image& img, const geometry::CameraModel
   camera = &cam;
   color = &col;
   boundary = &fb;
-  if(!img.valid || img.yuyv.empty() || !cam.valid || cam.width != img.width() || cam.height != img.height())
+  if(!img.valid || !img.hasPixels() || !cam.valid || cam.width != img.width() || cam.height != img.height())
     return;
   const int h = img.height();
 

@@ -85,7 +85,7 @@ private:
     int nonField = 0, whiteDark = 0;
   };
   Extent scan(int x, int y, bool horizontal, int limit, int step, int stopPx) const;
-  template<bool H>
+  template<bool H, class Layout>
   static Extent scanAlong(const Image& image, const FieldColor& color, int x, int y, int limit, int step, int stopPx);
   /// radiusHere: the expected radius at (x, yc) when the caller has it (the same bits as
   /// camera->expectedBallRadius(x, yc))

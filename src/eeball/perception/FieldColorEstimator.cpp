@@ -4,6 +4,8 @@
 #include <array>
 #include <cmath>
 
+#include "eeball/perception/ImageLines.h"
+
 namespace eeball
 {
 void FieldColorEstimator::estimate(const Image& image, const geometry::CameraModel& camera, FieldColor& out)
@@ -12,7 +14,7 @@ void FieldColorEstimator::estimate(const Image& image, const geometry::CameraMod
   out.samples = 0;
   out.support = 0.f;
   const int w = image.width(), h = image.height();
-  if(!image.valid || image.yuyv.empty() || image.yuyv.type() != CV_8UC2)
+  if(!image.valid || !image.hasPixels())
   {
     setThresholds(out);
     return;
@@ -22,25 +24,28 @@ void FieldColorEstimator::estimate(const Image& image, const geometry::CameraMod
   // 1. chroma histogram (u >> 3, v >> 3) of greenish grid samples below the horizon
   std::array<uint16_t, 32 * 32> hist{};
   int total = 0;
-  for(int x = step / 2; x < w; x += step)
-  {
-    int yStart = step / 2;
-    if(camera.valid)
+  // (both sample loops once per image layout: image_lines)
+  image_lines::withLayout(image, [&](auto layout) {
+    using Column = typename decltype(layout)::template Line<false>;
+    for(int x = step / 2; x < w; x += step)
     {
-      const double top = camera.firstRowBelowHorizon(x + 0.5);
-      yStart = std::max(yStart, static_cast<int>(std::ceil(top)) + step / 2);
+      int yStart = step / 2;
+      if(camera.valid)
+      {
+        const double top = camera.firstRowBelowHorizon(x + 0.5);
+        yStart = std::max(yStart, static_cast<int>(std::ceil(top)) + step / 2);
+      }
+      const Column column(image, x, 0);
+      for(int y = yStart; y < h; y += step)
+        column.at(y, [&](int Y, int U, int V) {
+          ++total;
+          // green: below the neutral point in U + V (yellow-green .. blue-green, tinted light)
+          if(Y < 12 || Y > 245 || U > 136 || V > 136 || (128 - U) + (128 - V) < params.minFieldChroma)
+            return;
+          ++hist[(U >> 3) * 32 + (V >> 3)];
+        });
     }
-    for(int y = yStart; y < h; y += step)
-    {
-      const uint8_t* p = image.yuyv.ptr<uint8_t>(y) + 4 * (x / 2);
-      const int Y = p[(x & 1) * 2], U = p[1], V = p[3];
-      ++total;
-      // green: below the neutral point in U + V (yellow-green .. blue-green, tinted light)
-      if(Y < 12 || Y > 245 || U > 136 || V > 136 || (128 - U) + (128 - V) < params.minFieldChroma)
-        continue;
-      ++hist[(U >> 3) * 32 + (V >> 3)];
-    }
-  }
+  });
   out.samples = total;
   if(total == 0)
   {
@@ -80,26 +85,28 @@ void FieldColorEstimator::estimate(const Image& image, const geometry::CameraMod
   double sy = 0, syy = 0, su = 0, sv = 0, suu = 0, svv = 0;
   int n = 0;
   const int uLo = (bu - 1) * 8, uHi = (bu + 2) * 8, vLo = (bv - 1) * 8, vHi = (bv + 2) * 8;
-  for(int x = step / 2; x < w; x += step)
-  {
-    int yStart = step / 2;
-    if(camera.valid)
-      yStart = std::max(yStart, static_cast<int>(std::ceil(camera.firstRowBelowHorizon(x + 0.5))) + step / 2);
-    for(int y = yStart; y < h; y += step)
+  image_lines::withLayout(image, [&](auto layout) {
+    using Column = typename decltype(layout)::template Line<false>;
+    for(int x = step / 2; x < w; x += step)
     {
-      const uint8_t* p = image.yuyv.ptr<uint8_t>(y) + 4 * (x / 2);
-      const int Y = p[(x & 1) * 2], U = p[1], V = p[3];
-      if(U < uLo || U >= uHi || V < vLo || V >= vHi || Y < 12 || Y > 245)
-        continue;
-      sy += Y;
-      syy += double(Y) * Y;
-      su += U;
-      sv += V;
-      suu += double(U) * U;
-      svv += double(V) * V;
-      ++n;
+      int yStart = step / 2;
+      if(camera.valid)
+        yStart = std::max(yStart, static_cast<int>(std::ceil(camera.firstRowBelowHorizon(x + 0.5))) + step / 2);
+      const Column column(image, x, 0);
+      for(int y = yStart; y < h; y += step)
+        column.at(y, [&](int Y, int U, int V) {
+          if(U < uLo || U >= uHi || V < vLo || V >= vHi || Y < 12 || Y > 245)
+            return;
+          sy += Y;
+          syy += double(Y) * Y;
+          su += U;
+          sv += V;
+          suu += double(U) * U;
+          svv += double(V) * V;
+          ++n;
+        });
     }
-  }
+  });
   out.support = static_cast<float>(n) / total;
   if(n == 0 || out.support < params.minSupport)
   {

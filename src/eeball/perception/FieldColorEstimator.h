@@ -1,5 +1,5 @@
 #pragma once
-// Field colour estimate per frame from the YUYV image: a chroma histogram of
+// Field colour estimate per frame from the YUYV or NV12 image: a chroma histogram of
 // grid samples below the horizon, its green peak, the robust mean there, and
 // the colour-class thresholds derived from it (see FieldColor.h).
 #include "eeball/perception/geometry/CameraGeometry.h"

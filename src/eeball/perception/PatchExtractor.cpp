@@ -64,6 +64,7 @@ namespace
 {
 constexpr int kSide = BallPatch::side;
 using patch_kernels::SampleGroup;
+using patch_kernels::SampleGroupNv12;
 
 /// sum[ox] (+)= the M samples of block ox; FIRST: the first sampled row of the block assigns (no
 /// clearing of the sums before it)
@@ -140,74 +141,15 @@ inline void averageBlocks(const int* sum, float inv, int16_t* avg)
 }
 }  // namespace
 
-#if defined(EEBALL_PATCH_AVX2_CLONE) && defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__AVX2__)
-// a build with the AVX2 level (EEBALL_CNN_MAX_LEVEL avx2, CMake sets the define) and generic x86-64 flags:
-// an AVX2 variant chosen at load time (the NAO build has no AVX anywhere, build.no_avx)
-__attribute__((target_clones("avx2", "default")))
-#endif
-void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallPatch& patch)
+namespace
 {
-  patch.originX = static_cast<float>(x0);
-  patch.originY = static_cast<float>(y0);
-  patch.size = static_cast<float>(s);
-  const int w = image.width(), h = image.height();
-  const int16_t fill = static_cast<int16_t>(std::clamp(params.fillValue, 0, 255));
-  const int m = std::clamp(s / kSide, 1, 4);
-  const int n = s < kSide ? s : kSide * m;
-  const double cell = static_cast<double>(s) / n;
-  const bool haveImage = !image.yuyv.empty() && image.yuyv.type() == CV_8UC2;
-  // per sampled column: the byte offset of its Y and of its pixel pair, -1 outside the image
-  int yOfs[4 * kSide], pairOfs[4 * kSide];
-  for(int i = 0; i < n; ++i)
-  {
-    const int ix = x0 + static_cast<int>(std::floor((i + 0.5) * cell));
-    const bool inside = ix >= 0 && ix < w;
-    pairOfs[i] = inside ? 4 * (ix >> 1) : -1;
-    yOfs[i] = inside ? 4 * (ix >> 1) + ((ix & 1) << 1) : -1;
-  }
-  const bool contiguous = s == n && x0 >= 0 && x0 + n <= w;  // cell = 1 px, columns inside
-  const patch_kernels::KernelSet& kernel = patch_kernels::current();
-  // otherwise, with cell < 2 px, groups of 8 samples by shuffles (the rest by the scalar loop)
-  SampleGroup groups[4 * kSide / 8];
-  const int groupCount = !contiguous && haveImage && kernel.sampleGroups && cell < 2.0
-                             ? patch_kernels::planGroups(yOfs, pairOfs, n, 2 * w, groups)
-                             : 0;
-  // every sample done by the shuffles (a box inside the image): no per-sample loop after them
-  const bool allGroups = groupCount > 0 && std::all_of(groups, groups + groupCount, [](const SampleGroup& g) { return g.ok; });
-  // one sampled row, planar Y, Cr (= V), Cb (= U); outside (fill, 128, 128)
-  auto sampleRow = [&](int j, int16_t* y, int16_t* cr, int16_t* cb) {
-    const int iy = y0 + static_cast<int>(std::floor((j + 0.5) * cell));
-    if(!haveImage || iy < 0 || iy >= h)
-    {
-      std::fill(y, y + n, fill);
-      std::fill(cr, cr + n, int16_t(128));
-      std::fill(cb, cb + n, int16_t(128));
-      return;
-    }
-    const uint8_t* row = image.yuyv.ptr<uint8_t>(iy);
-    if(contiguous)
-    {
-      kernel.sampleContiguous(row, 2 * w, x0, n, y, cr, cb);
-      return;
-    }
-    if(groupCount)
-      kernel.sampleGroups(row, groups, groupCount, y, cr, cb);
-    if(allGroups)
-      return;
-    for(int i = 0; i < n; ++i)
-      if(groupCount && groups[i / 8].ok)
-        i += 7;  // done by the shuffles
-      else if(pairOfs[i] < 0)
-        y[i] = fill, cr[i] = 128, cb[i] = 128;
-      else
-      {
-        const uint8_t* pair = row + pairOfs[i];
-        y[i] = row[yOfs[i]];
-        cr[i] = pair[3];
-        cb[i] = pair[1];
-      }
-  };
-  uint8_t* dst = patch.rgb.data();
+/// The box's n x n samples (sampleRow(j, y, cr, cb): sampled row j as planar Y, Cr, Cb) resampled
+/// to 32 x 32 and converted to RGB into dst; one body for both image layouts, inlined into each
+/// of extractBox's clones.
+template<class SampleRow>
+[[gnu::always_inline]] inline void resampleBox(SampleRow& sampleRow, int n, int m, const patch_kernels::KernelSet& kernel,
+                                               const PatchExtractor::LinearTable* table, uint8_t* dst)
+{
   const patch_kernels::ConvertRow convertRow = kernel.convertRow;
   if(n == kSide)
   {
@@ -253,7 +195,7 @@ void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallP
     // cv::resize(INTER_LINEAR) enlarging n x n to 32 x 32 (8U fixed point, 11-bit weights): the
     // horizontal pass per sampled row in int (kept >> 4, as VResizeLinear<uchar> uses it), the
     // vertical pass ((b0 * (h0 >> 4)) >> 16) + ((b1 * (h1 >> 4)) >> 16) + 2) >> 2
-    const LinearTable& t = linearTable(n);
+    const PatchExtractor::LinearTable& t = *table;
     int16_t hor[3][kSide][kSide];  // [plane][sampled row][dx], h >> 4
     int16_t line[3][kSide] = {};   // n < 32 samples (the rest read by the kernels, never used)
     for(int j = 0; j < n; ++j)
@@ -277,6 +219,126 @@ void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallP
     }
   }
 }
+}  // namespace
+
+#if defined(EEBALL_PATCH_AVX2_CLONE) && defined(__GNUC__) && !defined(__clang__) && defined(__x86_64__) && !defined(__AVX2__)
+// a build with the AVX2 level (EEBALL_CNN_MAX_LEVEL avx2, CMake sets the define) and generic x86-64 flags:
+// an AVX2 variant chosen at load time (the NAO build has no AVX anywhere, build.no_avx)
+__attribute__((target_clones("avx2", "default")))
+#endif
+void PatchExtractor::extractBox(const Image& image, int x0, int y0, int s, BallPatch& patch)
+{
+  patch.originX = static_cast<float>(x0);
+  patch.originY = static_cast<float>(y0);
+  patch.size = static_cast<float>(s);
+  const int w = image.width(), h = image.height();
+  const int16_t fill = static_cast<int16_t>(std::clamp(params.fillValue, 0, 255));
+  const int m = std::clamp(s / kSide, 1, 4);
+  const int n = s < kSide ? s : kSide * m;
+  const double cell = static_cast<double>(s) / n;
+  const bool nv12 = image.isNv12();
+  const bool haveImage = image.hasPixels();
+  // per sampled column: the byte offset of its Y and of its pixel pair (NV12: of its block's U V
+  // pair in the UV row), -1 outside the image
+  int yOfs[4 * kSide], pairOfs[4 * kSide];
+  for(int i = 0; i < n; ++i)
+  {
+    const int ix = x0 + static_cast<int>(std::floor((i + 0.5) * cell));
+    const bool inside = ix >= 0 && ix < w;
+    if(nv12)
+    {
+      pairOfs[i] = inside ? ix & ~1 : -1;
+      yOfs[i] = inside ? ix : -1;
+    }
+    else
+    {
+      pairOfs[i] = inside ? 4 * (ix >> 1) : -1;
+      yOfs[i] = inside ? 4 * (ix >> 1) + ((ix & 1) << 1) : -1;
+    }
+  }
+  const bool contiguous = s == n && x0 >= 0 && x0 + n <= w;  // cell = 1 px, columns inside
+  const patch_kernels::KernelSet& kernel = patch_kernels::current();
+  const LinearTable* table = n < kSide ? &linearTable(n) : nullptr;
+  uint8_t* dst = patch.rgb.data();
+  // a sampled row outside the image: (fill, 128, 128)
+  auto fillRow = [&](int16_t* y, int16_t* cr, int16_t* cb) {
+    std::fill(y, y + n, fill);
+    std::fill(cr, cr + n, int16_t(128));
+    std::fill(cb, cb + n, int16_t(128));
+  };
+  if(nv12)
+  {
+    // NV12: the Y row of the sample and the UV row of its 2 x 2 blocks, each width bytes
+    SampleGroupNv12 groups[4 * kSide / 8];
+    const int groupCount = !contiguous && haveImage && kernel.sampleGroupsNv12 && cell < 2.0
+                               ? patch_kernels::planGroupsNv12(yOfs, pairOfs, n, w, groups)
+                               : 0;
+    const bool allGroups =
+        groupCount > 0 && std::all_of(groups, groups + groupCount, [](const SampleGroupNv12& g) { return g.ok; });
+    auto sampleRow = [&](int j, int16_t* y, int16_t* cr, int16_t* cb) {
+      const int iy = y0 + static_cast<int>(std::floor((j + 0.5) * cell));
+      if(!haveImage || iy < 0 || iy >= h)
+        return fillRow(y, cr, cb);
+      const uint8_t* yRow = image.nv12Y.ptr<uint8_t>(iy);
+      const uint8_t* uvRow = image.nv12UV.ptr<uint8_t>(iy >> 1);
+      if(contiguous)
+        return kernel.sampleContiguousNv12(yRow, uvRow, w, x0, n, y, cr, cb);
+      if(groupCount)
+        kernel.sampleGroupsNv12(yRow, uvRow, groups, groupCount, y, cr, cb);
+      if(allGroups)
+        return;
+      for(int i = 0; i < n; ++i)
+        if(groupCount && groups[i / 8].ok)
+          i += 7;  // done by the shuffles
+        else if(pairOfs[i] < 0)
+          y[i] = fill, cr[i] = 128, cb[i] = 128;
+        else
+        {
+          y[i] = yRow[yOfs[i]];
+          cr[i] = uvRow[pairOfs[i] + 1];
+          cb[i] = uvRow[pairOfs[i]];
+        }
+    };
+    resampleBox(sampleRow, n, m, kernel, table, dst);
+    return;
+  }
+  // otherwise, with cell < 2 px, groups of 8 samples by shuffles (the rest by the scalar loop)
+  SampleGroup groups[4 * kSide / 8];
+  const int groupCount = !contiguous && haveImage && kernel.sampleGroups && cell < 2.0
+                             ? patch_kernels::planGroups(yOfs, pairOfs, n, 2 * w, groups)
+                             : 0;
+  // every sample done by the shuffles (a box inside the image): no per-sample loop after them
+  const bool allGroups = groupCount > 0 && std::all_of(groups, groups + groupCount, [](const SampleGroup& g) { return g.ok; });
+  // one sampled row, planar Y, Cr (= V), Cb (= U); outside (fill, 128, 128)
+  auto sampleRow = [&](int j, int16_t* y, int16_t* cr, int16_t* cb) {
+    const int iy = y0 + static_cast<int>(std::floor((j + 0.5) * cell));
+    if(!haveImage || iy < 0 || iy >= h)
+      return fillRow(y, cr, cb);
+    const uint8_t* row = image.yuyv.ptr<uint8_t>(iy);
+    if(contiguous)
+    {
+      kernel.sampleContiguous(row, 2 * w, x0, n, y, cr, cb);
+      return;
+    }
+    if(groupCount)
+      kernel.sampleGroups(row, groups, groupCount, y, cr, cb);
+    if(allGroups)
+      return;
+    for(int i = 0; i < n; ++i)
+      if(groupCount && groups[i / 8].ok)
+        i += 7;  // done by the shuffles
+      else if(pairOfs[i] < 0)
+        y[i] = fill, cr[i] = 128, cb[i] = 128;
+      else
+      {
+        const uint8_t* pair = row + pairOfs[i];
+        y[i] = row[yOfs[i]];
+        cr[i] = pair[3];
+        cb[i] = pair[1];
+      }
+  };
+  resampleBox(sampleRow, n, m, kernel, table, dst);
+}
 
 void PatchExtractor::extractBoxReference(const Image& image, int x0, int y0, int s, BallPatch& patch)
 {
@@ -296,7 +358,8 @@ void PatchExtractor::extractBoxReference(const Image& image, int x0, int y0, int
   if(boxBuffer.size() < static_cast<size_t>(n) * n * 3)
     boxBuffer.resize(static_cast<size_t>(BallPatch::side * 4) * BallPatch::side * 4 * 3);
   cv::Mat box(n, n, CV_8UC3, boxBuffer.data());
-  const bool haveImage = !image.yuyv.empty() && image.yuyv.type() == CV_8UC2;
+  const bool haveImage = image.hasPixels();
+  const bool nv12 = image.isNv12();
   xs.resize(n);
   for(int i = 0; i < n; ++i)
     xs[i] = x0 + static_cast<int>(std::floor((i + 0.5) * cell));
@@ -314,7 +377,8 @@ void PatchExtractor::extractBoxReference(const Image& image, int x0, int y0, int
       }
       continue;
     }
-    const uint8_t* row = image.yuyv.ptr<uint8_t>(iy);
+    const uint8_t* row = nv12 ? image.nv12Y.ptr<uint8_t>(iy) : image.yuyv.ptr<uint8_t>(iy);
+    const uint8_t* uvRow = nv12 ? image.nv12UV.ptr<uint8_t>(iy / 2) : nullptr;
     for(int i = 0; i < n; ++i, out += 3)
     {
       const int ix = xs[i];
@@ -323,6 +387,13 @@ void PatchExtractor::extractBoxReference(const Image& image, int x0, int y0, int
         out[0] = fill;
         out[1] = 128;
         out[2] = 128;
+      }
+      else if(nv12)
+      {
+        const uint8_t* pair = uvRow + 2 * (ix / 2);  // the U V of the pixel's 2 x 2 block
+        out[0] = row[ix];
+        out[1] = pair[1];  // Cr = V
+        out[2] = pair[0];  // Cb = U
       }
       else
       {

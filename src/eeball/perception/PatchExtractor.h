@@ -6,7 +6,7 @@
 // image are filled with a neutral value. The patch keeps the exact box it was cut from, so
 // patch coordinates map back: image = origin + patch * size / 32.
 //
-// extractBox samples the YUYV image directly into the patch with integer arithmetic that
+// extractBox samples the YUYV or NV12 image directly into the patch with integer arithmetic that
 // reproduces OpenCV's cv::resize (INTER_AREA at integer factors, INTER_LINEAR's fixed-point
 // weights) and cv::cvtColor(COLOR_YCrCb2RGB) bit for bit; extractBoxReference is the former
 // implementation (a box buffer plus those two OpenCV calls), kept for parity checks and A/B

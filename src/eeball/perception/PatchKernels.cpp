@@ -67,6 +67,26 @@ void sampleContiguousScalar(const uint8_t* row, int, int x0, int n, int16_t* y, 
   sampleContiguousFrom(row, x0, 0, n, y, cr, cb);
 }
 
+/// NV12's reference sampler: Y from the Y row, U V from the pair of the pixel's 2 x 2 block.
+void sampleContiguousNv12From(const uint8_t* yRow, const uint8_t* uvRow, int x0, int from, int n, int16_t* y,
+                              int16_t* cr, int16_t* cb)
+{
+  for(int i = from; i < n; ++i)
+  {
+    const int x = x0 + i;
+    const uint8_t* q = uvRow + (x & ~1);
+    y[i] = yRow[x];
+    cb[i] = q[0];
+    cr[i] = q[1];
+  }
+}
+
+void sampleContiguousNv12Scalar(const uint8_t* yRow, const uint8_t* uvRow, int, int x0, int n, int16_t* y, int16_t* cr,
+                                int16_t* cb)
+{
+  sampleContiguousNv12From(yRow, uvRow, x0, 0, n, y, cr, cb);
+}
+
 #if defined(__x86_64__) || defined(__i386__)
 /// 16 int16 samples (0..255) as bytes
 __attribute__((target("ssse3"))) inline __m128i bytes16(const int16_t* v)
@@ -200,6 +220,89 @@ __attribute__((target("ssse3"))) void sampleContiguousSsse3(const uint8_t* row, 
   sampleContiguousFrom(row, x0, i, n, y, cr, cb);
 }
 
+/// NV12 chroma shuffles for 8 pixels from pixel x, [x & 1][V, U]: pixel k's pair is pair
+/// ((x & 1) + k) >> 1 from x's, its U at twice that, V one after; the high bytes 0 (0x80).
+constexpr auto kNv12ChromaMasks = [] {
+  std::array<std::array<std::array<uint8_t, 16>, 2>, 2> m{};
+  for(int par = 0; par < 2; ++par)
+    for(int k = 0; k < 8; ++k)
+    {
+      const int pair = (par + k) >> 1;
+      m[par][0][2 * k] = static_cast<uint8_t>(2 * pair + 1);
+      m[par][1][2 * k] = static_cast<uint8_t>(2 * pair);
+      m[par][0][2 * k + 1] = m[par][1][2 * k + 1] = 0x80;
+    }
+  return m;
+}();
+
+/// NV12 from sample i on: 16 pixels a step (16 Y bytes widened by unpacking with zero; the chroma
+/// of pixels 0-7 and 8-15 from the 16 UV bytes at their first pairs, by the shuffles above), then
+/// 8, then the rest as the scalar kernel; a step whose loads would pass a row's width bytes stops.
+__attribute__((target("ssse3"))) void sampleContiguousNv12Ssse3From(const uint8_t* yRow, const uint8_t* uvRow,
+                                                                    int width, int x0, int i, int n, int16_t* y,
+                                                                    int16_t* cr, int16_t* cb)
+{
+  const __m128i zero = _mm_setzero_si128();
+  for(; i + 16 <= n; i += 16)
+  {
+    const int x = x0 + i, first = x & ~1;
+    if(x + 16 > width || first + 24 > width)
+      break;
+    const __m128i Y = _mm_loadu_si128(reinterpret_cast<const __m128i*>(yRow + x));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(y + i), _mm_unpacklo_epi8(Y, zero));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(y + i + 8), _mm_unpackhi_epi8(Y, zero));
+    const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(uvRow + first));
+    const __m128i b = _mm_loadu_si128(reinterpret_cast<const __m128i*>(uvRow + first + 8));
+    const __m128i mv = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kNv12ChromaMasks[x & 1][0].data()));
+    const __m128i mu = _mm_loadu_si128(reinterpret_cast<const __m128i*>(kNv12ChromaMasks[x & 1][1].data()));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(cr + i), _mm_shuffle_epi8(a, mv));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(cr + i + 8), _mm_shuffle_epi8(b, mv));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(cb + i), _mm_shuffle_epi8(a, mu));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(cb + i + 8), _mm_shuffle_epi8(b, mu));
+  }
+  for(; i + 8 <= n; i += 8)
+  {
+    const int x = x0 + i, first = x & ~1;
+    if(x + 8 > width || first + 16 > width)
+      break;
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(y + i),
+                     _mm_unpacklo_epi8(_mm_loadl_epi64(reinterpret_cast<const __m128i*>(yRow + x)), zero));
+    const __m128i a = _mm_loadu_si128(reinterpret_cast<const __m128i*>(uvRow + first));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(cr + i),
+                     _mm_shuffle_epi8(a, _mm_loadu_si128(reinterpret_cast<const __m128i*>(kNv12ChromaMasks[x & 1][0].data()))));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(cb + i),
+                     _mm_shuffle_epi8(a, _mm_loadu_si128(reinterpret_cast<const __m128i*>(kNv12ChromaMasks[x & 1][1].data()))));
+  }
+  sampleContiguousNv12From(yRow, uvRow, x0, i, n, y, cr, cb);
+}
+
+__attribute__((target("ssse3"))) void sampleContiguousNv12Ssse3(const uint8_t* yRow, const uint8_t* uvRow, int width,
+                                                                int x0, int n, int16_t* y, int16_t* cr, int16_t* cb)
+{
+  sampleContiguousNv12Ssse3From(yRow, uvRow, width, x0, 0, n, y, cr, cb);
+}
+
+/// NV12 groups: one 16-byte load of the Y row and one of the UV row, a shuffle per plane.
+__attribute__((target("ssse3"))) void sampleGroupsNv12Ssse3(const uint8_t* yRow, const uint8_t* uvRow,
+                                                            const SampleGroupNv12* groups, int count, int16_t* y,
+                                                            int16_t* cr, int16_t* cb)
+{
+  for(int g = 0; g < count; ++g)
+  {
+    const SampleGroupNv12& q = groups[g];
+    if(!q.ok)
+      continue;  // the caller's scalar loop
+    const __m128i Y = _mm_loadu_si128(reinterpret_cast<const __m128i*>(yRow + q.yFirst));
+    const __m128i UV = _mm_loadu_si128(reinterpret_cast<const __m128i*>(uvRow + q.uvFirst));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(y + 8 * g),
+                     _mm_shuffle_epi8(Y, _mm_loadu_si128(reinterpret_cast<const __m128i*>(q.mask[0].data()))));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(cr + 8 * g),
+                     _mm_shuffle_epi8(UV, _mm_loadu_si128(reinterpret_cast<const __m128i*>(q.mask[1].data()))));
+    _mm_storeu_si128(reinterpret_cast<__m128i*>(cb + 8 * g),
+                     _mm_shuffle_epi8(UV, _mm_loadu_si128(reinterpret_cast<const __m128i*>(q.mask[2].data()))));
+  }
+}
+
 __attribute__((target("ssse3"))) void sampleGroupsSsse3(const uint8_t* row, const SampleGroup* groups, int count,
                                                         int16_t* y, int16_t* cr, int16_t* cb)
 {
@@ -247,6 +350,31 @@ __attribute__((target("avx2"))) void horizontalAvx2(const int16_t* line, const P
     _mm256_storeu_si256(reinterpret_cast<__m256i*>(hor + h), _mm256_packs_epi32(lo, hi));
   }
 }
+/// NV12, 16 pixels a step: the Y bytes widened by vpmovzxbw; the UV bytes of pixels 0-7 and 8-15
+/// in the two lanes (16 each, from their first pairs), one in-lane shuffle per chroma plane; the
+/// rest by the SSSE3 kernel.
+__attribute__((target("avx2"))) void sampleContiguousNv12Avx2(const uint8_t* yRow, const uint8_t* uvRow, int width,
+                                                              int x0, int n, int16_t* y, int16_t* cr, int16_t* cb)
+{
+  int i = 0;
+  for(; i + 16 <= n; i += 16)
+  {
+    const int x = x0 + i, first = x & ~1;
+    if(x + 16 > width || first + 24 > width)
+      break;
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(y + i),
+                        _mm256_cvtepu8_epi16(_mm_loadu_si128(reinterpret_cast<const __m128i*>(yRow + x))));
+    const __m256i uv = _mm256_inserti128_si256(
+        _mm256_castsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(uvRow + first))),
+        _mm_loadu_si128(reinterpret_cast<const __m128i*>(uvRow + first + 8)), 1);
+    const __m256i mv = _mm256_broadcastsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(kNv12ChromaMasks[x & 1][0].data())));
+    const __m256i mu = _mm256_broadcastsi128_si256(_mm_loadu_si128(reinterpret_cast<const __m128i*>(kNv12ChromaMasks[x & 1][1].data())));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(cr + i), _mm256_shuffle_epi8(uv, mv));
+    _mm256_storeu_si256(reinterpret_cast<__m256i*>(cb + i), _mm256_shuffle_epi8(uv, mu));
+  }
+  sampleContiguousNv12Ssse3From(yRow, uvRow, width, x0, i, n, y, cr, cb);
+}
+
 /// convertRowSsse3 with 16 pixels per vector: the same products and rounding; the two 16-pixel
 /// halves of the row in the two 128-bit lanes for the interleave (pshufb works within a lane).
 __attribute__((target("avx2"))) void convertRowAvx2(const int16_t* y, const int16_t* cr, const int16_t* cb,
@@ -319,18 +447,46 @@ int planGroups(const int* yOfs, const int* pairOfs, int n, int rowBytes, SampleG
   return n / 8;
 }
 
+int planGroupsNv12(const int* yOfs, const int* pairOfs, int n, int width, SampleGroupNv12* groups)
+{
+  if(n % 8 != 0)
+    return 0;
+  for(int g = 0; g < n / 8; ++g)
+  {
+    SampleGroupNv12& q = groups[g];
+    q.yFirst = yOfs[8 * g];
+    q.uvFirst = pairOfs[8 * g];
+    q.ok = q.yFirst >= 0 && yOfs[8 * g + 7] >= 0 && q.yFirst + 16 <= width && q.uvFirst + 16 <= width;
+    for(int k = 0; k < 8 && q.ok; ++k)
+    {
+      const int i = 8 * g + k;
+      const int ofs[3] = {yOfs[i] - q.yFirst, pairOfs[i] + 1 - q.uvFirst, pairOfs[i] - q.uvFirst};  // Y, V, U
+      for(int c = 0; c < 3; ++c)
+      {
+        q.ok = q.ok && ofs[c] >= 0 && ofs[c] < 16;
+        q.mask[c][2 * k] = static_cast<uint8_t>(ofs[c] & 15);
+        q.mask[c][2 * k + 1] = 0x80;  // the high byte: 0
+      }
+    }
+  }
+  return n / 8;
+}
+
 const std::vector<KernelSet>& available()
 {
   static const std::vector<KernelSet> list = [] {
-    std::vector<KernelSet> k{{"scalar", sampleContiguousScalar, nullptr, horizontalScalar, convertRowScalar}};
+    std::vector<KernelSet> k{{"scalar", sampleContiguousScalar, nullptr, horizontalScalar, convertRowScalar,
+                              sampleContiguousNv12Scalar, nullptr}};
 #if defined(__x86_64__) || defined(__i386__)
     __builtin_cpu_init();
     if(__builtin_cpu_supports("ssse3"))
-      k.push_back({"ssse3", sampleContiguousSsse3, sampleGroupsSsse3, horizontalSsse3, convertRowSsse3});
+      k.push_back({"ssse3", sampleContiguousSsse3, sampleGroupsSsse3, horizontalSsse3, convertRowSsse3,
+                   sampleContiguousNv12Ssse3, sampleGroupsNv12Ssse3});
 #endif
 #if defined(EEBALL_PATCH_AVX2_CLONE) && defined(__x86_64__)
     if(__builtin_cpu_supports("avx2"))
-      k.push_back({"avx2", sampleContiguousSsse3, sampleGroupsSsse3, horizontalAvx2, convertRowAvx2});
+      k.push_back({"avx2", sampleContiguousSsse3, sampleGroupsSsse3, horizontalAvx2, convertRowAvx2,
+                   sampleContiguousNv12Avx2, sampleGroupsNv12Ssse3});
 #endif
     return k;
   }();

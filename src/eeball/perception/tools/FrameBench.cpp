@@ -32,6 +32,7 @@
 #include "SimFrames.h"
 #include "eeball/framework/Config.h"
 #include "eeball/framework/ModuleManager.h"
+#include "eeball/image/Nv12Conversion.h"
 #include "eeball/image/YuyvConversion.h"
 #include "eeball/perception/PatchExtractor.h"
 #include "eeball/representations/BallPatches.h"
@@ -67,7 +68,7 @@ void usage()
     "                 reference path) and check that percepts and patches are identical\n"
     "  --json         one JSON object on stdout instead of the table\n"
     "  --check-patches  only compare PatchExtractor's extraction with its reference path on random\n"
-    "                 images and boxes (every side 2..300, inside, at the borders, outside); exit 1 on a difference\n";
+    "                 YUYV and NV12 images and boxes (every side 2..300, inside, at the borders, outside); exit 1 on a difference\n";
 }
 
 double median(std::vector<double> v);
@@ -120,6 +121,11 @@ long checkPatchesWith(const char* kernel, long& boxes)
       cv::GaussianBlur(bgr, bgr, cv::Size(0, 0), 1.0 + img);
       eeball::bgrToYuyv(bgr, image.yuyv);
     }
+    // the same pixels as NV12 too (Y plane, each 2 x 2 block's chroma the mean of its rows' pairs)
+    eeball::Nv12Planes planes;
+    eeball::yuyvToNv12(image.yuyv, planes);
+    Image nv12;
+    nv12.setNv12(planes.y, planes.uv);
     eeball::PatchExtractor ex;
     ex.params.fillValue = img == 3 ? 0 : (img == 4 ? 255 : 128);
     BallPatch a, b;
@@ -127,18 +133,21 @@ long checkPatchesWith(const char* kernel, long& boxes)
       for(int k = 0; k < 12; ++k)
       {
         const int x0 = rng.uniform(-s - 4, w + 4), y0 = rng.uniform(-s - 4, h + 4);
-        ex.extractBox(image, x0, y0, s, a);
-        ex.extractBoxReference(image, x0, y0, s, b);
-        ++boxes;
-        if(a.rgb != b.rgb)
+        for(const Image* layout : {&image, &nv12})
         {
-          if(++differ <= 5)
-            std::fprintf(stderr, "frame_bench: patch differs (%s kernels): image %d, box (%d, %d) side %d\n", kernel,
-                         img, x0, y0, s);
+          ex.extractBox(*layout, x0, y0, s, a);
+          ex.extractBoxReference(*layout, x0, y0, s, b);
+          ++boxes;
+          if(a.rgb != b.rgb)
+          {
+            if(++differ <= 5)
+              std::fprintf(stderr, "frame_bench: patch differs (%s kernels, %s): image %d, box (%d, %d) side %d\n",
+                           kernel, layout->isNv12() ? "NV12" : "YUYV", img, x0, y0, s);
+          }
         }
       }
   }
-  std::printf("check-patches: kernel set %s: %ld differ\n", kernel, differ);
+  std::printf("check-patches: kernel set %s (YUYV and NV12): %ld differ\n", kernel, differ);
   return differ;
 }
 
