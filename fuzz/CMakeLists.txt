@@ -17,4 +17,9 @@ eeball_fuzzer(config_fuzz eeball_infrastructure
 eeball_fuzzer(model_loader_fuzz eeball_cnn)
 target_compile_definitions(model_loader_fuzz PRIVATE EEBALL_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 eeball_fuzzer(candidates_fuzz eeball_perception eeball_framework)
-eeball_fuzzer(ros2_cdr_fuzz eeball_ros2)
+# the bridge's decoding compiled into the fuzzer itself, so that libFuzzer sees its coverage
+eeball_fuzzer(ros2_cdr_fuzz eeball_framework eeball_messages Eigen3::Eigen)
+foreach(f Cdr RosMessages TfBuffer ImageConversion BridgeConfig BridgeInputs)
+  target_sources(ros2_cdr_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/src/eeball/ros2/${f}.cpp)
+endforeach()
+target_include_directories(ros2_cdr_fuzz PRIVATE ${PROJECT_SOURCE_DIR}/src)

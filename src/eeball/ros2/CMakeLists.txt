@@ -31,6 +31,10 @@ if(EEBALL_ROS2)
 
   eeball_binary(ros2_bridge SOURCES ros2_bridge.cpp
                 LINKS eeball_ros2 eeball_ros2_dds_types eeball_infrastructure lcm Threads::Threads)
+  # LCM's generated decoders write doubles through int64_t pointers: this file needs its own
+  # -fno-strict-aliasing (eeball_messages), which GCC drops when it loads the precompiled header
+  # built without it (ball_percept_t decoded to zeros at -O3 with it)
+  set_source_files_properties(ros2_bridge.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
 endif()
 
 if(EEBALL_ROS2_FASTDDS)

@@ -8,7 +8,7 @@ namespace eeball::ros2
 namespace
 {
 constexpr std::size_t maxChainLength = 64;       // deeper than any robot; also ends a cycle
-constexpr std::size_t maxSamplesPerLink = 4096;  // 10 s at 400 Hz
+constexpr std::size_t maxSamplesPerLink = 1024;  // 10 s at 100 Hz, 2 s at 500 Hz: bounded memory whatever is sent
 }  // namespace
 
 const char* TfBuffer::name(AddResult r)

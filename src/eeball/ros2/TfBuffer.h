@@ -40,7 +40,7 @@ public:
   /// @param maxAgeNs   see the class comment
   /// @param historyNs  samples older than the newest of their link by more than this are dropped
   /// @param maxLinks   child frames kept at most
-  explicit TfBuffer(int64_t maxAgeNs = 50'000'000, int64_t historyNs = 10'000'000'000LL, std::size_t maxLinks = 1000)
+  explicit TfBuffer(int64_t maxAgeNs = 50'000'000, int64_t historyNs = 10'000'000'000LL, std::size_t maxLinks = 256)
     : maxAgeNs_(maxAgeNs), historyNs_(historyNs), maxLinks_(maxLinks) {}
 
   AddResult add(const TransformStampedMsg& t, bool isStatic);

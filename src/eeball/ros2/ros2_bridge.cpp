@@ -327,7 +327,7 @@ private:
 
   void onPercept(const uint8_t* data, std::size_t size)
   {
-    spl::ball_percept_t p;
+    spl::ball_percept_t p{};
     if(p.decode(data, 0, static_cast<int>(size)) != static_cast<int>(size))
     {
       ++outputs_.lcmUndecodable;
@@ -357,7 +357,7 @@ private:
 
   void onModel(const uint8_t* data, std::size_t size)
   {
-    spl::ball_model_t b;
+    spl::ball_model_t b{};
     if(b.decode(data, 0, static_cast<int>(size)) != static_cast<int>(size))
     {
       ++outputs_.lcmUndecodable;
@@ -388,7 +388,7 @@ private:
 
   void onTiming(const uint8_t* data, std::size_t size)
   {
-    spl::timing_t t;
+    spl::timing_t t{};
     if(t.decode(data, 0, static_cast<int>(size)) != static_cast<int>(size))
     {
       ++outputs_.lcmUndecodable;
