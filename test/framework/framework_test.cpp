@@ -1,11 +1,16 @@
 // Framework tests: module ordering, USES, external inputs, parameter loading and
 // every configuration error the ModuleManager reports. Each case is its own ctest.
 #include <cstdio>
+#include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "../common/Check.h"
+#include "eeball/framework/Config.h"
 #include "eeball/framework/Module.h"
 #include "eeball/framework/ModuleManager.h"
 
@@ -178,6 +183,103 @@ void testExternal()
   CHECK(other.blackboard().get<RepX>("RepX").value == 1);
   CHECK(mm.blackboard().get<RepX>("RepX").value == 42);
 }
+// ---------------------------------------------------------------------------
+// Configuration layers: extends, robot and location overlays (docs/configuration.md).
+// ---------------------------------------------------------------------------
+/// The line of text that contains fragment ("" if none).
+std::string lineWith(const std::string& text, const std::string& fragment)
+{
+  const auto at = text.find(fragment);
+  if(at == std::string::npos)
+    return "";
+  const auto begin = text.rfind('\n', at) + 1;
+  return text.substr(begin, text.find('\n', at) - begin);
+}
+
+/// A data root of its own under TEST_TMP_DIR/<name>: config/ with the given files.
+std::string dataRoot(const std::string& name, const std::vector<std::pair<std::string, std::string>>& files)
+{
+  namespace fs = std::filesystem;
+  const fs::path root = fs::path(TEST_TMP_DIR) / name;
+  fs::remove_all(root);
+  for(const auto& [path, text] : files)
+  {
+    fs::create_directories((root / "config" / path).parent_path());
+    std::ofstream(root / "config" / path) << text;
+  }
+  return root.string();
+}
+
+void testExtends()
+{
+  const std::string root = dataRoot("extends", {{"base.toml", "[providers]\nRepA = \"ProviderA\"\n[parameters.ProviderA]\ngain = 4\nlabel = \"base\"\n"},
+                                                {"sub/more.toml", "extends = \"../base.toml\"\n[parameters.ProviderA]\ngain = 6\n"},
+                                                {"most.toml", "extends = \"sub/more.toml\"\n[parameters.ProviderA]\nscale = 0.25\n"},
+                                                {"loop_a.toml", "extends = \"loop_b.toml\"\n"},
+                                                {"loop_b.toml", "extends = \"loop_a.toml\"\n"},
+                                                {"bad.toml", "extends = \"base.toml\"\n[parameters.ProviderA]\ngain = 40\n"}});
+  const std::string most = root + "/config/most.toml";
+  const auto layers = eeball::framework::configLayers(most);
+  CHECK(layers.size() == 3);
+  CHECK(layers.size() == 3 && layers[0].find("base.toml") != std::string::npos && layers[2] == most);
+  eeball::framework::ModuleManager mm(most);
+  mm.runFrame();
+  CHECK(mm.blackboard().get<RepA>("RepA").value == 6);  // gain from the middle layer
+  const std::string d = mm.describe();
+  CHECK(d.find("param gain = 6  (int, default 3)  set in " + root + "/config/sub/more.toml:3:8") != std::string::npos);
+  CHECK(d.find("param scale = 0.25  (double, default 0.5)  set in " + most + ":3:9") != std::string::npos);
+  CHECK(lineWith(d, "param label = ").find("set in " + root + "/config/base.toml:5:9") != std::string::npos);
+  CHECK(d.find("provider of RepA set in " + root + "/config/base.toml:2:8") != std::string::npos);
+  CHECK(d.find("layers, lowest first") != std::string::npos);
+  // an error in a layer names that layer's file and line
+  CHECK_THROWS_WITH(eeball::framework::ModuleManager bad(root + "/config/bad.toml"), "bad.toml:3:", "ProviderA.gain must be in [1, 10]");
+  CHECK_THROWS_WITH(eeball::framework::parseConfigFile(root + "/config/loop_a.toml"), "extends cycle");
+  CHECK_THROWS_WITH(eeball::framework::parseConfigFile(writeConfig("extends_missing", "extends = \"nowhere.toml\"\n")),
+                    "nowhere.toml", "cannot open");
+  CHECK_THROWS_WITH(eeball::framework::parseConfigFile(writeConfig("extends_type", "extends = 3\n")), "extends_type.toml:1:",
+                    "extends must name a file");
+}
+
+void testRobotAndLocation()
+{
+  const std::string root = dataRoot("overlays", {{"p.toml", "[providers]\nRepA = \"ProviderA\"\n[parameters.ProviderA]\ngain = 4\nscale = 0.5\n"},
+                                                 {"robots/nao-a/p.toml", "[parameters.ProviderA]\ngain = 7\n"},
+                                                 {"robots/nao-b/p.toml", "[parameters.ProviderA]\ngain = 9\nscale = 0.75\n"},
+                                                 {"locations/hall/p.toml", "[parameters.ProviderA]\ngain = 2\nscale = 0.125\n"},
+                                                 {"robots/broken/p.toml", "[parameters.ProviderA]\ngain = 0\n"}});
+  setenv("EEBALL_DATA_DIR", root.c_str(), 1);
+  const std::string file = root + "/config/p.toml";
+  auto gainOf = [&](const std::string& robot, const std::string& location) {
+    eeball::framework::setConfigOverlays({robot, location});
+    eeball::framework::ModuleManager mm(file);
+    mm.runFrame();
+    return mm.blackboard().get<RepA>("RepA").value;
+  };
+  CHECK(gainOf("", "") == 4);
+  CHECK(gainOf("nao-a", "") == 7);
+  CHECK(gainOf("nao-b", "") == 9);   // two robots, one data root
+  CHECK(gainOf("", "hall") == 2);
+  CHECK(gainOf("nao-a", "hall") == 7);  // the robot's layer is above the location's
+  {
+    eeball::framework::setConfigOverlays({"nao-a", "hall"});
+    eeball::framework::ModuleManager mm(file);
+    const std::string d = mm.describe();
+    CHECK(d.find("param gain = 7  (int, default 3)  set in " + root + "/config/robots/nao-a/p.toml:2:8") != std::string::npos);
+    CHECK(d.find("param scale = 0.125  (double, default 0.5)  set in " + root + "/config/locations/hall/p.toml:3:9") !=
+          std::string::npos);
+    CHECK(eeball::framework::configLayers(file).size() == 3);
+  }
+  eeball::framework::setConfigOverlays({"broken", ""});
+  CHECK_THROWS_WITH(eeball::framework::ModuleManager mm(file), "robots/broken/p.toml:2:", "ProviderA.gain must be in [1, 10]");
+  // a file outside the data root's config/ has no overlays
+  eeball::framework::setConfigOverlays({"nao-b", "hall"});
+  CHECK(eeball::framework::configLayers(writeConfig("outside", "[providers]\nRepA = \"ProviderA\"\n")).size() == 1);
+  CHECK_THROWS_WITH(eeball::framework::setConfigOverlays({"nao-c", ""}), "unknown robot 'nao-c'", "known: broken, nao-a, nao-b");
+  CHECK_THROWS_WITH(eeball::framework::setConfigOverlays({"", "../robots"}), "must be a plain name");
+  CHECK_THROWS_WITH(eeball::framework::setConfigOverlays({"", "gym"}), "unknown location 'gym'", "known: hall");
+  eeball::framework::setConfigOverlays({"", ""});
+  unsetenv("EEBALL_DATA_DIR");
+}
 } // namespace
 
 int main(int argc, char** argv)
@@ -185,6 +287,7 @@ int main(int argc, char** argv)
   const testing_support::Cases cases = {
       {"order", testOrder},         {"cycle", testCycle},           {"missing_provider", testMissingProvider},
       {"unknown_module", testUnknownModule}, {"unknown_representation", testUnknownRepresentation},
-      {"duplicate_provider", testDuplicateProvider}, {"parameters", testParameters}, {"external", testExternal}};
+      {"duplicate_provider", testDuplicateProvider}, {"parameters", testParameters}, {"external", testExternal},
+      {"extends", testExtends}, {"robot_and_location", testRobotAndLocation}};
   return testing_support::runCases(argc, argv, cases);
 }

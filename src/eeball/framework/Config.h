@@ -6,6 +6,7 @@
 #include <stdexcept>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include <toml++/toml.h>
 
@@ -24,8 +25,27 @@ std::string where(const std::string& file, const toml::source_region& region);
 /// Shortest round-trip text of a number ("0.5", "1e-06").
 std::string formatNumber(double value);
 
-/// Parses a TOML file; syntax errors and unreadable files become ConfigError.
+/// Parses a TOML file with its layers (configLayers), each layer's keys replacing the ones below it
+/// (tables are merged key by key); every node keeps the file and line it came from, so where() names
+/// the file that set a value. Syntax errors and unreadable files become ConfigError.
 toml::table parseConfigFile(const std::string& path);
+
+/// The robot and the location whose files override the base configuration (docs/configuration.md).
+/// Empty: none. A process sets them once at start from --robot / --location; without that they are
+/// $EEBALL_ROBOT and $EEBALL_LOCATION.
+struct ConfigOverlays
+{
+  std::string robot, location;
+};
+/// Sets the overlays; throws ConfigError for a name that is not a plain file name or that has no
+/// folder config/robots/<robot> or config/locations/<location> under the data root.
+void setConfigOverlays(const ConfigOverlays& overlays);
+const ConfigOverlays& configOverlays();
+
+/// The files parseConfigFile(path) reads, lowest first: the `extends = "FILE"` chain of path (FILE
+/// relative to the including file's folder), path itself, then for a file under <data root>/config/
+/// at relative path P: config/locations/<location>/P and config/robots/<robot>/P where they exist.
+std::vector<std::string> configLayers(const std::string& path);
 /// Parses TOML text (path only names it in messages). Non-ASCII characters are
 /// accepted only in comments and strings: toml++ 3.3 reaches undefined behaviour
 /// on some of them elsewhere (found by fuzz/config_fuzz).

@@ -196,6 +196,7 @@ void ModuleManager::build(const toml::table& config, const std::set<std::string>
       {
         inst.updaters.push_back(i);
         inst.module->chosen_.push_back(inst.info->provides[i]);
+        inst.setIn[inst.info->provides[i]] = c->second.line;
       }
     }
     inst.module->chosenKnown_ = true;
@@ -215,6 +216,7 @@ void ModuleManager::build(const toml::table& config, const std::set<std::string>
                               " (known: " + joinNames(known) + ")");
           }
           applyParameter(*inst.module, *p, file_, pnode, name + "." + pname);
+          inst.setIn[pname] = where(file_, pnode);
         }
     inst.module->init();
     instances_.push_back(std::move(inst));
@@ -249,6 +251,21 @@ std::string ModuleManager::describe() const
 {
   std::ostringstream s;
   s << "module graph from " << file_ << " (execution order):\n";
+  // the layers under and over the file (extends, location, robot), when it is a file
+  std::vector<std::string> layers;
+  try
+  {
+    layers = configLayers(file_);
+  }
+  catch(const std::exception&)
+  {
+  }
+  if(layers.size() > 1)
+  {
+    s << "  layers, lowest first (each value names the file that set it):\n";
+    for(const std::string& l : layers)
+      s << "    " << l << "\n";
+  }
   for(const Instance& inst : instances_)
   {
     std::vector<std::string> provided;
@@ -259,9 +276,17 @@ std::string ModuleManager::describe() const
     if(!inst.info->uses.empty())
       s << "      uses:     " << joinNames(inst.info->uses) << "\n";
     s << "      provides: " << joinNames(provided) << "\n";
+    for(const std::string& rep : provided)
+      if(auto at = inst.setIn.find(rep); at != inst.setIn.end())
+        s << "      provider of " << rep << " set in " << at->second << "\n";
     for(const ParameterInfo& p : inst.info->parameters)
+    {
       s << "      param " << p.name << " = " << p.show(*inst.module) << "  (" << p.type << ", default "
-        << p.defaultText << ")\n";
+        << p.defaultText << ")";
+      if(auto at = inst.setIn.find(p.name); at != inst.setIn.end())
+        s << "  set in " << at->second;
+      s << "\n";
+    }
   }
   return s.str();
 }

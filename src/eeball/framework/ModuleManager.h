@@ -16,6 +16,7 @@
 // naming the file and line: unknown modules or representations, a module that
 // does not provide what it is chosen for, missing providers, cycles, and
 // unknown, mistyped or out-of-range parameters.
+#include <map>
 #include <memory>
 #include <set>
 #include <string>
@@ -56,6 +57,7 @@ private:
     const ModuleInfo* info = nullptr;
     std::unique_ptr<Module> module;
     std::vector<std::size_t> updaters;  ///< indices into info->updaters chosen by the config
+    std::map<std::string, std::string> setIn;  ///< provided representation or parameter -> file:line:column that chose it
   };
   void build(const toml::table& config, const std::set<std::string>& external);
 
