@@ -133,7 +133,8 @@ endif()
 # ---------------------------------------------------------------------------
 # Code: one folder per library, in dependency order (docs/architecture.md)
 # ---------------------------------------------------------------------------
-foreach(dir framework representations image kinematics cnn infrastructure perception modeling behaviour processes camera ros2)
+foreach(dir framework commandline representations image kinematics cnn infrastructure perception modeling behaviour
+           processes camera ros2)
   add_subdirectory(src/eeball/${dir})
 endforeach()
 

@@ -17,7 +17,7 @@ log() { printf '[setup] %s\n' "$*"; }
 
 # --- 1. System packages: only what is missing -------------------------------
 APT_PACKAGES=(cmake ninja-build g++ pkg-config libopencv-dev libeigen3-dev libglib2.0-0
-              libglib2.0-dev libtomlplusplus-dev nlohmann-json3-dev default-jdk-headless
+              libglib2.0-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev default-jdk-headless
               iproute2 util-linux clang libclang-rt-14-dev python3-venv
               cyclonedds-dev cyclonedds-tools libfastrtps-dev)   # the ROS 2 bridge and its Fast DDS peer
 missing=()

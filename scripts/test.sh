@@ -34,6 +34,19 @@ ninja -C "$WORK/consumer" | { grep -vE '^\[[0-9]+/[0-9]+\]|^ninja: Entering' || 
 # an installed process runs from anywhere with the installed config and models
 (cd / && "$WORK/prefix/bin/perception" --print-graph > "$WORK/graph.txt")
 grep "module graph from $WORK/prefix/share/eeball/config/" "$WORK/graph.txt"
+# two robots with different calibrations run from one installation (docs/configuration.md): each
+# robot's overlay of the calibration and of the perception graph, chosen with --robot
+DATA="$WORK/prefix/share/eeball/config"
+mkdir -p "$DATA/robots/nao-a/robot" "$DATA/robots/nao-b/robot"
+printf '[top]\npitch = 2.0\n' > "$DATA/robots/nao-a/robot/calibration.toml"
+printf '[top]\npitch = -1.0\n' > "$DATA/robots/nao-b/robot/calibration.toml"
+printf '[parameters.CameraMatrixProvider]\nmaxStateAgeUs = 25000\n' > "$DATA/robots/nao-b/perception.modules.toml"
+echo '{"joints": {"HeadPitch": 0.1}}' > "$WORK/state.json"
+A=$(cd / && "$WORK/prefix/bin/camera_matrix" --robot nao-a --state "$WORK/state.json" --json)
+B=$(cd / && "$WORK/prefix/bin/camera_matrix" --robot nao-b --state "$WORK/state.json" --json)
+[ -n "$A" ] && [ "$A" != "$B" ] || { echo "nao-a and nao-b gave the same camera matrix: $A" >&2; exit 1; }
+(cd / && "$WORK/prefix/bin/perception" --robot nao-b --print-graph > "$WORK/graph_b.txt")
+grep "param maxStateAgeUs = 25000 .*set in $DATA/robots/nao-b/perception.modules.toml:2:17" "$WORK/graph_b.txt"
 
 stage "NAO V6 build under ASan + UBSan (build-nao-asan/: cmake/nao-v6.cmake, Silvermont, CNN levels scalar + sse42, -O1 -g1) and the whole ctest suite on it, build.no_avx included"
 BUILD_DIR=build-nao-asan CMAKE_ARGS="--toolchain cmake/nao-v6.cmake -DEEBALL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo" \

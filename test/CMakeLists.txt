@@ -29,13 +29,35 @@ if(NOT EEBALL_CNN_MAX_LEVEL STREQUAL "avx2")
   set_tests_properties(build.no_avx.detects_avx PROPERTIES PASS_REGULAR_EXPRESSION "bin/avx_probe: AVX instructions")
 endif()
 
-# Every installed program answers --help with its usage and exit code 0.
+# Every installed program answers --help with its usage and exit code 0, and refuses a bad command
+# line with one style (src/eeball/commandline): "PROGRAM: what is wrong", exit code 2.
 foreach(program perception localization behaviour cnn_infer cnn_bench extract_candidates camera_matrix camera frame_bench run_perception)
-  add_test(NAME help.${program} COMMAND ${program} --help)
-  set_tests_properties(help.${program} PROPERTIES PASS_REGULAR_EXPRESSION "usage: ${program}")
+  eeball_expect_exit(help.${program} 0 "usage: ${program} " $<TARGET_FILE:${program}> --help)
 endforeach()
+set(_eeball_usage_args_cnn_infer a.eenn b.eenn p.u8 o.f32)
+set(_eeball_usage_args_camera_matrix --state s.json)
+set(_eeball_usage_args_camera --folder .)
+set(_eeball_usage_args_run_perception --sim .)
+foreach(program perception localization behaviour cnn_infer cnn_bench extract_candidates camera_matrix camera frame_bench run_perception)
+  eeball_expect_exit(usage.${program}.unknown_option 2
+                     "${program}: unknown argument '--no-such-option'.*\\(${program} --help lists the options\\)"
+                     $<TARGET_FILE:${program}> ${_eeball_usage_args_${program}} --no-such-option)
+endforeach()
+eeball_expect_exit(usage.cnn_infer.missing_argument 2 "cnn_infer: out is required" $<TARGET_FILE:cnn_infer> a b c)
+eeball_expect_exit(usage.cnn_infer.level 2 "cnn_infer: --level must be a CNN level \\(scalar, sse42, avx2\\), got 'mmx'"
+                   $<TARGET_FILE:cnn_infer> a b c d --level mmx)
+eeball_expect_exit(usage.cnn_bench.range 2 "cnn_bench: --measurements needs an integer in \\[1, 100000000\\], got '0'"
+                   $<TARGET_FILE:cnn_bench> --measurements 0)
+eeball_expect_exit(usage.frame_bench.cache 2 "frame_bench: --cache must be cold or warm, got 'hot'"
+                   $<TARGET_FILE:frame_bench> --sim . --cache hot)
+eeball_expect_exit(usage.extract_candidates.one_source 2 "extract_candidates: give exactly one of --sim and --coco"
+                   $<TARGET_FILE:extract_candidates>)
+eeball_expect_exit(usage.camera_matrix.missing_value 2 "camera_matrix: --state needs a value" $<TARGET_FILE:camera_matrix> --state)
+eeball_expect_exit(usage.localization.unknown_robot 2 "localization: unknown robot 'no-such-robot'"
+                   $<TARGET_FILE:localization> --robot no-such-robot --print-graph)
 
 # A bad --realtime-priority is refused before anything is loaded or subscribed (exit 2, named).
-add_test(NAME process.perception.bad_realtime_priority COMMAND perception --realtime-priority 7x --print-graph)
-set_tests_properties(process.perception.bad_realtime_priority PROPERTIES
-                     PASS_REGULAR_EXPRESSION "--realtime-priority must be 0..99, not '7x'")
+eeball_expect_exit(process.perception.bad_realtime_priority 2 "--realtime-priority needs an integer in \\[0, 99\\], got '7x'"
+                   $<TARGET_FILE:perception> --realtime-priority 7x --print-graph)
+eeball_expect_exit(process.perception.bad_max_frames 2 "--max-frames needs an integer in \\[1, "
+                   $<TARGET_FILE:perception> --max-frames 0 --print-graph)

@@ -5,6 +5,9 @@
 #include <cmath>
 #include <cstdio>
 #include <cstring>
+#include <filesystem>
+#include <sys/wait.h>
+#include <utility>
 #include <fstream>
 #include <memory>
 #include <string>
@@ -267,6 +270,75 @@ void cli(const std::string& binary, const std::string& dir)
   }
   expectPose(got, Vector3d(0, 0, legZ + neck) + head * bottomMount, rb, "camera_matrix --json bottom");
 }
+/// stdout of a shell command and its exit status
+std::pair<std::string, int> runCommand(const std::string& command)
+{
+  FILE* p = popen(command.c_str(), "r");
+  if(!p)
+    return {"", -1};
+  std::string out;
+  char buf[4096];
+  while(std::size_t n = std::fread(buf, 1, sizeof buf, p))
+    out.append(buf, n);
+  const int status = pclose(p);
+  return {out, WIFEXITED(status) ? WEXITSTATUS(status) : -1};
+}
+
+/// Two robots with different calibrations from one data root: camera_matrix --robot NAME reads
+/// config/robot/calibration.toml with the robot's overlay config/robots/NAME/robot/calibration.toml.
+void cliRobots(const std::string& binary, const std::string& dir)
+{
+  namespace fs = std::filesystem;
+  const fs::path root = fs::path(dir) / "two_robots";
+  fs::remove_all(root);
+  auto write = [&](const std::string& rel, const std::string& text) {
+    fs::create_directories((root / rel).parent_path());
+    std::ofstream(root / rel) << text;
+  };
+  write("config/robot/calibration.toml", "[top]\nroll = 0.0\npitch = 0.0\n[bottom]\nroll = 0.0\n");
+  write("config/robots/nao-a/robot/calibration.toml", "[top]\npitch = 2.0\n");
+  write("config/robots/nao-b/robot/calibration.toml", "[top]\npitch = -1.0\n[bottom]\nroll = 0.5\n");
+  const std::string state = dir + "/robots_state.json";
+  std::ofstream(state) << R"({"joints": {"HeadYaw": 0.2, "HeadPitch": 0.1}, "imu": {"roll": 0.0, "pitch": 0.0}})";
+  const std::string env = "EEBALL_DATA_DIR=" + root.string() + " ";
+  auto poseOf = [&](const std::string& robot, const char* camera) {
+    const auto [out, rc] = runCommand(env + binary + " --state " + state + " --json --robot " + robot);
+    CHECK(rc == 0);
+    Eigen::Isometry3d got = Eigen::Isometry3d::Identity();
+    const nlohmann::json j = nlohmann::json::parse(out, nullptr, false);
+    CHECK(!j.is_discarded() && j.contains(camera));
+    if(j.is_discarded() || !j.contains(camera))
+      return got;
+    for(int i = 0; i < 3; ++i)
+    {
+      got.translation()(i) = j[camera]["translation"][i].get<double>();
+      for(int c = 0; c < 3; ++c)
+        got.linear()(i, c) = j[camera]["rotation"][i][c].get<double>();
+    }
+    return got;
+  };
+  k::RobotState s;
+  s.joints[k::headYaw] = 0.2;
+  s.joints[k::headPitch] = 0.1;
+  const double deg = M_PI / 180.0;
+  k::CameraCalibration a, b;
+  a.cameraPitch[0] = 2.0 * deg;
+  b.cameraPitch[0] = -1.0 * deg;
+  b.cameraRoll[1] = 0.5 * deg;
+  const auto near = [](const Eigen::Isometry3d& x, const Eigen::Isometry3d& y) {
+    return (x.matrix() - y.matrix()).cwiseAbs().maxCoeff() < 1e-6;
+  };
+  const Eigen::Isometry3d aTop = poseOf("nao-a", "top"), bTop = poseOf("nao-b", "top");
+  CHECK(near(aTop, k::cameraToGround(s, k::Camera::top, {}, a)));
+  CHECK(near(bTop, k::cameraToGround(s, k::Camera::top, {}, b)));
+  CHECK(near(poseOf("nao-a", "bottom"), k::cameraToGround(s, k::Camera::bottom, {}, a)));
+  CHECK(near(poseOf("nao-b", "bottom"), k::cameraToGround(s, k::Camera::bottom, {}, b)));
+  CHECK(!near(aTop, bTop));
+  // a robot without its folder is refused, naming the known ones
+  const auto [out, rc] = runCommand(env + binary + " --state " + state + " --robot nao-c 2>&1");
+  CHECK(rc == 2);
+  CHECK(out.find("unknown robot 'nao-c'") != std::string::npos && out.find("known: nao-a, nao-b") != std::string::npos);
+}
 } // namespace
 
 int main(int argc, char** argv)
@@ -280,6 +352,7 @@ int main(int argc, char** argv)
                                         {"torso_tilted", torsoTilted},
                                         {"buffer", buffer},
                                         {"calibration_file", [&] { calibrationFile(dir); }},
-                                        {"cli", [&] { cli(binary, dir); }}};
+                                        {"cli", [&] { cli(binary, dir); }},
+                                        {"cli_robots", [&] { cliRobots(binary, dir); }}};
   return testing_support::runCases(argc, argv, cases, 1);
 }

@@ -6,7 +6,7 @@ add_library(eeball_camera STATIC V4l2Device.cpp V4l2Capture.cpp CameraConfig.cpp
             CameraOptions.cpp CameraConfigSet.cpp CameraStats.cpp ImageFields.cpp FramePublisher.cpp
             FrameAcks.cpp StatePose.cpp DeviceRun.cpp RecordedRun.cpp)
 target_include_directories(eeball_camera PUBLIC ${PROJECT_SOURCE_DIR}/src)
-target_link_libraries(eeball_camera PUBLIC eeball_framework eeball_kinematics eeball_image eeball_infrastructure
+target_link_libraries(eeball_camera PUBLIC eeball_framework eeball_kinematics eeball_image eeball_infrastructure eeball_commandline
                                            eeball_messages lcm ${OpenCV_LIBS})
 
 eeball_binary(camera SOURCES camera.cpp LINKS eeball_camera)

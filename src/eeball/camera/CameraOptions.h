@@ -50,6 +50,7 @@ struct CameraOptions
   int stateMaxAgeMs = 30;
   int stateWaitMs = 1000;
   std::string robotCalibration;
+  std::string robot, location;  ///< the config overlays (docs/configuration.md); default $EEBALL_ROBOT, $EEBALL_LOCATION
 };
 
 /// The options of argv[1..argc); throws UsageError for an unknown option, a missing or out-of-range
@@ -57,5 +58,5 @@ struct CameraOptions
 CameraOptions parseCameraOptions(int argc, const char* const* argv);
 
 /// The --help text.
-const char* cameraUsage();
+std::string cameraUsage();
 } // namespace eeball::camera

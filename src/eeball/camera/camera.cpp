@@ -49,13 +49,15 @@ int main(int argc, char** argv)
   }
   if(a.help)
   {
-    std::printf("%s", cam::cameraUsage());
+    std::printf("%s", cam::cameraUsage().c_str());
     return cam::exit_code::ok;
   }
   cam::CameraConfigSet configs(a.config, a.camera);
   k::CameraCalibration calibration;
   try
   {
+    // the robot's and the location's overlays of the camera files and the calibration
+    eeball::framework::setConfigOverlays({a.robot, a.location});
     // every file the run needs is read before anything is published
     if(!a.device.empty() || !a.video.empty() || a.camera)
       configs.get(a.camera.value_or(0));

@@ -34,8 +34,8 @@ message(STATUS "CNN engine levels compiled: ${EEBALL_CNN_LEVELS} (chosen at run 
 eeball_export(eeball_cnn cnn)
 
 # batch inference for eeball-evaluate (the C++ engine on a file of patches)
-eeball_binary(cnn_infer SOURCES tools/cnn_infer.cpp LINKS eeball_cnn eeball_framework)
-eeball_binary(cnn_bench SOURCES tools/cnn_bench.cpp LINKS eeball_cnn eeball_framework)
+eeball_binary(cnn_infer SOURCES tools/cnn_infer.cpp LINKS eeball_cnn eeball_framework eeball_commandline)
+eeball_binary(cnn_bench SOURCES tools/cnn_bench.cpp LINKS eeball_cnn eeball_framework eeball_commandline)
 target_compile_options(cnn_bench PRIVATE -O2)
 
 # LiteRT through its C API (eeball-bench-cnn's litert_c figures): only where the ai-edge-litert wheel's

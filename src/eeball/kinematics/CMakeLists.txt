@@ -4,4 +4,4 @@ add_library(eeball_kinematics STATIC NaoKinematics.cpp RobotStateBuffer.cpp Came
 target_link_libraries(eeball_kinematics PUBLIC Eigen3::Eigen eeball_framework)
 eeball_export(eeball_kinematics kinematics)
 
-eeball_binary(camera_matrix SOURCES tools/camera_matrix.cpp LINKS eeball_kinematics)
+eeball_binary(camera_matrix SOURCES tools/camera_matrix.cpp LINKS eeball_kinematics eeball_commandline)

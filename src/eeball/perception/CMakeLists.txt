@@ -34,7 +34,7 @@ target_link_libraries(eeball_sim_frames PUBLIC eeball_representations eeball_ima
 target_include_directories(eeball_sim_frames PUBLIC ${PROJECT_SOURCE_DIR}/src)
 
 # runs the modules themselves through the framework's ModuleManager
-eeball_binary(extract_candidates SOURCES tools/ExtractCandidates.cpp LINKS eeball_sim_frames eeball_perception ${OpenCV_LIBS})
-eeball_binary(run_perception SOURCES tools/RunPerception.cpp LINKS eeball_sim_frames eeball_perception ${OpenCV_LIBS})
+eeball_binary(extract_candidates SOURCES tools/ExtractCandidates.cpp LINKS eeball_sim_frames eeball_perception eeball_commandline ${OpenCV_LIBS})
+eeball_binary(run_perception SOURCES tools/RunPerception.cpp LINKS eeball_sim_frames eeball_perception eeball_commandline ${OpenCV_LIBS})
 # the perception process's graph from the raw image_t bytes, per frame and module (eeball-bench-frame)
-eeball_binary(frame_bench SOURCES tools/FrameBench.cpp LINKS eeball_sim_frames eeball_infrastructure eeball_perception eeball_process ${OpenCV_LIBS})
+eeball_binary(frame_bench SOURCES tools/FrameBench.cpp LINKS eeball_sim_frames eeball_infrastructure eeball_perception eeball_process eeball_commandline ${OpenCV_LIBS})

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <string>
 
+#include "eeball/commandline/CommandLine.h"
+#include "eeball/framework/Config.h"
 #include "eeball/framework/DataPaths.h"
 
 namespace eeball::processes
@@ -17,65 +19,53 @@ void onSignal(int) { stopFlag = true; }
 } // namespace
 
 Options parseOptions(int argc, char** argv, const std::string& process, const std::string& defaultConfig,
-                     const std::set<std::string>& extraOptions)
+                     const std::vector<IntegerOption>& extraOptions)
 {
+  namespace cl = eeball::commandline;
   Options o;
-  bool configGiven = false;
-  auto usage = [&] {
-    std::string extra;
-    for(const std::string& e : extraOptions)
-      extra += " [" + e + " VALUE]";
-    return "usage: " + process + " [--config FILE] [--url LCM_URL] [--print-graph]" + extra +
-           "\n  --config FILE   module graph and parameters (default: <data root>/" + defaultConfig +
-           ")\n  --url LCM_URL   overrides [process] lcm_url of the config"
-           "\n  --print-graph   print the module order, representations and parameters, then exit"
-           "\nThe data root is $EEBALL_DATA_DIR, else <prefix>/share/eeball of an installed binary, else the source"
-           "\ntree it was built from; relative model paths in the config are taken from it.\n";
-  };
-  for(int i = 1; i < argc; ++i)
+  const eeball::framework::ConfigOverlays fromEnvironment = eeball::framework::configOverlays();
+  o.robot = fromEnvironment.robot;
+  o.location = fromEnvironment.location;
+  std::string usage = "[--config FILE] [--url LCM_URL] [--robot NAME] [--location NAME] [--print-graph]";
+  for(const IntegerOption& e : extraOptions)
+    usage += " [" + e.name + " N]";
+  cl::CommandLine cmd(process, "", usage);
+  CLI::App& app = cmd.app();
+  app.footer("The data root is $EEBALL_DATA_DIR, else <prefix>/share/eeball of an installed binary, else the source\n"
+             "tree it was built from; relative model paths in the config are taken from it. A robot's and a\n"
+             "location's files override the base configuration (docs/configuration.md).");
+  app.add_option("--config", o.config, "module graph and parameters (default: <data root>/" + defaultConfig + ")")
+      ->type_name("FILE");
+  app.add_option("--url", o.url, "overrides [process] lcm_url of the config")->type_name("LCM_URL");
+  app.add_option("--robot", o.robot,
+                 "this robot's overlays, config/robots/NAME/ (default $EEBALL_ROBOT; none when unset)")
+      ->type_name("NAME");
+  app.add_option("--location", o.location,
+                 "this location's overlays, config/locations/NAME/ (default $EEBALL_LOCATION; none when unset)")
+      ->type_name("NAME");
+  app.add_flag("--print-graph", o.printGraph,
+               "print the module order, representations and parameters (with the file that set each), then exit");
+  std::vector<long long> values(extraOptions.size());
+  std::vector<CLI::Option*> given;
+  for(std::size_t i = 0; i < extraOptions.size(); ++i)
+    given.push_back(app.add_option(extraOptions[i].name, values[i], extraOptions[i].help)
+                        ->check(cl::integerIn(extraOptions[i].lo, extraOptions[i].hi))
+                        ->type_name("N"));
+  if(const auto exit = cmd.parse(argc, argv))
+    std::exit(*exit);
+  for(std::size_t i = 0; i < extraOptions.size(); ++i)
+    if(given[i]->count())
+      o.integers[extraOptions[i].name] = values[i];
+  try
   {
-    const std::string a = argv[i];
-    auto value = [&] {
-      if(i + 1 >= argc)
-      {
-        std::fprintf(stderr, "%s: %s needs a value\n%s", process.c_str(), a.c_str(), usage().c_str());
-        std::exit(2);
-      }
-      return std::string(argv[++i]);
-    };
-    if(a == "--config")
-    {
-      o.config = value();
-      configGiven = true;
-    }
-    else if(a == "--url")
-      o.url = value();
-    else if(a == "--print-graph")
-      o.printGraph = true;
-    else if(extraOptions.count(a))
-      o.extra[a] = value();
-    else if(a == "-h" || a == "--help")
-    {
-      std::printf("%s", usage().c_str());
-      std::exit(0);
-    }
-    else
-    {
-      std::fprintf(stderr, "%s: unknown argument '%s'\n%s", process.c_str(), a.c_str(), usage().c_str());
-      std::exit(2);
-    }
-  }
-  if(!configGiven)
-  {
-    try
-    {
+    eeball::framework::setConfigOverlays({o.robot, o.location});
+    if(o.config.empty())
       o.config = eeball::framework::dataPath(defaultConfig);
-    }
-    catch(const std::exception& e)
-    {
-      std::fprintf(stderr, "%s: %s\n", process.c_str(), e.what());
-      std::exit(2);
-    }
+  }
+  catch(const std::exception& e)
+  {
+    std::fprintf(stderr, "%s: %s\n", process.c_str(), e.what());
+    std::exit(cl::usageExit);
   }
   return o;
 }

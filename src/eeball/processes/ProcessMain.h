@@ -11,22 +11,35 @@
 #include <memory>
 #include <set>
 #include <string>
+#include <vector>
 
 #include "eeball/framework/ModuleManager.h"
 
 namespace eeball::processes
 {
+/// A process-specific option with an integer value in [lo, hi] (e.g. perception's --max-frames).
+struct IntegerOption
+{
+  std::string name;  ///< "--max-frames"
+  std::string help;
+  long long lo, hi;
+};
+
 struct Options
 {
   std::string config;
   std::string url;            ///< overrides [process] lcm_url
   bool printGraph = false;
-  std::map<std::string, std::string> extra;  ///< process-specific "--name value" options
+  std::string robot;          ///< --robot, else $EEBALL_ROBOT: its overlays config/robots/<robot>/...
+  std::string location;       ///< --location, else $EEBALL_LOCATION: config/locations/<location>/...
+  std::map<std::string, long long> integers;  ///< the IntegerOptions given, by name
 };
 
-/// Parses --config, --url, --print-graph, --help and the given extra valued options; exits on errors.
+/// Parses --config, --url, --print-graph, --robot, --location, --help and the given extra options
+/// (docs/architecture.md, "Command lines"), sets the config overlays; prints and exits (2) on a usage
+/// error, prints the help and exits (0) on --help.
 Options parseOptions(int argc, char** argv, const std::string& process, const std::string& defaultConfig,
-                     const std::set<std::string>& extraOptions = {});
+                     const std::vector<IntegerOption>& extraOptions = {});
 
 /// SIGINT/SIGTERM set the flag returned by stopRequested().
 void installStopHandlers();

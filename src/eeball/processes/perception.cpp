@@ -61,9 +61,12 @@ struct CameraPipeline
 
 int main(int argc, char** argv)
 {
-  const eeball::processes::Options options = eeball::processes::parseOptions(argc, argv, "perception", "config/perception.modules.toml",
-                                                             {"--max-frames", "--realtime-priority"});
-  const long long maxFrames = options.extra.count("--max-frames") ? std::atoll(options.extra.at("--max-frames").c_str()) : -1;
+  const eeball::processes::Options options = eeball::processes::parseOptions(
+      argc, argv, "perception", "config/perception.modules.toml",
+      {{"--max-frames", "stop after N frames", 1, LLONG_MAX},
+       {"--realtime-priority", "0: normal priority; 1..99: SCHED_FIFO at that priority (overrides [process] realtime_priority)",
+        0, 99}});
+  const long long maxFrames = options.integers.count("--max-frames") ? options.integers.at("--max-frames") : -1;
 
   // Everything that can be wrong with the files is found here, before any subscription.
   std::string url, channelTop, channelBottom, timingChannel, perceptChannel, candidatesChannel, robotStateChannel;
@@ -86,13 +89,8 @@ int main(int argc, char** argv)
     publishCandidates = process.get<bool>("publish_candidates", true);
     // 0: the processing thread at normal priority; 1..99: SCHED_FIFO at that priority
     realtimePriority = process.get<int>("realtime_priority", 0, true, 0, 99);
-    if(options.extra.count("--realtime-priority"))
-    {
-      const std::string& v = options.extra.at("--realtime-priority");
-      const auto [end, ec] = std::from_chars(v.data(), v.data() + v.size(), realtimePriority);
-      if(ec != std::errc() || end != v.data() + v.size() || realtimePriority < 0 || realtimePriority > 99)
-        throw eeball::framework::ConfigError("--realtime-priority must be 0..99, not '" + v + "'");
-    }
+    if(options.integers.count("--realtime-priority"))
+      realtimePriority = int(options.integers.at("--realtime-priority"));
     process.rejectUnknownKeys();
     for(CameraPipeline& p : pipelines)
     {

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "eeball/cnn/BallNetwork.h"
+#include "eeball/commandline/CommandLine.h"
 #include "eeball/cnn/TestVectors.h"
 #include "eeball/framework/DataPaths.h"
 
@@ -68,38 +69,21 @@ int main(int argc, char** argv)
   std::string s1 = "config/models/ball_stage1.eenn", s2 = "config/models/ball_stage2.eenn",
               tv = "config/models/test_vectors.bin", levels = "all";
   int n = 3600;
-  for(int i = 1; i < argc; i += 2)
-  {
-    const std::string a = argv[i];
-    if(a == "-h" || a == "--help")
-    {
-      std::printf("usage: cnn_bench [--stage1 F] [--stage2 F] [--vectors F] [--measurements N] [--levels L,...]\n"
-                  "  Times the engine on one thread, one patch per call, on the test vectors' patches, for each\n"
-                  "  level (default all compiled and supported); prints one JSON object. Defaults: the shipped\n"
-                  "  networks under <data root>/config/models (EEBALL_DATA_DIR, <prefix>/share/eeball or the source tree).\n");
-      return 0;
-    }
-    if(i + 1 >= argc)
-    {
-      std::fprintf(stderr, "cnn_bench: %s needs a value (--help)\n", a.c_str());
-      return 2;
-    }
-    if(a == "--stage1")
-      s1 = argv[i + 1];
-    else if(a == "--stage2")
-      s2 = argv[i + 1];
-    else if(a == "--vectors")
-      tv = argv[i + 1];
-    else if(a == "--measurements")
-      n = std::stoi(argv[i + 1]);
-    else if(a == "--levels")
-      levels = argv[i + 1];
-    else
-    {
-      std::fprintf(stderr, "cnn_bench: unknown option %s (--help)\n", a.c_str());
-      return 2;
-    }
-  }
+  namespace cl = eeball::commandline;
+  cl::CommandLine cmd("cnn_bench",
+                      "Times the engine on one thread, one patch per call, on the test vectors' patches, for each\n"
+                      "level (default all compiled and supported); prints one JSON object. Defaults: the shipped\n"
+                      "networks under <data root>/config/models (EEBALL_DATA_DIR, <prefix>/share/eeball or the source tree).",
+                      "[--stage1 F] [--stage2 F] [--vectors F] [--measurements N] [--levels L,...]");
+  CLI::App& app = cmd.app();
+  app.add_option("--stage1", s1, "stage 1 model (default config/models/ball_stage1.eenn)")->type_name("F");
+  app.add_option("--stage2", s2, "stage 2 model (default config/models/ball_stage2.eenn)")->type_name("F");
+  app.add_option("--vectors", tv, "test vectors (default config/models/test_vectors.bin)")->type_name("F");
+  app.add_option("--measurements", n, "timed calls per level and stage (default 3600)")
+      ->check(cl::integerIn(1, 100000000))->type_name("N");
+  app.add_option("--levels", levels, "comma-separated levels, or all (default)")->type_name("L,...");
+  if(const auto exit = cmd.parse(argc, argv))
+    return *exit;
   try
   {
     s1 = eeball::framework::dataPath(s1);

@@ -1,6 +1,6 @@
 // cnn_infer: batch inference of the C++ ball engine (src/eeball/cnn) for eeball-evaluate.
 //
-//   cnn_infer STAGE1.eenn STAGE2.eenn PATCHES.u8 OUT.f32 [--level scalar|sse42|avx2] [--repeat K]
+//   cnn_infer STAGE1.eenn STAGE2.eenn PATCHES.u8 OUT.f32 [--level LEVEL] [--repeat K]
 //
 // PATCHES.u8: N x 32 x 32 x 3 uint8 RGB. OUT.f32: N x 4 float32 rows
 // [exit confidence, stage-2 confidence, x, y] (stage 2 is run on every patch, so both of the
@@ -10,53 +10,44 @@
 #include <chrono>
 #include <cstdio>
 #include <fstream>
-#include <iostream>
 #include <string>
 #include <vector>
 
 #include "eeball/cnn/BallNetwork.h"
+#include "eeball/commandline/CommandLine.h"
 
 int main(int argc, char** argv)
 {
-  const char* usage =
-      "usage: cnn_infer STAGE1.eenn STAGE2.eenn PATCHES.u8 OUT.f32 [--level scalar|sse42|avx2] [--repeat K]\n"
-      "  PATCHES.u8: N x 32 x 32 x 3 uint8 RGB; OUT.f32: N rows of [exit confidence, stage-2 confidence, x, y].\n"
-      "  Prints one JSON line: n, level, thresholds, mean us per patch of stage1, stage2, full (median of K passes).\n";
-  if(argc == 2 && (std::string(argv[1]) == "--help" || std::string(argv[1]) == "-h"))
-  {
-    std::cout << usage;
-    return 0;
-  }
-  if(argc < 5)
-  {
-    std::cerr << usage;
-    return 2;
-  }
+  std::string stage1, stage2, patchesFile, outFile, levelName;
   int repeat = 1;
+  eeball::commandline::CommandLine cl(
+      "cnn_infer",
+      "Batch inference of the C++ ball engine. PATCHES.u8: N x 32 x 32 x 3 uint8 RGB; OUT.f32: N rows of\n"
+      "[exit confidence, stage-2 confidence, x, y]. Prints one JSON line: n, level, thresholds, mean us per\n"
+      "patch of stage1, stage2, full (median of K passes).",
+      "STAGE1.eenn STAGE2.eenn PATCHES.u8 OUT.f32 [--level LEVEL] [--repeat K]");
+  CLI::App& app = cl.app();
+  app.add_option("stage1", stage1, "stage 1 model (.eenn)")->required()->type_name("STAGE1.eenn");
+  app.add_option("stage2", stage2, "stage 2 model (.eenn)")->required()->type_name("STAGE2.eenn");
+  app.add_option("patches", patchesFile, "N x 32 x 32 x 3 uint8 RGB patches")->required()->type_name("PATCHES.u8");
+  app.add_option("out", outFile, "N x 4 float32 results")->required()->type_name("OUT.f32");
+  app.add_option("--level", levelName, "SIMD level (default: the best this CPU runs)")
+      ->check(eeball::commandline::satisfies(
+          [](const std::string& v) {
+            eeball::cnn::Level l;
+            return eeball::cnn::levelFromName(v, l);
+          },
+          "a CNN level (scalar, sse42, avx2)"));
+  app.add_option("--repeat", repeat, "timed passes (the median is printed)")->check(eeball::commandline::integerIn(1, 100000));
+  if(const auto exit = cl.parse(argc, argv))
+    return *exit;
   eeball::cnn::Level level = eeball::cnn::bestAvailableLevel();
-  for(int i = 5; i < argc; ++i)
-  {
-    const std::string a = argv[i];
-    if(a == "--repeat" && i + 1 < argc)
-      repeat = std::max(1, std::stoi(argv[++i]));
-    else if(a == "--level" && i + 1 < argc)
-    {
-      if(!eeball::cnn::levelFromName(argv[++i], level))
-      {
-        std::cerr << "cnn_infer: unknown level\n";
-        return 2;
-      }
-    }
-    else
-    {
-      std::cerr << "cnn_infer: unknown argument " << a << "\n";
-      return 2;
-    }
-  }
+  if(!levelName.empty())
+    eeball::cnn::levelFromName(levelName, level);
   try
   {
-    eeball::cnn::BallNetwork net = eeball::cnn::BallNetwork::load(argv[1], argv[2], level);
-    std::ifstream in(argv[3], std::ios::binary);
+    eeball::cnn::BallNetwork net = eeball::cnn::BallNetwork::load(stage1, stage2, level);
+    std::ifstream in(patchesFile, std::ios::binary);
     std::vector<std::uint8_t> data((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
     const size_t side = 32 * 32 * 3;
     if(data.size() % side != 0)
@@ -102,7 +93,7 @@ int main(int argc, char** argv)
       std::sort(v.begin(), v.end());
       return v[(v.size() - 1) / 2];
     };
-    std::ofstream o(argv[4], std::ios::binary);
+    std::ofstream o(outFile, std::ios::binary);
     o.write(reinterpret_cast<const char*>(out.data()), static_cast<std::streamsize>(out.size() * sizeof(float)));
     if(!o)
       throw std::runtime_error("cannot write output");
@@ -113,7 +104,7 @@ int main(int argc, char** argv)
   }
   catch(const std::exception& e)
   {
-    std::cerr << "cnn_infer: " << e.what() << "\n";
+    std::fprintf(stderr, "cnn_infer: %s\n", e.what());
     return 1;
   }
   return 0;

@@ -1,6 +1,6 @@
 // camera_matrix: the camera poses the kinematics give for one robot state, to check the chain by hand.
 //
-//   camera_matrix --state STATE.json [--json] [--calibration FILE]
+//   camera_matrix --state STATE.json [--json] [--calibration FILE | --robot NAME]
 //
 // STATE.json: {"joints": {"HeadYaw": 0.0, "HeadPitch": 0.3, "LHipPitch": -0.4, ...},
 //              "imu": {"roll": 0.0, "pitch": 0.0}, "support": "both"}
@@ -15,6 +15,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "eeball/commandline/CommandLine.h"
+#include "eeball/framework/Config.h"
 #include "eeball/framework/DataPaths.h"
 #include "eeball/kinematics/CameraCalibrationFile.h"
 #include "eeball/kinematics/NaoKinematics.h"
@@ -25,15 +27,6 @@ using nlohmann::json;
 
 namespace
 {
-const char* kUsage =
-    "usage: camera_matrix --state STATE.json [--json] [--calibration FILE]\n"
-    "  STATE.json: {\"joints\": {\"HeadYaw\": 0.0, \"HeadPitch\": 0.3, ...}, \"imu\": {\"roll\": 0.0, \"pitch\": 0.0},\n"
-    "               \"support\": \"both\"}   radians; joints left out are 0; support left|right|both\n"
-    "  --json         {\"top\": {\"translation\": [x, y, z], \"rotation\": [[...], [...], [...]]}, \"bottom\": ...}\n"
-    "                 (camera-to-ground, metres, row-major rotation)\n"
-    "  --calibration  per-robot corrections (default: none; e.g. config/robot/calibration.toml)\n"
-    "Exit codes: 0 ok, 2 usage or an unreadable/invalid state or calibration file.\n";
-
 k::RobotState readState(const std::string& path)
 {
   std::ifstream in(path);
@@ -67,33 +60,37 @@ void printText(const char* name, const Eigen::Isometry3d& p)
 
 int main(int argc, char** argv)
 {
-  std::string state, calibration;
+  std::string state, calibration, robot;
   bool asJson = false;
-  for(int i = 1; i < argc; ++i)
-  {
-    const std::string a = argv[i];
-    if(a == "-h" || a == "--help")
-    {
-      std::printf("%s", kUsage);
-      return 0;
-    }
-    if(a == "--json")
-      asJson = true;
-    else if((a == "--state" || a == "--calibration") && i + 1 < argc)
-      (a == "--state" ? state : calibration) = argv[++i];
-    else
-    {
-      std::fprintf(stderr, "camera_matrix: unexpected argument '%s'\n%s", a.c_str(), kUsage);
-      return 2;
-    }
-  }
-  if(state.empty())
-  {
-    std::fprintf(stderr, "camera_matrix: --state is required\n%s", kUsage);
-    return 2;
-  }
+  eeball::commandline::CommandLine cl(
+      "camera_matrix",
+      "The camera poses the kinematics give for one robot state.\n"
+      "STATE.json: {\"joints\": {\"HeadYaw\": 0.0, \"HeadPitch\": 0.3, ...}, \"imu\": {\"roll\": 0.0, \"pitch\": 0.0},\n"
+      "             \"support\": \"both\"}   radians; joints left out are 0; support left|right|both",
+      "--state STATE.json [--json] [--calibration FILE | --robot NAME]");
+  CLI::App& app = cl.app();
+  app.footer("Exit codes: 0 ok, 2 usage or an unreadable/invalid state or calibration file.");
+  app.add_option("--state", state, "the robot state (JSON)")->required()->type_name("STATE.json");
+  app.add_flag("--json", asJson,
+               "{\"top\": {\"translation\": [x, y, z], \"rotation\": [[...], [...], [...]]}, \"bottom\": ...} "
+               "(camera-to-ground, metres, row-major rotation)");
+  auto* cal = app.add_option("--calibration", calibration,
+                             "per-robot corrections (default: none; e.g. config/robot/calibration.toml)")
+                  ->type_name("FILE");
+  app.add_option("--robot", robot,
+                 "this robot's corrections: config/robot/calibration.toml under the data root with the robot's "
+                 "overlay config/robots/NAME/robot/calibration.toml (docs/configuration.md)")
+      ->type_name("NAME")
+      ->excludes(cal);
+  if(const auto exit = cl.parse(argc, argv))
+    return *exit;
   try
   {
+    if(!robot.empty())
+    {
+      eeball::framework::setConfigOverlays({robot, ""});
+      calibration = eeball::framework::dataPath("config/robot/calibration.toml");
+    }
     const k::RobotState s = readState(state);
     const k::CameraCalibration c = calibration.empty() ? k::CameraCalibration{} : k::loadCameraCalibration(calibration);
     const Eigen::Isometry3d top = k::cameraToGround(s, k::Camera::top, {}, c);

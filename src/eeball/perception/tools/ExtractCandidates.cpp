@@ -24,6 +24,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "SimFrames.h"
+#include "eeball/commandline/CommandLine.h"
 #include "eeball/framework/Config.h"
 #include "eeball/framework/ModuleManager.h"
 #include "eeball/image/YuyvConversion.h"
@@ -48,25 +49,6 @@ const char* kModules[][2] = {{"FieldColor", "FieldColorProvider"},
                              {"FieldBoundary", "FieldBoundaryProvider"},
                              {"BallCandidates", "BallCandidateProvider"},
                              {"BallPatches", "BallPatchProvider"}};
-
-void usage()
-{
-  std::cerr <<
-    "usage: extract_candidates (--sim DIR | --coco ANNOTATIONS.json [--images DIR]) [--out DIR]\n"
-    "                          [--config FILE] [--limit N] [--repeat K] [--no-patches] [--json] [--quiet]\n"
-    "  --sim DIR       simulator output: DIR/frames.jsonl, images relative to DIR\n"
-    "  --coco FILE     COCO-style annotations; every image entry needs fx, fy, cx, cy, rotation[9],\n"
-    "                  translation[3] (and optionally camera 0/1); images relative to --images (default:\n"
-    "                  the annotation file's folder)\n"
-    "  --out DIR       write DIR/candidates.jsonl, DIR/patches.u8 (N x 32 x 32 x 3 RGB), DIR/summary.json\n"
-    "  --config FILE   take [parameters.<Module>] of the candidate modules from this TOML file\n"
-    "  --limit N       only the first N frames\n"
-    "  --repeat K      run every frame K times, report each module's median run (timing only)\n"
-    "  --no-patches    do not write patches.u8 (patches are still extracted and timed)\n"
-    "  --json          one JSON summary on stdout\n"
-    "  --debug DIR     also write DIR/<image>_debug.png: scan-line colour classes, field boundary, candidates\n"
-    "  --only TEXT     only frames whose file name contains TEXT\n";
-}
 
 using eeball::tools::SimFrame;
 using Frame = SimFrame;
@@ -124,60 +106,41 @@ int main(int argc, char** argv)
   long limit = -1;
   int repeat = 1;
   bool writePatches = true, jsonOut = false, quiet = false;
-  for(int i = 1; i < argc; ++i)
-  {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if(i + 1 >= argc)
-      {
-        std::cerr << "extract_candidates: " << a << " needs a value\n";
-        usage();
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if(a == "--sim")
-      simDir = next();
-    else if(a == "--coco")
-      cocoFile = next();
-    else if(a == "--images")
-      imageDir = next();
-    else if(a == "--out")
-      outDir = next();
-    else if(a == "--config")
-      configFile = next();
-    else if(a == "--limit")
-      limit = std::stol(next());
-    else if(a == "--repeat")
-      repeat = std::max(1, std::stoi(next()));
-    else if(a == "--no-patches")
-      writePatches = false;
-    else if(a == "--debug")
-      debugDir = next();
-    else if(a == "--only")
-      only = next();
-    else if(a == "--json")
-      jsonOut = true;
-    else if(a == "--quiet")
-      quiet = true;
-    else if(a == "-h" || a == "--help")
-    {
-      usage();
-      return 0;
-    }
-    else
-    {
-      std::cerr << "extract_candidates: unknown argument " << a << "\n";
-      usage();
-      return 2;
-    }
-  }
+  namespace cl = eeball::commandline;
+  cl::CommandLine cmd("extract_candidates",
+                      "Runs the perception process's candidate modules on frames read from files and writes the\n"
+                      "candidates and their 32x32 RGB patches (docs/candidates.md).",
+                      "(--sim DIR | --coco ANNOTATIONS.json [--images DIR]) [--out DIR]\n"
+                      "                          [--config FILE] [--limit N] [--repeat K] [--no-patches] [--json] [--quiet]");
+  CLI::App& app = cmd.app();
+  auto* sim = app.add_option("--sim", simDir, "simulator output: DIR/frames.jsonl, images relative to DIR")->type_name("DIR");
+  auto* coco = app.add_option("--coco", cocoFile,
+                              "COCO-style annotations; every image entry needs fx, fy, cx, cy, rotation[9], "
+                              "translation[3] (and optionally camera 0/1)")
+                   ->type_name("FILE");
+  sim->excludes(coco);
+  app.add_option("--images", imageDir, "--coco: the images' folder (default: the annotation file's folder)")
+      ->type_name("DIR")->needs(coco);
+  app.add_option("--out", outDir, "write DIR/candidates.jsonl, DIR/patches.u8 (N x 32 x 32 x 3 RGB), DIR/summary.json")
+      ->type_name("DIR");
+  app.add_option("--config", configFile, "take [parameters.<Module>] of the candidate modules from this TOML file")
+      ->type_name("FILE");
+  app.add_option("--limit", limit, "only the first N frames")->check(cl::integerIn(0, 1000000000))->type_name("N");
+  app.add_option("--repeat", repeat, "run every frame K times, report each module's median run (timing only)")
+      ->check(cl::integerIn(1, 100000))->type_name("K");
+  bool noPatches = false;
+  app.add_flag("--no-patches", noPatches, "do not write patches.u8 (patches are still extracted and timed)");
+  app.add_flag("--json", jsonOut, "one JSON summary on stdout");
+  app.add_flag("--quiet", quiet, "no progress lines");
+  app.add_option("--debug", debugDir,
+                 "also write DIR/<image>_debug.png: scan-line colour classes, field boundary, candidates")
+      ->type_name("DIR");
+  app.add_option("--only", only, "only frames whose file name contains TEXT")->type_name("TEXT");
+  if(const auto exit = cmd.parse(argc, argv))
+    return *exit;
+  writePatches = !noPatches;
   if(simDir.empty() == cocoFile.empty())
-  {
-    std::cerr << "extract_candidates: give exactly one of --sim and --coco\n";
-    usage();
-    return 2;
-  }
+    return cmd.usageError("give exactly one of --sim and --coco");
 
   // one thread, as on the robot (one core per camera process): OpenCV's thread pool costs more
   // than it saves on 32x32 patches

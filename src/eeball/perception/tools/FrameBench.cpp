@@ -30,6 +30,7 @@
 
 #include "eeball/cnn/BallNetwork.h"
 #include "SimFrames.h"
+#include "eeball/commandline/CommandLine.h"
 #include "eeball/framework/Config.h"
 #include "eeball/framework/ModuleManager.h"
 #include "eeball/image/Nv12Conversion.h"
@@ -48,29 +49,6 @@ using Clock = std::chrono::steady_clock;
 
 namespace
 {
-void usage()
-{
-  std::cerr <<
-    "usage: frame_bench --sim DIR [--config FILE] [--levels LIST] [--limit N] [--passes N] [--cache cold|warm]\n"
-    "                   [--ab] [--json]\n"
-    "  --sim DIR      simulator output (eeball-simulate --out DIR): DIR/frames.jsonl, both cameras\n"
-    "  --config FILE  the perception process's modules file (default\n"
-    "                 config/perception.pose_in_image.modules.toml: the pose comes with each image)\n"
-    "  --levels LIST  CNN levels, comma separated (default: every supported level but scalar; 'all')\n"
-    "  --limit N      only the first N records of frames.jsonl\n"
-    "  --passes N     run the frames N times (frame ids renumbered, so none is stale), the timings pooled:\n"
-    "                 for profilers, where the frame loop must outweigh reading the images (default 1)\n"
-    "  --cache MODE   the frame's bytes before each run (and the reference conversion's input before\n"
-    "                 it), outside the timing: cold (default) flushed from every cache, as a camera's\n"
-    "                 DMA buffer or a frame that waited leaves them; warm: read once, as LCM's copy of\n"
-    "                 a message it has just received leaves them\n"
-    "  --ab           also run every level with the former patch extraction (PatchExtractor's\n"
-    "                 reference path) and check that percepts and patches are identical\n"
-    "  --json         one JSON object on stdout instead of the table\n"
-    "  --check-patches  only compare PatchExtractor's extraction with its reference path on random\n"
-    "                 YUYV and NV12 images and boxes (every side 2..300, inside, at the borders, outside); exit 1 on a difference\n";
-}
-
 double median(std::vector<double> v);
 
 /// reads every cache line of [p, p + n) (the loads kept: their result feeds an empty asm)
@@ -280,61 +258,47 @@ int main(int argc, char** argv)
   std::string simDir, configFile = "config/perception.pose_in_image.modules.toml", levelsArg;
   long limit = -1, passes = 1;
   bool jsonOut = false, ab = false, warm = false;
-  for(int i = 1; i < argc; ++i)
-  {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if(i + 1 >= argc)
-      {
-        std::cerr << "frame_bench: " << a << " needs a value\n";
-        usage();
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if(a == "--help" || a == "-h")
-    {
-      usage();
-      return 0;
-    }
-    else if(a == "--sim")
-      simDir = next();
-    else if(a == "--config")
-      configFile = next();
-    else if(a == "--levels")
-      levelsArg = next();
-    else if(a == "--limit")
-      limit = std::atol(next().c_str());
-    else if(a == "--passes")
-      passes = std::atol(next().c_str());
-    else if(a == "--cache")
-    {
-      const std::string mode = next();
-      if(mode != "cold" && mode != "warm")
-      {
-        std::cerr << "frame_bench: --cache is cold or warm, not " << mode << "\n";
-        return 2;
-      }
-      warm = mode == "warm";
-    }
-    else if(a == "--ab")
-      ab = true;
-    else if(a == "--json")
-      jsonOut = true;
-    else if(a == "--check-patches")
-      return checkPatches();
-    else
-    {
-      std::cerr << "frame_bench: unknown option " << a << "\n";
-      usage();
-      return 2;
-    }
-  }
+  namespace cl = eeball::commandline;
+  cl::CommandLine cmd("frame_bench", "Times the perception module graph per frame, image_t in, as the process runs it.",
+                      "--sim DIR [--config FILE] [--levels LIST] [--limit N] [--passes N] [--cache cold|warm]\n"
+                      "                   [--ab] [--json] | --check-patches");
+  CLI::App& app = cmd.app();
+  auto* sim = app.add_option("--sim", simDir, "simulator output (eeball-simulate --out DIR): DIR/frames.jsonl, both cameras")
+                  ->type_name("DIR");
+  app.add_option("--config", configFile,
+                 "the perception process's modules file (default config/perception.pose_in_image.modules.toml: "
+                 "the pose comes with each image)")
+      ->type_name("FILE");
+  app.add_option("--levels", levelsArg, "CNN levels, comma separated (default: every supported level but scalar; 'all')")
+      ->type_name("LIST");
+  app.add_option("--limit", limit, "only the first N records of frames.jsonl")->check(cl::integerIn(0, 1000000000))->type_name("N");
+  app.add_option("--passes", passes,
+                 "run the frames N times (frame ids renumbered, so none is stale), the timings pooled: for "
+                 "profilers, where the frame loop must outweigh reading the images (default 1)")
+      ->check(cl::integerIn(1, 1000000))->type_name("N");
+  std::string cache = "cold";
+  app.add_option("--cache", cache,
+                 "the frame's bytes before each run (and the reference conversion's input before it), outside the "
+                 "timing: cold (default) flushed from every cache, as a camera's DMA buffer or a frame that waited "
+                 "leaves them; warm: read once, as LCM's copy of a message it has just received leaves them")
+      ->check(cl::oneOf({"cold", "warm"}))->type_name("MODE");
+  app.add_flag("--ab", ab,
+               "also run every level with the former patch extraction (PatchExtractor's reference path) and check "
+               "that percepts and patches are identical");
+  app.add_flag("--json", jsonOut, "one JSON object on stdout instead of the table");
+  bool onlyCheckPatches = false;
+  auto* check = app.add_flag("--check-patches", onlyCheckPatches,
+                             "only compare PatchExtractor's extraction with its reference path on random YUYV and NV12 "
+                             "images and boxes (every side 2..300, inside, at the borders, outside); exit 1 on a "
+                             "difference");
+  check->excludes(sim);
+  if(const auto exit = cmd.parse(argc, argv))
+    return *exit;
+  if(onlyCheckPatches)
+    return checkPatches();
+  warm = cache == "warm";
   if(simDir.empty())
-  {
-    usage();
-    return 2;
-  }
+    return cmd.usageError("--sim DIR is needed (or --check-patches)");
   cv::setNumThreads(1);  // as the perception process
 
   try

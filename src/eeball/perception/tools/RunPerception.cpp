@@ -18,6 +18,7 @@
 #include <opencv2/imgcodecs.hpp>
 
 #include "SimFrames.h"
+#include "eeball/commandline/CommandLine.h"
 #include "eeball/framework/Config.h"
 #include "eeball/framework/DataPaths.h"
 #include "eeball/framework/ModuleManager.h"
@@ -34,20 +35,6 @@ using nlohmann::json;
 
 namespace
 {
-void usage(std::ostream& os)
-{
-  os << "usage: run_perception --sim DIR [--out FILE] [--config FILE] [--models DIR] [--limit N] [--quiet]\n"
-        "  --sim DIR      simulator output (eeball-simulate --out DIR): DIR/frames.jsonl, images relative to DIR\n"
-        "  --out FILE     one JSON line per frame (default: stdout): index, file, frame_id, camera, seen,\n"
-        "                 x, y, radius, confidence, status, candidates, tried, early_exits, us\n"
-        "  --config FILE  the candidate stage's graph and parameters (default: the data root's\n"
-        "                 config/perception/candidates.toml); BallPercept and BallCandidateDecisions are\n"
-        "                 added as EarlyExitBallDetector, its [parameters.EarlyExitBallDetector] are kept\n"
-        "  --models DIR   take DIR/ball_stage1.eenn and DIR/ball_stage2.eenn (default: the data root's\n"
-        "                 config/models)\n"
-        "  --limit N      only the first N lines of frames.jsonl\n";
-}
-
 const char* statusName(BallPercept::Status s)
 {
   switch(s)
@@ -67,48 +54,29 @@ int main(int argc, char** argv)
   std::string simDir, outFile, configFile, modelsDir;
   long limit = -1;
   bool quiet = false;
-  for(int i = 1; i < argc; ++i)
-  {
-    const std::string a = argv[i];
-    auto next = [&]() -> std::string {
-      if(i + 1 >= argc)
-      {
-        std::cerr << "run_perception: " << a << " needs a value\n";
-        usage(std::cerr);
-        std::exit(2);
-      }
-      return argv[++i];
-    };
-    if(a == "--sim")
-      simDir = next();
-    else if(a == "--out")
-      outFile = next();
-    else if(a == "--config")
-      configFile = next();
-    else if(a == "--models")
-      modelsDir = next();
-    else if(a == "--limit")
-      limit = std::stol(next());
-    else if(a == "--quiet")
-      quiet = true;
-    else if(a == "-h" || a == "--help")
-    {
-      usage(std::cout);
-      return 0;
-    }
-    else
-    {
-      std::cerr << "run_perception: unknown argument " << a << "\n";
-      usage(std::cerr);
-      return 2;
-    }
-  }
-  if(simDir.empty())
-  {
-    std::cerr << "run_perception: --sim DIR is needed\n";
-    usage(std::cerr);
-    return 2;
-  }
+  namespace cl = eeball::commandline;
+  cl::CommandLine cmd("run_perception",
+                      "Runs the perception module graph on simulator frames read from files, one percept per frame.",
+                      "--sim DIR [--out FILE] [--config FILE] [--models DIR] [--limit N] [--quiet]");
+  CLI::App& app = cmd.app();
+  app.add_option("--sim", simDir, "simulator output (eeball-simulate --out DIR): DIR/frames.jsonl, images relative to DIR")
+      ->required()->type_name("DIR");
+  app.add_option("--out", outFile,
+                 "one JSON line per frame (default: stdout): index, file, frame_id, camera, seen, x, y, radius, "
+                 "confidence, status, candidates, tried, early_exits, us")
+      ->type_name("FILE");
+  app.add_option("--config", configFile,
+                 "the candidate stage's graph and parameters (default: the data root's "
+                 "config/perception/candidates.toml); BallPercept and BallCandidateDecisions are added as "
+                 "EarlyExitBallDetector, its [parameters.EarlyExitBallDetector] are kept")
+      ->type_name("FILE");
+  app.add_option("--models", modelsDir,
+                 "take DIR/ball_stage1.eenn and DIR/ball_stage2.eenn (default: the data root's config/models)")
+      ->type_name("DIR");
+  app.add_option("--limit", limit, "only the first N lines of frames.jsonl")->check(cl::integerIn(0, 1000000000))->type_name("N");
+  app.add_flag("--quiet", quiet, "no progress lines");
+  if(const auto exit = cmd.parse(argc, argv))
+    return *exit;
   cv::setNumThreads(1);  // one core per camera process, as on the robot
   try
   {
