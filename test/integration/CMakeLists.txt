@@ -28,3 +28,7 @@ if(EEBALL_ROS2 AND EEBALL_ROS2_FASTDDS)
   eeball_pytest(ros2.dds_bridge test_ros2.py NETNS)
   set_tests_properties(ros2.dds_bridge PROPERTIES LABELS ros2 TIMEOUT 600)
 endif()
+
+# smoke tests of the demo, soak, listen, the frame benchmark and the candidate evaluation (short runs)
+eeball_pytest(tools.smoke test_tools_smoke.py NETNS)
+set_tests_properties(tools.smoke PROPERTIES TIMEOUT 900)

@@ -55,6 +55,10 @@ def main(argv=None) -> int:
     proc = Process([binary("perception"), "--config", str(paths.pose_in_image_config()), "--url", url],
                    log_path=report_dir / "perception.log")
     try:
+        # frames sent before perception subscribed are lost, not counted: wait for its "listening" line
+        # (a loaded machine can take seconds to start it), then a little for the subscription to settle
+        log_file = report_dir / "perception.log"
+        wait_for(lambda: b"listening" in log_file.read_bytes() or not proc.alive(), timeout=30, interval=0.05)
         time.sleep(0.5)
         pid = proc.proc.pid
         drops0 = procstat.udp_drops()
