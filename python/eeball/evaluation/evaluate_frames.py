@@ -21,7 +21,11 @@ Recall is reported overall, by distance (``recall_by_distance_m``: "0-1", "1-2",
 "3-4.5", "4.5-6", "6+" m, ball to robot on the ground), by visible share ("25-50", "50-75",
 "75-100" %) and by camera.
 
-    eeball-evaluate-frames --seed S --frames N [--json] [--models DIR]
+``--format nv12`` renders the same scenes as NV12 4:2:0 frames (the Booster K1 camera's layout, raw
+files; cached under ``data/evaluate_frames/seed_S_nv12``) and the graph reads them as NV12, without
+a conversion; the default ``yuyv`` is the NAO camera's 4:2:2.
+
+    eeball-evaluate-frames --seed S --frames N [--format yuyv|nv12] [--json] [--models DIR]
 """
 from __future__ import annotations
 
@@ -133,8 +137,16 @@ def evaluate(records) -> dict:
     }
 
 
-def cache_dir(seed: int) -> Path:
-    return paths.root() / "data" / "evaluate_frames" / f"seed_{seed}"
+FORMATS = ("yuyv", "nv12")
+
+
+def cache_dir(seed: int, fmt: str = "yuyv") -> Path:
+    return paths.root() / "data" / "evaluate_frames" / (f"seed_{seed}" if fmt == "yuyv" else f"seed_{seed}_{fmt}")
+
+
+def frame_format(record: dict) -> str:
+    """The pixel format of one frames.jsonl record (eeball-simulate writes "pixel_format" for NV12 only)."""
+    return record.get("pixel_format", "yuyv")
 
 
 def complete_scenes(lines: list[str]) -> int:
@@ -149,20 +161,23 @@ def complete_scenes(lines: list[str]) -> int:
     return n
 
 
-def render(seed: int, frames: int, out: Path, workers: int) -> None:
+def render(seed: int, frames: int, out: Path, workers: int, fmt: str = "yuyv") -> None:
     """Makes out/frames.jsonl start with scenes 0 .. frames-1 of the seed (the random scenario:
     every scene depends on (seed, index) only, so a cache of more scenes serves fewer, and missing
-    scenes are rendered with eeball-simulate --start and appended)."""
+    scenes are rendered with eeball-simulate --start and appended), in pixel format fmt."""
     out.mkdir(parents=True, exist_ok=True)
     fj = out / "frames.jsonl"
     lines = [line for line in fj.read_text().splitlines() if line.strip()] if fj.exists() else []
+    if lines and frame_format(json.loads(lines[0])) != fmt:
+        raise SystemExit(f"evaluate_frames: {out} holds {frame_format(json.loads(lines[0]))} frames, not {fmt}")
     have = complete_scenes(lines)
     if have >= frames:
         return
     part = out / "part"
     shutil.rmtree(part, ignore_errors=True)
     cmd = [sys.executable, "-m", "eeball.sim.simulate", "--seed", str(seed), "--start", str(have),
-           "--frames", str(frames - have), "--out", str(part), "--workers", str(max(1, workers)), "--quiet"]
+           "--frames", str(frames - have), "--out", str(part), "--workers", str(max(1, workers)), "--quiet",
+           "--pixel-format", fmt]
     r = subprocess.run(cmd, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE, text=True)
     if r.returncode != 0 or not (part / "frames.jsonl").exists():
         raise SystemExit(f"evaluate_frames: eeball-simulate failed: {r.stderr.strip()[-500:]}")
@@ -205,10 +220,10 @@ def detector_config(params: dict[str, str], folder: Path) -> Path:
 
 
 def run(seed: int, frames: int, models: Path | None, workers: int, sim_dir: Path | None = None,
-        detector: dict[str, str] | None = None) -> dict:
-    data = sim_dir or cache_dir(seed)
+        detector: dict[str, str] | None = None, fmt: str = "yuyv") -> dict:
+    data = sim_dir or cache_dir(seed, fmt)
     t0 = time.time()
-    render(seed, frames, data, workers)
+    render(seed, frames, data, workers, fmt)
     t1 = time.time()
     cmd = [str(find_binary()), "--sim", str(data), "--limit", str(2 * frames), "--quiet"]
     if models:
@@ -232,7 +247,7 @@ def run(seed: int, frames: int, models: Path | None, workers: int, sim_dir: Path
         records.append({"file": t["file"], "camera": t.get("camera", 0), "ground_truth": t.get("ground_truth"),
                         "percept": p})
     res = evaluate(records)
-    return {"seed": seed, "scenes": frames, **res,
+    return {"seed": seed, "scenes": frames, "format": fmt, **res,
             "models": model_files(models or paths.models_dir()), "detector_parameters": detector or {},
             "criterion": {"min_visible_fraction": MIN_VISIBILITY, "min_radius_px": MIN_RADIUS,
                           "match_px": "max(radius, 4)"},
@@ -260,6 +275,8 @@ def main(argv=None) -> int:
     ap.add_argument("--frames", type=int, default=300, help="scenes; each gives a top and a bottom image")
     ap.add_argument("--models", type=Path, help="folder with ball_stage1.eenn and ball_stage2.eenn "
                     "(default: the data root's config/models)")
+    ap.add_argument("--format", choices=FORMATS, default=None,
+                    help="the camera's pixel format the graph reads: yuyv (NAO, default) or nv12 (Booster K1)")
     ap.add_argument("--json", action="store_true", help="one JSON object on stdout")
     ap.add_argument("--workers", type=int, default=2, help="render processes")
     ap.add_argument("--sim", type=Path, help="use / render into this folder instead of the cache under data/")
@@ -273,8 +290,10 @@ def main(argv=None) -> int:
             ap.error(f"--detector {kv!r}: expected KEY=VALUE")
         detector[k.strip()] = v.strip()
     res = run(args.seed, args.frames, args.models.resolve() if args.models else None, args.workers, args.sim,
-              detector or None)
+              detector or None, args.format or "yuyv")
     cmd = ["eeball-evaluate-frames", "--seed", str(args.seed), "--frames", str(args.frames)]
+    if args.format:
+        cmd += ["--format", args.format]
     if args.models:
         cmd += ["--models", str(args.models)]
     cmd += [f"--detector {k}={v}" for k, v in detector.items()]
@@ -282,7 +301,8 @@ def main(argv=None) -> int:
     if args.json:
         print(json.dumps(res))
         return 0
-    print(f"evaluate_frames: seed {res['seed']}, {res['frames']} images ({res['scenes']} scenes x 2 cameras), "
+    print(f"evaluate_frames: seed {res['seed']}, {res['frames']} images ({res['scenes']} scenes x 2 cameras, "
+          f"{res['format']}), "
           f"models {res['models']['dir']}, CPU {res['cpu']}")
     print(f"  {res['positives']} balls >= {MIN_VISIBILITY:.0%} visible and >= {MIN_RADIUS:g} px: "
           f"{res['hits']} hits, {res['misses']} misses {res['misses_by_status']}")

@@ -2,8 +2,13 @@
 """Scene simulator: NAO camera images with ground truth, as files or as a live LCM stream.
 
   eeball-simulate --seed S --frames N --out DIR [--start K] [--cameras top,bottom] [--scenario NAME]
+              [--pixel-format yuyv|nv12]
   eeball-simulate --publish [--rate 30] [--cameras top,bottom] [--scenario NAME] [--duration S]
-              [--frames N] [--pool N] [--url URL] [--pose-in-image]
+              [--frames N] [--pool N] [--url URL] [--pose-in-image] [--pixel-format yuyv|nv12]
+
+--pixel-format nv12: the camera delivers NV12 4:2:0 (the Booster K1's layout): files are raw NV12
+images (images/*.nv12, height * 3/2 rows of width bytes) instead of PNGs, published images
+FORMAT_NV12; the same scenes (the 4:2:0 chroma is the mean of the 4:2:2 chroma's row pairs).
 
 --publish streams CAMERA_TOP/CAMERA_BOTTOM (image_t), SIM_GROUND_TRUTH and ROBOT_STATE
 (robot_state_t, 100 Hz); by default the images carry no pose (zero rotation/translation):
@@ -27,6 +32,7 @@ import cv2
 
 from eeball import sim
 from eeball.sim import render as R
+from eeball.sim import yuv
 from eeball.sim.camera import CAMERA_NAMES
 from eeball.sim.scenarios import SCENARIOS, Scenario
 
@@ -123,6 +129,13 @@ def write_files(args) -> int:
             "V = 128 + 0.877 (R - Y)); 4:2:2 chroma = rounded mean of each horizontal pixel pair",
             "png": "8-bit RGB after the YUYV 4:2:2 round trip",
             "conventions": "messages/image_t.lcm; pixel (i, j) covers [i, i+1) x [j, j+1)"}
+    nv12 = args.pixel_format == "nv12"
+    if nv12:
+        meta["pixel_format"] = "nv12"
+        meta["nv12"] = ("raw NV12 4:2:0 (images/*.nv12): the Y plane (height rows of width bytes), then the U V plane "
+                        "(height/2 rows of width/2 U V pairs); each 2x2 block's chroma the rounded-up mean of the "
+                        "4:2:2 chroma of its two rows")
+        del meta["png"]
     (out / "meta.json").write_text(json.dumps(meta, indent=2) + "\n")
     bar = progress(args.frames * len(cams), args.quiet, "render")
     t0 = time.perf_counter()
@@ -131,10 +144,16 @@ def write_files(args) -> int:
         for index, frames in zip(ticks, rendered_ticks(scenario, args.seed, ticks, cams, args.workers,
                                                         sim.FILE_RATE)):
             for cam, f in frames:
-                name = f"images/{index:06d}_{CAMERA_NAMES[cam]}.png"
-                cv2.imwrite(str(out / name), cv2.cvtColor(f.rgb, cv2.COLOR_RGB2BGR),
-                            [cv2.IMWRITE_PNG_COMPRESSION, 1])
+                if nv12:
+                    name = f"images/{index:06d}_{CAMERA_NAMES[cam]}.nv12"
+                    (out / name).write_bytes(yuv.yuyv_to_nv12(f.yuyv).tobytes())
+                else:
+                    name = f"images/{index:06d}_{CAMERA_NAMES[cam]}.png"
+                    cv2.imwrite(str(out / name), cv2.cvtColor(f.rgb, cv2.COLOR_RGB2BGR),
+                                [cv2.IMWRITE_PNG_COMPRESSION, 1])
                 rec = {"file": name, "frame_id": index, "utime": sim.file_utime(index)}
+                if nv12:
+                    rec["pixel_format"] = "nv12"
                 rec.update(f.fields)
                 rec["ground_truth"] = f.gt
                 if f.robot_state is not None:      # the scenarios: the robot state of the capture time
@@ -172,21 +191,27 @@ class Stop:
 
 
 def make_messages(spl, frame, camera: int, frame_id: int, utime: int, scenario: str,
-                  pose_in_image: bool = True):
+                  pose_in_image: bool = True, pixel_format: str = "yuyv"):
     """image_t and sim_ground_truth_t of a rendered frame; without pose_in_image the image's
-    rotation and translation are zero (the receiver computes the pose from ROBOT_STATE)."""
+    rotation and translation are zero (the receiver computes the pose from ROBOT_STATE);
+    pixel_format "nv12": FORMAT_NV12 (row_stride = width) instead of YUYV."""
     img = spl.image_t()
     img.utime = utime
     img.frame_id = frame_id
     img.camera = camera
     f = frame.fields
     img.width, img.height = f["width"], f["height"]
-    img.row_stride = 2 * f["width"]
-    img.pixel_format = spl.image_t.FORMAT_YUYV
+    if pixel_format == "nv12":
+        img.row_stride = f["width"]
+        img.pixel_format = spl.image_t.FORMAT_NV12
+        img.data = yuv.yuyv_to_nv12(frame.yuyv).tobytes()
+    else:
+        img.row_stride = 2 * f["width"]
+        img.pixel_format = spl.image_t.FORMAT_YUYV
+        img.data = frame.yuyv.tobytes()
     img.fx, img.fy, img.cx, img.cy = f["fx"], f["fy"], f["cx"], f["cy"]
     img.rotation = list(f["rotation"]) if pose_in_image else [0.0] * 9
     img.translation = list(f["translation"]) if pose_in_image else [0.0] * 3
-    img.data = frame.yuyv.tobytes()
     img.size = len(img.data)
     g = frame.gt
     gt = spl.sim_ground_truth_t()
@@ -276,7 +301,7 @@ class Publisher(threading.Thread):
                     return
                 for c, fr in packet.frames:
                     img, gt = make_messages(self.spl, fr, c, self.frame_ids[c], capture, self.name_,
-                                            self.args.pose_in_image)
+                                            self.args.pose_in_image, self.args.pixel_format)
                     self.lc.publish(channels[c], img.encode())
                     self.lc.publish("SIM_GROUND_TRUTH", gt.encode())
                     self.frame_ids[c] += 1
@@ -430,6 +455,9 @@ def main(argv=None) -> int:
     ap.add_argument("--pose-in-image", action=argparse.BooleanOptionalAction, default=False,
                     help="publish: each image_t carries its camera pose (the old path, for logs and tests); "
                          "default: rotation and translation zero, the receiver computes the pose from ROBOT_STATE")
+    ap.add_argument("--pixel-format", choices=("yuyv", "nv12"), default="yuyv",
+                    help="the camera's layout: yuyv (NAO; files are PNGs) or nv12 (Booster K1; files are raw "
+                         "NV12, published images FORMAT_NV12)")
     ap.add_argument("--json", action="store_true", help="print one JSON summary on stdout")
     ap.add_argument("--quiet", action="store_true", help="no progress output")
     args = ap.parse_args(argv)

@@ -66,3 +66,68 @@ def planes_to_rgb(y: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
     full[:, :, :, 1] = v[:, :, None]   # Cr
     full[:, :, :, 2] = u[:, :, None]   # Cb
     return cv2.cvtColor(full.reshape(h, w, 3), DECODE)
+
+
+# ----------------------------------------------------------------------------- NV12 (4:2:0)
+# The Booster K1's camera layout: the Y plane (H, W), then one plane of interleaved U, V pairs at
+# half width and half height (H/2, W/2, 2); image_t's FORMAT_NV12 with row_stride W is these H * 3/2
+# rows of W bytes. The chroma of each 2 x 2 block is the rounded-up mean of the two rows' 4:2:2
+# pair chroma, as the C++ (image/Nv12Conversion): an NV12 frame shares its YUYV frame's Y plane.
+
+def _mean_up(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    return (a | b) - ((a ^ b) >> 1)          # (a + b + 1) >> 1 without overflow
+
+
+def yuv422_to_nv12(y: np.ndarray, u: np.ndarray, v: np.ndarray) -> np.ndarray:
+    """Y (H, W), U and V (H, W/2) of a 4:2:2 frame, H and W even -> NV12 bytes as (H * 3/2, W) uint8."""
+    h, w = y.shape
+    if h % 2 or w % 2:
+        raise ValueError(f"NV12 needs an even width and height, got {w}x{h}")
+    out = np.empty((h * 3 // 2, w), np.uint8)
+    out[:h] = y
+    uv = out[h:].reshape(h // 2, w // 2, 2)
+    uv[:, :, 0] = _mean_up(u[0::2], u[1::2])
+    uv[:, :, 1] = _mean_up(v[0::2], v[1::2])
+    return out
+
+
+def unpack_yuyv(yuyv: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """YUYV (H, 2W) uint8 -> (Y (H, W), U (H, W/2), V (H, W/2)), the inverse of pack_yuyv."""
+    a = np.asarray(yuyv)
+    h, w2 = a.shape
+    q = a.reshape(h, w2 // 4, 4)
+    return np.ascontiguousarray(q[:, :, 0::2].reshape(h, w2 // 2)), q[:, :, 1], q[:, :, 3]
+
+
+def yuyv_to_nv12(yuyv: np.ndarray) -> np.ndarray:
+    """YUYV (H, 2W) -> NV12 (H * 3/2, W): the same Y plane, each block's chroma the mean of its rows' pairs."""
+    return yuv422_to_nv12(*unpack_yuyv(yuyv))
+
+
+def rgb_to_nv12(rgb: np.ndarray) -> np.ndarray:
+    """uint8 RGB (H, W, 3), H and W even -> NV12 bytes as (H * 3/2, W) uint8."""
+    return yuv422_to_nv12(*rgb_to_yuv422(rgb))
+
+
+def nv12_planes(nv12: np.ndarray, width: int | None = None, height: int | None = None):
+    """NV12 (H * 3/2, W) uint8 (or flat bytes with width/height) -> (Y (H, W), UV (H/2, W/2, 2)) views."""
+    a = np.frombuffer(nv12, np.uint8) if isinstance(nv12, (bytes, bytearray)) else np.asarray(nv12)
+    if a.ndim == 1:
+        a = a.reshape(height * 3 // 2, width)
+    h = a.shape[0] * 2 // 3
+    if a.shape[0] != h * 3 // 2 or h % 2 or a.shape[1] % 2:
+        raise ValueError(f"not an NV12 buffer of even size: {a.shape}")
+    return a[:h], a[h:].reshape(h // 2, a.shape[1] // 2, 2)
+
+
+def nv12_to_yuyv(nv12: np.ndarray, width: int | None = None, height: int | None = None) -> np.ndarray:
+    """NV12 -> YUYV (H, 2W), each block's chroma on both of its rows (the same value at every pixel)."""
+    y, uv = nv12_planes(nv12, width, height)
+    full = np.repeat(uv, 2, axis=0)
+    return pack_yuyv(y, full[:, :, 0], full[:, :, 1])
+
+
+def nv12_to_rgb(nv12: np.ndarray, width: int | None = None, height: int | None = None) -> np.ndarray:
+    """NV12 -> uint8 RGB (H, W, 3), full range, each block's chroma repeated (not OpenCV's
+    limited-range COLOR_YUV2RGB_NV12)."""
+    return yuyv_to_rgb(nv12_to_yuyv(nv12, width, height))

@@ -25,6 +25,7 @@
 
 #include "SimFrames.h"
 #include "eeball/commandline/CommandLine.h"
+#include "eeball/image/Nv12Conversion.h"
 #include "eeball/framework/Config.h"
 #include "eeball/framework/ModuleManager.h"
 #include "eeball/image/YuyvConversion.h"
@@ -211,14 +212,13 @@ int main(int argc, char** argv)
     for(size_t fi = 0; fi < frames.size(); ++fi)
     {
       const Frame& f = frames[fi];
-      bgr = cv::imread(f.file, cv::IMREAD_COLOR);
-      if(bgr.empty() || bgr.cols % 2 != 0)
+      std::string why;
+      if(!eeball::tools::loadFrame(f, bgr, image, info, matrix, why))  // (an NV12 file: its bytes, not BGR)
       {
-        std::cerr << "extract_candidates: skipping " << f.file << (bgr.empty() ? " (unreadable)" : " (odd width)") << "\n";
+        std::cerr << "extract_candidates: skipping " << f.file << " (" << why << ")\n";
         ++skipped;
         continue;
       }
-      eeball::tools::fillRepresentations(f, bgr, image, info, matrix);
 
       // --repeat K: every module's median run of the K (the lower middle one for an even K), never the fastest
       std::vector<std::vector<double>> runs(timing.moduleMicros.size());
@@ -286,7 +286,14 @@ int main(int argc, char** argv)
       if(!debugDir.empty())
       {
         fs::create_directories(debugDir);
-        cv::Mat dbg = bgr.clone();
+        cv::Mat dbg;
+        if(image.isNv12())
+        {
+          eeball::nv12ToRgb({image.nv12Y, image.nv12UV}, dbg);
+          cv::cvtColor(dbg, dbg, cv::COLOR_RGB2BGR);
+        }
+        else
+          dbg = bgr.clone();
         const ScanLines& lines = bb.get<ScanLines>("ScanLines");
         const cv::Vec3b colours[4] = {{0, 120, 0}, {255, 255, 255}, {0, 0, 0}, {255, 0, 255}};
         for(const ScanLines::Line& l : lines.lines)

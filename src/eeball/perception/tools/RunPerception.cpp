@@ -122,12 +122,13 @@ int main(int argc, char** argv)
     }
     std::ostream& out = outFile.empty() ? std::cout : outStream;
     long index = 0, skipped = 0, seen = 0;
+    cv::Mat pixels;  // the frame's file (NV12: the image's planes point into it)
+    std::string why;
     for(const eeball::tools::SimFrame& f : frames)
     {
-      const cv::Mat bgr = cv::imread(f.file, cv::IMREAD_COLOR);
       json rec = {{"index", index}, {"file", f.name}, {"frame_id", f.frameId}, {"camera", f.camera}};
       ++index;
-      if(bgr.empty() || bgr.cols % 2 != 0)
+      if(!eeball::tools::loadFrame(f, pixels, image, info, matrix, why))
       {
         rec["status"] = "unreadable";
         rec["seen"] = false;
@@ -135,7 +136,6 @@ int main(int argc, char** argv)
         ++skipped;
         continue;
       }
-      eeball::tools::fillRepresentations(f, bgr, image, info, matrix);
       graph.runFrame();
       seen += percept.seen;
       rec["seen"] = percept.seen;

@@ -4,6 +4,9 @@
 #include <fstream>
 #include <stdexcept>
 
+#include <opencv2/imgcodecs.hpp>
+
+#include "eeball/image/Nv12Conversion.h"
 #include "eeball/image/YuyvConversion.h"
 
 namespace eeball::tools
@@ -62,6 +65,9 @@ std::vector<SimFrame> readSimFrames(const fs::path& dir, long limit)
     f.frameId = static_cast<int64_t>(jsonNumber(j, "frame_id", -1));
     f.utime = static_cast<int64_t>(jsonNumber(j, "utime", 0));
     readPose(j, f);
+    f.width = static_cast<int>(jsonNumber(j, "width", 0));
+    f.height = static_cast<int>(jsonNumber(j, "height", 0));
+    f.nv12 = j.contains("pixel_format") && j["pixel_format"] == "nv12";
     if(j.contains("ground_truth"))
       f.groundTruth = j["ground_truth"];
     frames.push_back(std::move(f));
@@ -69,15 +75,16 @@ std::vector<SimFrame> readSimFrames(const fs::path& dir, long limit)
   return frames;
 }
 
-void fillRepresentations(const SimFrame& f, const cv::Mat& bgr, Image& image, CameraInfo& info, CameraMatrix& matrix)
+namespace
 {
-  eeball::bgrToYuyv(bgr, image.yuyv);
+void fillCamera(const SimFrame& f, int width, int height, Image& image, CameraInfo& info, CameraMatrix& matrix)
+{
   image.valid = true;
   image.frameId = f.frameId;
   image.utime = f.utime;
   image.camera = info.camera = f.camera == 1 ? CameraId::bottom : CameraId::top;
-  info.width = bgr.cols;
-  info.height = bgr.rows;
+  info.width = width;
+  info.height = height;
   info.fx = f.fx;
   info.fy = f.fy;
   info.cx = f.cx;
@@ -85,5 +92,55 @@ void fillRepresentations(const SimFrame& f, const cv::Mat& bgr, Image& image, Ca
   info.valid = f.poseOk && f.fx > 0 && f.fy > 0;
   matrix.setPose(f.R, f.t);
   matrix.valid = f.poseOk && matrix.cameraToRobot.matrix().allFinite();
+}
+}  // namespace
+
+void fillRepresentations(const SimFrame& f, const cv::Mat& bgr, Image& image, CameraInfo& info, CameraMatrix& matrix)
+{
+  cv::Mat& yuyv = image.yuyv;  // reused across frames
+  eeball::bgrToYuyv(bgr, yuyv);
+  image.setYuyv(yuyv);
+  fillCamera(f, bgr.cols, bgr.rows, image, info, matrix);
+}
+
+bool loadFrame(const SimFrame& f, cv::Mat& pixels, Image& image, CameraInfo& info, CameraMatrix& matrix,
+               std::string& why)
+{
+  if(!f.nv12)
+  {
+    pixels = cv::imread(f.file, cv::IMREAD_COLOR);
+    if(pixels.empty() || pixels.cols % 2 != 0)
+    {
+      why = pixels.empty() ? "unreadable" : "odd width";
+      return false;
+    }
+    fillRepresentations(f, pixels, image, info, matrix);
+    return true;
+  }
+  const int w = f.width, h = f.height;
+  if(w <= 0 || h <= 0 || w % 2 != 0 || h % 2 != 0 || w > 16384 || h > 16384)
+  {
+    why = "NV12 frame of " + std::to_string(w) + "x" + std::to_string(h) + " (need an even width and height)";
+    return false;
+  }
+  std::ifstream in(f.file, std::ios::binary | std::ios::ate);
+  const std::streamoff size = in ? static_cast<std::streamoff>(in.tellg()) : -1;
+  const std::streamoff want = static_cast<std::streamoff>(w) * h * 3 / 2;
+  if(size != want)
+  {
+    why = size < 0 ? "unreadable" : "NV12 file of " + std::to_string(size) + " bytes, " + std::to_string(want) + " expected";
+    return false;
+  }
+  pixels.create(h * 3 / 2, w, CV_8UC1);
+  in.seekg(0);
+  if(!in.read(reinterpret_cast<char*>(pixels.data), want))
+  {
+    why = "unreadable";
+    return false;
+  }
+  const Nv12Planes planes = nv12View(pixels.data, w, h, static_cast<std::size_t>(w));
+  image.setNv12(planes.y, planes.uv);
+  fillCamera(f, w, h, image, info, matrix);
+  return true;
 }
 } // namespace eeball::tools

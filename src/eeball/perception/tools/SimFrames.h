@@ -26,6 +26,9 @@ struct SimFrame
   double R[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};  ///< camera-to-robot, row-major
   double t[3] = {0, 0, 0};
   bool poseOk = false;  ///< finite intrinsics and a complete pose
+  bool nv12 = false;    ///< "pixel_format": "nv12": a raw NV12 file (eeball-simulate --pixel-format nv12), else
+                        ///< an image file OpenCV reads
+  int width = 0, height = 0;  ///< from frames.jsonl (needed for a raw NV12 file)
   nlohmann::json groundTruth;
 };
 
@@ -39,4 +42,10 @@ std::vector<SimFrame> readSimFrames(const std::filesystem::path& dir, long limit
 /// The process's inputs for a frame whose pixels are bgr (even width): Image (YUYV), CameraInfo
 /// and CameraMatrix, valid when the frame's intrinsics and pose are.
 void fillRepresentations(const SimFrame& f, const cv::Mat& bgr, Image& image, CameraInfo& info, CameraMatrix& matrix);
+/// Reads the frame's file and fills the representations as fillRepresentations: an image file as
+/// YUYV, a raw NV12 file as an NV12 Image whose planes point into pixels (kept by the caller for
+/// the frame). False with why set when the file is missing, unreadable, of odd width or (NV12) not
+/// width * height * 3/2 bytes; the representations are then left as they were.
+bool loadFrame(const SimFrame& f, cv::Mat& pixels, Image& image, CameraInfo& info, CameraMatrix& matrix,
+               std::string& why);
 } // namespace eeball::tools
