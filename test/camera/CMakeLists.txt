@@ -2,7 +2,7 @@
 # and a real device where the machine has one (skipped, exit code 77, where it has none).
 add_executable(v4l2_capture_test v4l2_capture_test.cpp)
 target_link_libraries(v4l2_capture_test PRIVATE eeball_camera)
-foreach(c negotiation other_size unsupported controls buffer_cycle timestamps stall_reopen device_loss_reopen
+foreach(c negotiation other_size unsupported nv12 controls buffer_cycle timestamps stall_reopen device_loss_reopen
           stop_during_backoff)
   add_test(NAME camera.v4l2.${c} COMMAND v4l2_capture_test ${c})
 endforeach()

@@ -24,8 +24,9 @@ class FakeV4l2Device : public V4l2Device
 public:
   // ---- what the device can do
   std::vector<std::pair<int, int>> sizes{{640, 480}, {1280, 960}};  ///< first: what it falls back to
-  uint32_t pixelFormat = V4L2_PIX_FMT_YUYV;
-  int rowPadding = 0;                 ///< extra bytes per row (bytesperline > 2 * width)
+  uint32_t pixelFormat = V4L2_PIX_FMT_YUYV;  ///< what S_FMT answers whatever was asked (NV12: a Booster K1 camera)
+  uint32_t askedPixelFormat = 0;      ///< what the last S_FMT asked for
+  int rowPadding = 0;                 ///< extra bytes per row (bytesperline > 2 * width; NV12: > width)
   bool captureCapability = true, streamingCapability = true, timePerFrame = true;
   int maxFps = 30;
   uint32_t maxBuffers = 8;
@@ -136,10 +137,13 @@ public:
         const auto size = it != sizes.end() ? *it : sizes.front();  // a driver adjusts, it does not fail
         p.width = uint32_t(size.first);
         p.height = uint32_t(size.second);
+        askedPixelFormat = p.pixelformat;
         p.pixelformat = pixelFormat;
         p.field = V4L2_FIELD_NONE;
-        p.bytesperline = p.width * 2 + uint32_t(rowPadding);
-        p.sizeimage = p.bytesperline * p.height;
+        const bool nv12 = pixelFormat == V4L2_PIX_FMT_NV12;  // Y plane, then the UV plane, one bytesperline
+        p.bytesperline = p.width * (nv12 ? 1 : 2) + uint32_t(rowPadding);
+        p.sizeimage = p.bytesperline * p.height * (nv12 ? 3 : 2) / 2;
+        frameBytes_ = p.sizeimage;
         width = size.first;
         height = size.second;
         stride_ = p.bytesperline;
@@ -214,7 +218,7 @@ public:
         if(streaming_)
           return fail(EBUSY);
         r->count = std::min(r->count, maxBuffers);
-        buffers_.assign(r->count, std::vector<uint8_t>(std::size_t(stride_) * std::size_t(height)));
+        buffers_.assign(r->count, std::vector<uint8_t>(frameBytes_));
         queued_.clear();
         ready_.clear();
         return 0;
@@ -360,6 +364,7 @@ private:
   bool streaming_ = false, gone_ = false, lost_ = false, stalled_ = false, stallOver_ = false;
   int pendingOpenFailures_ = 0;
   uint32_t stride_ = 0;
+  uint32_t frameBytes_ = 0;
   int fps_ = 30;
   std::vector<std::vector<uint8_t>> buffers_;
   std::deque<uint32_t> queued_;

@@ -117,6 +117,12 @@ TEST_CASE(options_combinations)
   expectUsageError({"--device", "/dev/video0", "--loop"}, "are for --folder and --video");
   expectUsageError({"--folder", ".", "--fps", "30"}, "are for --device");
   CHECK(usageError({"--folder", ".", "--pose-from-sidecar", "--sidecar-utime", "--loop"}).empty());
+  // --format nv12: folder frames as NV12; a device is asked for NV12
+  const CameraOptions f = parse({"--folder", ".", "--format", "nv12"});
+  CHECK(f.nv12 && !f.mjpeg);
+  const CameraOptions d = parse({"--device", "/dev/video0", "--format", "nv12"});
+  CHECK(d.nv12 && !d.mjpeg);
+  CHECK(!parse({"--folder", ".", "--format", "mjpeg"}).nv12 && !parse({"--folder", "."}).nv12);
 }
 
 TEST_CASE(config_set)

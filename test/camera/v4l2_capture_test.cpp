@@ -108,6 +108,55 @@ void testOtherSize()
   CHECK(lenient.warnings().size() == 1 && lenient.warnings()[0].find("640x480") != std::string::npos);
 }
 
+void testNv12()
+{
+  // a camera that delivers NV12 (the Booster K1's): taken when asked for, and when it is what the
+  // driver offers instead of YUYV (with a warning); stride = bytesperline of the Y plane, frames of
+  // stride * height * 3 / 2 bytes
+  FakeV4l2Device dev;
+  dev.pixelFormat = V4L2_PIX_FMT_NV12;
+  dev.sizes = {{544, 448}, {640, 480}};
+  V4l2Settings s = settings(544, 448);
+  s.preferNv12 = true;
+  {
+    V4l2Capture c(dev, s);
+    c.open();
+    CHECK(dev.askedPixelFormat == V4L2_PIX_FMT_NV12);
+    CHECK(c.nv12() && c.width() == 544 && c.height() == 448 && c.stride() == 544 && c.warnings().empty());
+    V4l2Frame f;
+    CHECK(c.grab(f) == V4l2Capture::Grab::frame);
+    CHECK(f.nv12 && f.stride == 544 && f.data.size() == 544u * 448u * 3u / 2u);
+  }
+  dev.rowPadding = 32;
+  V4l2Capture offered(dev, settings(640, 480));
+  offered.open();
+  CHECK(dev.askedPixelFormat == V4L2_PIX_FMT_YUYV);
+  CHECK(offered.nv12() && offered.stride() == 672);
+  CHECK(offered.warnings().size() == 1 && offered.warnings()[0].find("NV12") != std::string::npos);
+  V4l2Frame f;
+  CHECK(offered.grab(f) == V4l2Capture::Grab::frame);
+  CHECK(f.nv12 && f.data.size() == 672u * 480u * 3u / 2u);
+  offered.close();
+  // a YUYV camera asked for NV12 gives YUYV (with a warning)
+  FakeV4l2Device yuyv;
+  V4l2Settings asksNv12 = settings();
+  asksNv12.preferNv12 = true;
+  V4l2Capture other(yuyv, asksNv12);
+  other.open();
+  CHECK(!other.nv12() && other.stride() == 1280);
+  CHECK(other.warnings().size() == 1 && other.warnings()[0].find("YUYV") != std::string::npos);
+  CHECK(other.grab(f) == V4l2Capture::Grab::frame);
+  CHECK(!f.nv12 && f.data.size() == 1280u * 480u);
+  // NV12 of an odd height has no whole 2 x 2 blocks
+  FakeV4l2Device odd;
+  odd.pixelFormat = V4L2_PIX_FMT_NV12;
+  odd.sizes = {{640, 481}};
+  V4l2Settings oddSize = settings(640, 481);
+  std::string what;
+  V4l2Capture c(odd, oddSize);
+  CHECK(openError(c, &what) == V4l2Error::Kind::formatUnsupported && what.find("NV12") != std::string::npos);
+}
+
 void testUnsupported()
 {
   FakeV4l2Device dev;
@@ -311,6 +360,7 @@ int main(int argc, char** argv)
 {
   const testing_support::Cases cases = {
       {"negotiation", testNegotiation}, {"other_size", testOtherSize}, {"unsupported", testUnsupported},
+      {"nv12", testNv12},
       {"controls", testControls},       {"buffer_cycle", testBufferCycle}, {"timestamps", testTimestamps},
       {"stall_reopen", testStallReopens}, {"device_loss_reopen", testDeviceLoss},
       {"stop_during_backoff", testStopDuringBackoff}};

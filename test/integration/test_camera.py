@@ -114,6 +114,33 @@ def test_folder_at_a_rate_and_mjpeg(sim_dir, pose_in_image):
     assert t.messages_rejected == 0, dict(zip(t.reject_reasons, t.reject_counts))
 
 
+def test_folder_as_nv12(sim_dir, pose_in_image):
+    """--format nv12: every frame published as FORMAT_NV12 (the Booster K1's layout), taken by
+    perception without a rejection, a percept per frame and the balls found where YUYV finds them."""
+    client, log = pose_in_image
+    n0 = len(client.messages("BALL_PERCEPT"))
+    r, s = run_camera("--folder", sim_dir, "--pose-from-sidecar", "--as-fast-as-possible", "--format", "nv12",
+                      "--first-frame-id", 30000)
+    assert r.returncode == 0, r.stderr
+    assert s["published"] == 2 * FRAMES and s["skipped"] == 0 and s["unacknowledged"] == 0, (s, log.read_text())
+    assert wait_for(lambda: len(client.messages("BALL_PERCEPT")) >= n0 + 2 * FRAMES, timeout=10), log.read_text()
+    ids = list(range(30000, 30000 + FRAMES))
+    t = client.messages("PERCEPTION_TIMING")[-1]
+    assert t.messages_rejected == 0, dict(zip(t.reject_reasons, t.reject_counts))
+    recs = {(rec["camera"], rec["frame_id"]): rec for rec in records(sim_dir)}
+    seen = 0
+    for camera in (0, 1):
+        for p in percepts_for(client, camera, ids):
+            assert p is not None
+            gt = recs[(p.camera, p.frame_id - 30000)]["ground_truth"]
+            if p.seen:
+                seen += 1
+                if gt["ball_visible"] and gt.get("visibility", 1) > 0.8:
+                    assert math.hypot(p.center_x - gt["center"][0], p.center_y - gt["center"][1]) < \
+                        max(6, gt["radius"] / 2)
+    assert seen > 0
+
+
 def write_video(sim_dir, path, camera="top"):
     frames = [rec for rec in records(sim_dir) if rec["camera"] == (0 if camera == "top" else 1)]
     first = cv2.imread(str(sim_dir / frames[0]["file"]))
@@ -265,6 +292,7 @@ def test_unreadable_frames_are_skipped_and_counted(sim_dir, tmp_path):
     (["--folder", ".", "--camera", "left"], 2, "--camera must be top or bottom"),
     (["--folder", ".", "--bogus"], 2, "unknown argument"),
     (["--device", "/dev/video0", "--format", "mjpeg"], 2, "are for --folder and --video"),
+    (["--folder", ".", "--format", "i420"], 2, "--format must be yuyv, mjpeg, or nv12"),
     (["--video", "x.avi", "--pose-from-sidecar"], 2, "needs --folder"),
     (["--device", "/dev/video-none"], 3, "cannot open"),
     (["--device", "/dev/null"], 3, "not a V4L2 device"),

@@ -81,8 +81,9 @@ struct Line
     app.add_option("--count", a.count, "stop after N published frames")
         ->group(opt)->check(cl::integerIn(1, INT64_MAX))->type_name("N");
     app.add_option("--format", format,
-                   "folder, video: pixel format of image_t (default yuyv; a device always publishes yuyv)")
-        ->group(opt)->check(cl::oneOf({"yuyv", "mjpeg"}));
+                   "folder, video: pixel format of image_t (default yuyv; nv12 cuts an odd last row); device: "
+                   "nv12 asks the driver for NV12 instead of YUYV (either is published as the driver delivers it)")
+        ->group(opt)->check(cl::oneOf({"yuyv", "mjpeg", "nv12"}));
     app.add_option("--jpeg-quality", a.jpegQuality, "mjpeg: quality of re-encoded frames (default 95; JPEG files pass as they are)")
         ->group(opt)->check(cl::integerIn(1, 100))->type_name("Q");
     app.add_flag("--sidecar-utime", a.sidecarUtime, "folder: utime from the sidecar (default: the time the frame is published)")
@@ -151,6 +152,7 @@ CameraOptions parseCameraOptions(int argc, const char* const* argv)
   if(!line.camera.empty())
     a.camera = line.camera == "bottom" ? 1 : 0;
   a.mjpeg = line.format == "mjpeg";
+  a.nv12 = line.format == "nv12";
   if(line.firstFrameIdOption->count())
     a.firstFrameId = line.firstFrameId;
   if(!line.size.empty())

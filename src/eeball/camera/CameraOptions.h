@@ -40,6 +40,7 @@ struct CameraOptions
   bool loop = false;
   int64_t count = -1;
   bool mjpeg = false;
+  bool nv12 = false;  ///< --format nv12: folder and video frames as NV12; a device is asked for NV12
   int jpegQuality = 95;
   bool sidecarUtime = false;
   std::optional<int64_t> firstFrameId;

@@ -24,6 +24,7 @@ int runDevice(const CameraOptions& a, lcm::LCM& lcm, FramePublisher& pub, Camera
   if(a.fps)
     s.fps = a.fps;
   s.acceptOtherSize = s.acceptOtherSize || a.acceptOtherSize;
+  s.preferNv12 = a.nv12;
   SystemV4l2Device sys;
   V4l2Source source(sys, s, [](const std::string& msg) { std::fprintf(stderr, "camera: %s\n", msg.c_str()); });
   try
@@ -37,8 +38,8 @@ int runDevice(const CameraOptions& a, lcm::LCM& lcm, FramePublisher& pub, Camera
   }
   const V4l2Capture& c = source.capture();
   if(!a.quiet)
-    std::fprintf(stderr, "camera: %s '%s' (%s): YUYV %dx%d, %s fps, %zu buffers -> %s\n", a.device.c_str(),
-                 c.card().c_str(), c.driver().c_str(), c.width(), c.height(),
+    std::fprintf(stderr, "camera: %s '%s' (%s): %s %dx%d, %s fps, %zu buffers -> %s\n", a.device.c_str(),
+                 c.card().c_str(), c.driver().c_str(), c.nv12() ? "NV12" : "YUYV", c.width(), c.height(),
                  c.fps() > 0 ? std::to_string(c.fps()).c_str() : "driver default", c.bufferCount(),
                  FramePublisher::channel(camera));
   V4l2Frame f;
@@ -50,7 +51,7 @@ int runDevice(const CameraOptions& a, lcm::LCM& lcm, FramePublisher& pub, Camera
     m.width = f.width;
     m.height = f.height;
     m.row_stride = f.stride;
-    m.pixel_format = spl::image_t::FORMAT_YUYV;
+    m.pixel_format = f.nv12 ? spl::image_t::FORMAT_NV12 : spl::image_t::FORMAT_YUYV;
     fillIntrinsics(m, cfg.intrinsics);
     clearPose(m);
     if(statePose)

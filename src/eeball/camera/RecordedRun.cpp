@@ -13,6 +13,7 @@
 #include "eeball/camera/LcmWait.h"
 #include "eeball/framework/Config.h"
 #include "eeball/framework/Stopwatch.h"
+#include "eeball/image/Nv12Conversion.h"
 #include "eeball/image/YuyvConversion.h"
 #include "eeball/kinematics/NaoKinematics.h"
 #include "spl/image_t.hpp"
@@ -49,6 +50,7 @@ int runRecorded(const CameraOptions& a, lcm::LCM& lcm, FramePublisher& pub, Came
   SourceFrame f;
   spl::image_t m{};
   cv::Mat yuyv;
+  Nv12Planes nv12;
   while(!stopRequested() && (a.count < 0 || stats.total() < a.count))
   {
     std::string why;
@@ -113,7 +115,7 @@ int runRecorded(const CameraOptions& a, lcm::LCM& lcm, FramePublisher& pub, Came
 
     m.camera = int8_t(camera);
     m.width = f.bgr.cols;
-    m.height = f.bgr.rows;
+    m.height = a.nv12 ? f.bgr.rows & ~1 : f.bgr.rows;  // NV12: whole 2 x 2 blocks (an odd last row is cut)
     m.utime = a.sidecarUtime && f.sidecar.utime ? *f.sidecar.utime : wallMicros();
     if(f.sidecar.hasIntrinsics)
     {
@@ -149,6 +151,13 @@ int runRecorded(const CameraOptions& a, lcm::LCM& lcm, FramePublisher& pub, Came
         m.data.swap(f.jpeg);
       else
         cv::imencode(".jpg", f.bgr, m.data, {cv::IMWRITE_JPEG_QUALITY, a.jpegQuality});
+    }
+    else if(a.nv12)
+    {
+      bgrToNv12(f.bgr.rowRange(0, m.height), nv12);
+      packNv12(nv12, m.data);
+      m.pixel_format = spl::image_t::FORMAT_NV12;
+      m.row_stride = m.width;
     }
     else
     {

@@ -107,15 +107,23 @@ void V4l2Capture::negotiateFormat()
   fmt.type = V4L2_BUF_TYPE_VIDEO_CAPTURE;
   fmt.fmt.pix.width = uint32_t(s_.width);
   fmt.fmt.pix.height = uint32_t(s_.height);
-  fmt.fmt.pix.pixelformat = V4L2_PIX_FMT_YUYV;
+  const uint32_t asked = s_.preferNv12 ? V4L2_PIX_FMT_NV12 : V4L2_PIX_FMT_YUYV;
+  const std::string askedName = s_.preferNv12 ? "NV12" : "YUYV";
+  fmt.fmt.pix.pixelformat = asked;
   fmt.fmt.pix.field = V4L2_FIELD_NONE;
   if(xioctl(VIDIOC_S_FMT, &fmt) < 0)
     fail(V4l2Error::Kind::formatUnsupported,
-         "VIDIOC_S_FMT YUYV " + std::to_string(s_.width) + "x" + std::to_string(s_.height) + ": " + errnoText(errno));
+         "VIDIOC_S_FMT " + askedName + " " + std::to_string(s_.width) + "x" + std::to_string(s_.height) + ": " +
+             errnoText(errno));
   const v4l2_pix_format& p = fmt.fmt.pix;
-  // the driver adjusts what it cannot do instead of failing: check what it chose
-  if(p.pixelformat != V4L2_PIX_FMT_YUYV)
-    fail(V4l2Error::Kind::formatUnsupported, "cannot deliver YUYV (the driver offers " + fourcc(p.pixelformat) + ")");
+  // the driver adjusts what it cannot do instead of failing: check what it chose (either layout
+  // perception reads is taken, the other one with a warning)
+  if(p.pixelformat != V4L2_PIX_FMT_YUYV && p.pixelformat != V4L2_PIX_FMT_NV12)
+    fail(V4l2Error::Kind::formatUnsupported,
+         "cannot deliver YUYV or NV12 (the driver offers " + fourcc(p.pixelformat) + ")");
+  nv12_ = p.pixelformat == V4L2_PIX_FMT_NV12;
+  if(p.pixelformat != asked)
+    warnings_.push_back("asked for " + askedName + ", the driver delivers " + fourcc(p.pixelformat));
   if(p.field != V4L2_FIELD_NONE && p.field != V4L2_FIELD_ANY)
     fail(V4l2Error::Kind::formatUnsupported, "delivers interlaced frames (field " + std::to_string(p.field) + ")");
   if(int(p.width) != s_.width || int(p.height) != s_.height)
@@ -124,16 +132,19 @@ void V4l2Capture::negotiateFormat()
     const std::string want = std::to_string(s_.width) + "x" + std::to_string(s_.height);
     if(!s_.acceptOtherSize)
       fail(V4l2Error::Kind::formatUnsupported,
-           "cannot deliver YUYV " + want + " (the driver offers " + got + "; --accept-other-size takes it)");
+           "cannot deliver " + fourcc(p.pixelformat) + " " + want + " (the driver offers " + got +
+               "; --accept-other-size takes it)");
     warnings_.push_back("asked for " + want + ", the driver delivers " + got);
   }
-  if(p.width < 2 || p.height < 1 || p.width % 2)
-    fail(V4l2Error::Kind::formatUnsupported,
-         "unusable size " + std::to_string(p.width) + "x" + std::to_string(p.height) + " (need an even width)");
+  if(p.width < 2 || p.height < 1 || p.width % 2 || (nv12_ && p.height % 2))
+    fail(V4l2Error::Kind::formatUnsupported, "unusable size " + std::to_string(p.width) + "x" + std::to_string(p.height) +
+                                                 (nv12_ ? " (NV12 needs an even width and height)" : " (need an even width)"));
   width_ = int(p.width);
   height_ = int(p.height);
-  stride_ = std::max<int>(int(p.bytesperline), width_ * 2);
-  sizeImage_ = std::max<uint32_t>(p.sizeimage, uint32_t(stride_) * uint32_t(height_));
+  // NV12 (single plane): bytesperline is the Y plane's stride, the UV plane follows with the same one
+  stride_ = std::max<int>(int(p.bytesperline), nv12_ ? width_ : width_ * 2);
+  frameBytes_ = std::size_t(stride_) * std::size_t(height_) * (nv12_ ? 3 : 2) / 2;
+  sizeImage_ = std::max<uint32_t>(p.sizeimage, uint32_t(frameBytes_));
 }
 
 void V4l2Capture::setFrameRate()
@@ -258,9 +269,9 @@ void V4l2Capture::mapBuffers()
     b.index = i;
     if(xioctl(VIDIOC_QUERYBUF, &b) < 0)
       fail(V4l2Error::Kind::io, "VIDIOC_QUERYBUF " + std::to_string(i) + ": " + errnoText(errno));
-    if(b.length < uint32_t(stride_) * uint32_t(height_))
+    if(b.length < frameBytes_)
       fail(V4l2Error::Kind::io, "buffer " + std::to_string(i) + " holds " + std::to_string(b.length) +
-                                    " bytes, a frame needs " + std::to_string(stride_ * height_));
+                                    " bytes, a frame needs " + std::to_string(frameBytes_));
     void* p = dev_.mmap(b.length, fd_, off_t(b.m.offset));
     if(p == MAP_FAILED)
       fail(V4l2Error::Kind::io, "mmap of buffer " + std::to_string(i) + ": " + errnoText(errno));
@@ -339,7 +350,7 @@ V4l2Capture::Grab V4l2Capture::grab(V4l2Frame& out)
     }
     const int64_t monoNow = dev_.monotonicMicros();
     const int64_t wallNow = dev_.wallMicros();
-    const std::size_t need = std::size_t(stride_) * std::size_t(height_);
+    const std::size_t need = frameBytes_;
     Grab result = Grab::frame;
     if(b.flags & V4L2_BUF_FLAG_ERROR)
     {
@@ -358,6 +369,7 @@ V4l2Capture::Grab V4l2Capture::grab(V4l2Frame& out)
       out.width = width_;
       out.height = height_;
       out.stride = stride_;
+      out.nv12 = nv12_;
       out.sequence = b.sequence;
       const int64_t stamp = int64_t(b.timestamp.tv_sec) * 1000000 + b.timestamp.tv_usec;
       out.driverTimestamp =

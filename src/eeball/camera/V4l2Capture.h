@@ -1,6 +1,6 @@
 #pragma once
-// Frames from a V4L2 capture device (the NAO V6's two cameras): format negotiation (YUYV at the
-// requested size), frame rate, controls by name, mmap buffers queued and dequeued with poll(),
+// Frames from a V4L2 capture device (the NAO V6's two cameras; NV12 cameras such as the Booster
+// K1's): format negotiation (YUYV or NV12 at the requested size), frame rate, controls by name, mmap buffers queued and dequeued with poll(),
 // driver timestamps on the wall clock of image_t.utime. V4l2Capture is one open device;
 // V4l2Source keeps one running: a device that stalls or disappears is reported, counted and
 // reopened with backoff. All system calls go through V4l2Device, so the tests run this code
@@ -25,6 +25,7 @@ struct V4l2Settings
   int buffers = 4;                 ///< mmap buffers requested (the driver may grant more or fewer, at least 2)
   int timeoutMs = 1000;            ///< no frame within this time: a stall (the device is reopened)
   bool acceptOtherSize = false;    ///< take the size the driver offers instead of failing
+  bool preferNv12 = false;         ///< ask for NV12 instead of YUYV (either is taken where the driver offers it)
   /// controls by normalized name ("exposure_auto", "gain", "white_balance_temperature", ...), applied in
   /// this order (CameraConfig puts the *auto* controls first)
   std::vector<std::pair<std::string, int64_t>> controls;
@@ -39,7 +40,7 @@ public:
   {
     deviceMissing,      ///< no such device / cannot open it
     notCapture,         ///< not a streaming video capture device
-    formatUnsupported,  ///< no YUYV, or not at the requested size (without acceptOtherSize)
+    formatUnsupported,  ///< neither YUYV nor NV12, or not at the requested size (without acceptOtherSize)
     control,            ///< unknown control, value out of range, control refused
     io,                 ///< buffers, streaming, or a device gone while opening
   };
@@ -49,8 +50,9 @@ public:
 
 struct V4l2Frame
 {
-  std::vector<uint8_t> data;  ///< YUYV, stride * height bytes
+  std::vector<uint8_t> data;  ///< YUYV (stride * height bytes) or NV12 (stride * height * 3 / 2 bytes)
   int width = 0, height = 0, stride = 0;
+  bool nv12 = false;          ///< the device delivers NV12 (image_t FORMAT_NV12), else YUYV
   int64_t utime = 0;          ///< capture time, µs since the epoch
   bool driverTimestamp = false;  ///< utime from the driver's CLOCK_MONOTONIC stamp (else: dequeue time)
   uint32_t sequence = 0;      ///< the driver's frame counter
@@ -100,6 +102,7 @@ public:
   int width() const { return width_; }
   int height() const { return height_; }
   int stride() const { return stride_; }
+  bool nv12() const { return nv12_; }  ///< the negotiated format is NV12 (else YUYV)
   double fps() const { return fps_; }           ///< what the driver set (0: it does not say)
   std::size_t bufferCount() const { return buffers_.size(); }
   const std::string& driver() const { return driver_; }
@@ -122,6 +125,8 @@ private:
   int fd_ = -1;
   bool streaming_ = false;
   int width_ = 0, height_ = 0, stride_ = 0;
+  bool nv12_ = false;
+  std::size_t frameBytes_ = 0;  ///< one frame: stride * height (YUYV), stride * height * 3 / 2 (NV12)
   uint32_t sizeImage_ = 0;
   double fps_ = 0;
   std::string driver_, card_, lastError_;
