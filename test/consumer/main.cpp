@@ -64,8 +64,8 @@ int runGraph(const fs::path& simDir)
 {
   const fs::path configPath = fs::temp_directory_path() / "eeball_consumer.modules.toml";
   std::ofstream(configPath) << kGraph;
-  // the process, not a module, writes these three before each frame
-  eeball::framework::ModuleManager graph(configPath.string(), {"Image", "CameraInfo", "CameraMatrix"});
+  // the process, not a module, writes these before each frame (BallPrediction: none, every frame on its own)
+  eeball::framework::ModuleManager graph(configPath.string(), {"Image", "CameraInfo", "CameraMatrix", "BallPrediction"});
   eeball::framework::Blackboard& bb = graph.blackboard();
   Image& image = bb.get<Image>("Image");
   CameraInfo& info = bb.get<CameraInfo>("CameraInfo");

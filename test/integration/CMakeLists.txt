@@ -15,6 +15,7 @@ endfunction()
 
 eeball_pytest(messages.cpp_python_java_roundtrip test_messages.py)
 eeball_pytest(perception.process_counters test_perception_process.py NETNS)
+eeball_pytest(perception.ball_model_loop test_ball_model_loop.py NETNS)
 eeball_pytest(faults test_faults.py NETNS)
 eeball_pytest(stack.e2e_and_replay test_stack.py NETNS)
 set_tests_properties(stack.e2e_and_replay PROPERTIES TIMEOUT 600)

@@ -51,3 +51,11 @@ endforeach()
 # the fast patch extraction (YUYV sampled straight into the patch, AVX2 where built) is byte for
 # byte the former OpenCV path on random images and boxes at every side, inside and at the borders
 add_test(NAME perception.patches.fast_equals_reference COMMAND frame_bench --check-patches)
+
+# BallPredictionProvider (the ball model in the image) and the detector's threshold inside a prediction
+add_executable(perception_prediction_test prediction_test.cpp)
+target_link_libraries(perception_prediction_test PRIVATE eeball_perception eeball_framework)
+target_compile_definitions(perception_prediction_test PRIVATE EEBALL_SOURCE_DIR="${CMAKE_CURRENT_SOURCE_DIR}/../..")
+foreach(c projection odometry invalid evidence detector_threshold)
+  add_test(NAME perception.prediction.${c} COMMAND perception_prediction_test ${c})
+endforeach()

@@ -160,6 +160,8 @@ def write_files(args) -> int:
                     rs = f.robot_state.to_dict()
                     rs["utime"] = sim.UTIME_BASE + rs["utime"]
                     rec["robot_state"] = rs
+                    st = f.robot_state      # its odometry (x m, y m, rotation rad): the ball model's input
+                    rec["odometry"] = [float(st.odometry_x), float(st.odometry_y), float(st.odometry_rotation)]
                 rec["effects"] = f.effects
                 fj.write(json.dumps(rec) + "\n")
                 bar.update(1)

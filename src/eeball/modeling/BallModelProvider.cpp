@@ -1,5 +1,7 @@
 #include "eeball/modeling/BallModelProvider.h"
 
+#include "eeball/modeling/BallMotion.h"
+
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
@@ -7,39 +9,8 @@
 
 void BallModelProvider::predict(BallModel& model, double dt) const
 {
-  if(dt <= 0)
-    return;
-  // f: the Jacobian of the motion over dt with respect to (x, y, vx, vy)
-  Eigen::Matrix4d f = Eigen::Matrix4d::Identity();
-  f(0, 2) = f(1, 3) = dt;  // constant velocity (and a ball at rest: how a kick would show up)
-  const double speed = model.velocity.norm();
-  const double a = rollingFriction;
-  if(a <= 0.0 || speed <= 0.0)
-    model.position += dt * model.velocity;
-  else if(speed > a * dt)
-  {
-    // rolling on through dt: p' = p + v dt - a dt^2/2 v/|v|,  v' = v - a dt v/|v|
-    const Eigen::Vector2d dir = model.velocity / speed;
-    const Eigen::Matrix2d across = (Eigen::Matrix2d::Identity() - dir * dir.transpose()) / speed;  // d(v/|v|)/dv
-    model.position += dt * model.velocity - 0.5 * a * dt * dt * dir;
-    model.velocity -= a * dt * dir;
-    f.topRightCorner<2, 2>() = dt * Eigen::Matrix2d::Identity() - 0.5 * a * dt * dt * across;
-    f.bottomRightCorner<2, 2>() = Eigen::Matrix2d::Identity() - a * dt * across;
-  }
-  else
-  {
-    // stops within dt, after |v|/a, having rolled |v|^2/(2a); then it lies still. The covariance
-    // keeps the constant-velocity form: a ball at rest may be kicked at any time.
-    model.position += (0.5 * speed / a) * model.velocity;
-    model.velocity.setZero();
-  }
-  const double q = accelerationNoise * accelerationNoise;
-  const double dt2 = dt * dt, dt3 = dt2 * dt;
-  Eigen::Matrix4d qm = Eigen::Matrix4d::Zero();
-  qm(0, 0) = qm(1, 1) = q * dt3 / 3.0;
-  qm(0, 2) = qm(2, 0) = qm(1, 3) = qm(3, 1) = q * dt2 / 2.0;
-  qm(2, 2) = qm(3, 3) = q * dt;
-  model.covariance = f * model.covariance * f.transpose() + qm;
+  eeball::modeling::propagateBall(model.position, model.velocity, model.covariance, dt, rollingFriction,
+                                  accelerationNoise);
 }
 
 void BallModelProvider::compensateOdometry(BallModel& model)
@@ -61,16 +32,8 @@ void BallModelProvider::compensateOdometry(BallModel& model)
       ++odometryJumps_;  // not a motion between two updates: a reset or a broken counter
     else if(step.squaredNorm() > 0.0 || turn != 0.0)
     {
-      const Eigen::Matrix2d r = Eigen::Rotation2Dd(-turn).toRotationMatrix();
-      model.position = r * (model.position - step);
-      model.velocity = r * model.velocity;
-      Eigen::Matrix4d j = Eigen::Matrix4d::Zero();
-      j.topLeftCorner<2, 2>() = j.bottomRightCorner<2, 2>() = r;
-      model.covariance = j * model.covariance * j.transpose();
-      // odometry error: proportional to the distance walked and the angle turned
-      const double st = odometryTranslationNoise * step.norm(), sr = odometryRotationNoise * std::fabs(turn);
-      const Eigen::Vector2d across(-model.position.y(), model.position.x());  // d p / d theta
-      model.covariance.topLeftCorner<2, 2>() += st * st * Eigen::Matrix2d::Identity() + sr * sr * across * across.transpose();
+      eeball::modeling::applyRobotMotion(model.position, model.velocity, model.covariance, step, turn,
+                                         odometryTranslationNoise, odometryRotationNoise);
       ++odometryUpdates_;
     }
   }

@@ -21,7 +21,7 @@ MODULE(BallCandidateProvider,
   REQUIRES(FieldColor),
   REQUIRES(ScanLines),
   REQUIRES(FieldBoundary),
-  USES(BallPrediction),                                   // previous frame's ball, no ordering edge
+  REQUIRES(BallPrediction),                               // the ball model's ball in this image (BallPredictionProvider)
   PROVIDES(BallCandidates),
   LOADS_PARAMETERS(eeball::BallCandidateParams, parameters));  // declared with defaults and ranges in BallCandidateDetector.h
 

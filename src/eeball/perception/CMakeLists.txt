@@ -25,7 +25,7 @@ endif()
 
 eeball_module_library(perception
   SOURCES CameraMatrixProvider.cpp FieldColorProvider.cpp ScanLinesProvider.cpp FieldBoundaryProvider.cpp
-          BallCandidateProvider.cpp BallPatchProvider.cpp EarlyExitBallDetector.cpp
+          BallCandidateProvider.cpp BallPatchProvider.cpp EarlyExitBallDetector.cpp BallPredictionProvider.cpp
   LINKS eeball_representations eeball_perception_core eeball_kinematics eeball_cnn ${OpenCV_LIBS} Eigen3::Eigen)
 
 # the simulator's frames.jsonl reader the three tools share, compiled once (an object library)
@@ -35,6 +35,6 @@ target_include_directories(eeball_sim_frames PUBLIC ${PROJECT_SOURCE_DIR}/src)
 
 # runs the modules themselves through the framework's ModuleManager
 eeball_binary(extract_candidates SOURCES tools/ExtractCandidates.cpp LINKS eeball_sim_frames eeball_perception eeball_commandline ${OpenCV_LIBS})
-eeball_binary(run_perception SOURCES tools/RunPerception.cpp LINKS eeball_sim_frames eeball_perception eeball_commandline ${OpenCV_LIBS})
+eeball_binary(run_perception SOURCES tools/RunPerception.cpp LINKS eeball_sim_frames eeball_perception eeball_modeling eeball_commandline ${OpenCV_LIBS})
 # the perception process's graph from the raw image_t bytes, per frame and module (eeball-bench-frame)
 eeball_binary(frame_bench SOURCES tools/FrameBench.cpp LINKS eeball_sim_frames eeball_infrastructure eeball_perception eeball_process eeball_commandline ${OpenCV_LIBS})

@@ -1,6 +1,7 @@
 #include "eeball/perception/EarlyExitBallDetector.h"
 
 #include <algorithm>
+#include <cmath>
 #include <map>
 #include <mutex>
 #include <stdexcept>
@@ -43,6 +44,7 @@ void EarlyExitBallDetector::init()
   exit_ = exitThreshold >= 0 ? static_cast<float>(exitThreshold) : network_->exitThreshold();
   mirrorGate_ = static_cast<float>(mirrorGate);
   mirrorAccept_ = mirrorAcceptThreshold >= 0 ? static_cast<float>(mirrorAcceptThreshold) : accept_;
+  predictionAccept_ = static_cast<float>(predictionAcceptThreshold);
 }
 
 void EarlyExitBallDetector::update(BallPercept& percept)
@@ -69,6 +71,13 @@ void EarlyExitBallDetector::update(BallPercept& percept)
   // balls, so little is spent behind an early accept), stage 2 in candidate order until the first ball.
   // The decisions are those of one candidate at a time: the batched path computes the same numbers.
   const int maxBatch = useEarlyExit ? std::clamp(stage1Batch, 1, batch_.capacity()) : 1;
+  // inside a confirmed prediction: a lower threshold, as far as its weight goes
+  const BallPrediction& pred = theBallPrediction;
+  const bool lowering = pred.valid && pred.weight > 0.f && predictionAccept_ >= 0.f && std::isfinite(pred.gate);
+  auto insideGate = [&](float x, float y) {
+    const float dx = x - pred.x, dy = y - pred.y;
+    return lowering && dx * dx + dy * dy <= pred.gate * pred.gate;
+  };
   std::size_t next = 0;
   for(int size = 1; next < n; size = std::min(2 * size, maxBatch))
   {
@@ -89,7 +98,8 @@ void EarlyExitBallDetector::update(BallPercept& percept)
       if(useEarlyExit)
       {
         d.exitConfidence = batch_.exitConfidence(k);
-        if(!(d.exitConfidence >= exit_))  // a NaN exit confidence exits too
+        const bool keep = predictionSkipsExit && insideGate(candidates[i].x, candidates[i].y);
+        if(!(d.exitConfidence >= exit_) && !keep)  // a NaN exit confidence exits too
         {
           d.decision = Decision::earlyExit;
           ++percept.earlyExits;
@@ -112,12 +122,15 @@ void EarlyExitBallDetector::update(BallPercept& percept)
         // this is the number either path of the patch would give the mirror image
         score = 0.5f * (r.confidence + network_->full(mirrored_.data(), scratch_).confidence);
       }
-      const float accept = mirrorCheck ? mirrorAccept_ : accept_;
+      const float plain = mirrorCheck ? mirrorAccept_ : accept_;
       d.confidence = score;
       d.ballX = patch.toImageX(r.x);
       d.ballY = patch.toImageY(r.y);
       percept.confidence = std::max(percept.confidence, score);
       d.decision = Decision::rejected;
+      float accept = plain;
+      if(predictionAccept_ < plain && insideGate(candidates[i].x, candidates[i].y) && insideGate(d.ballX, d.ballY))
+        accept = plain - pred.weight * (plain - predictionAccept_);
       if(!(score >= accept) || (mirrorCheck && !looked))  // also rejects a NaN confidence
         continue;
       // A ball must lie on the ground in front of the camera: above the horizon it cannot be one.
@@ -127,6 +140,7 @@ void EarlyExitBallDetector::update(BallPercept& percept)
       const auto radius = camera.sphereRadiusInImage(*onGround, ballRadius);
       d.decision = Decision::accepted;
       percept.seen = true;
+      percept.byPrediction = !(score >= plain);
       percept.status = BallPercept::Status::seen;
       percept.confidence = score;
       percept.positionInImage = {d.ballX, d.ballY};

@@ -13,6 +13,10 @@
 // confidences reaches mirrorAcceptThreshold; below the gate it is rejected. One
 // more pass per candidate that comes close (0.38 per camera frame on the
 // simulator's calibration frames, README "Operating point").
+// With a BallPrediction of weight w > 0, a candidate whose centre and whose network ball centre both lie
+// within the prediction's gate is accepted from the threshold accept - w * (accept - predictionAcceptThreshold)
+// on (the percept is then marked byPrediction when it stayed below the plain threshold), and stage 2 runs on
+// it even where the exit would reject (predictionSkipsExit). docs/tracking.md: how the defaults were chosen.
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -23,6 +27,7 @@
 #include "eeball/representations/BallCandidates.h"
 #include "eeball/representations/BallPatches.h"
 #include "eeball/representations/BallPercept.h"
+#include "eeball/representations/BallPrediction.h"
 #include "eeball/representations/CameraInfo.h"
 #include "eeball/representations/CameraMatrix.h"
 #include "eeball/representations/Image.h"
@@ -33,6 +38,7 @@ MODULE(EarlyExitBallDetector,
   REQUIRES(CameraMatrix),
   REQUIRES(BallCandidates),
   REQUIRES(BallPatches),
+  USES(BallPrediction),    // this frame's: BallCandidates, built from it, comes first
   PROVIDES(BallPercept),
   PROVIDES(BallCandidateDecisions),
   PARAMETER(std::string, stage1Model, "config/models/ball_stage1.eenn"),
@@ -45,6 +51,8 @@ MODULE(EarlyExitBallDetector,
   PARAMETER(bool, mirrorCheck, false),                  // a second look at the mirrored patch (below)
   PARAMETER(double, mirrorGate, 0.45, 0.0, 1.0),        // confidence from which the mirror image is scored
   PARAMETER(double, mirrorAcceptThreshold, -1.0, -1.0, 1.0),  // on the mean of the two; < 0: acceptThreshold's
+  PARAMETER(double, predictionAcceptThreshold, -1.0, -1.0, 1.0),  // inside a confirmed prediction; < 0: no lowering
+  PARAMETER(bool, predictionSkipsExit, true),           // inside a confirmed prediction stage 2 always runs
   PARAMETER(double, ballRadius, 0.05, 0.01, 1.0));      // m (SPL ball: 100 mm diameter)
 
 class EarlyExitBallDetector : public EarlyExitBallDetectorBase
@@ -66,6 +74,7 @@ private:
   float exit_ = 0.5f;
   float mirrorGate_ = 0.45f;
   float mirrorAccept_ = 0.5f;
+  float predictionAccept_ = -1.f;
   alignas(32) std::array<uint8_t, 32 * 32 * 3> mirrored_{};  ///< the mirror image of the patch looked at again
   BallCandidateDecisions decisions_;  ///< filled during update(BallPercept&), handed over after
 };

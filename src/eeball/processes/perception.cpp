@@ -1,5 +1,8 @@
 // The perception process: camera images (and the robot states for their camera pose) in over
 // LCM, the module graph per frame (one blackboard per camera), ball percepts and timing out.
+// The localization process's ball model (BALL_MODEL) comes back in, so that the graph can put the
+// predicted ball first (BallPredictionProvider); the process notes which of its own accepts did not
+// need the prediction (BallEvidence), the only ones that confirm a model.
 //
 //   build/bin/perception [--config config/perception.modules.toml] [--url URL]
 //                        [--print-graph] [--max-frames N] [--realtime-priority P]
@@ -15,6 +18,7 @@
 #include <charconv>
 #include <cstring>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 
@@ -38,6 +42,7 @@
 #include "eeball/representations/BallPercept.h"
 #include "eeball/representations/CameraMatrix.h"
 #include "eeball/representations/ImageStatus.h"
+#include "eeball/representations/IncomingBallModel.h"
 #include "eeball/representations/IncomingImage.h"
 #include "eeball/representations/RobotStates.h"
 
@@ -49,6 +54,7 @@ struct CameraPipeline
   std::unique_ptr<eeball::framework::ModuleManager> modules;
   IncomingImage* incoming = nullptr;
   RobotStates* robotStates = nullptr;            ///< the recent ROBOT_STATEs, copied in before each frame
+  IncomingBallModel* ballModel = nullptr;        ///< the newest BALL_MODEL and the evidence, copied in before each frame
   const ImageStatus* status = nullptr;
   const CameraMatrix* matrix = nullptr;          ///< an accepted image without a valid pose is rejected
   const BallPercept* percept = nullptr;           ///< when the graph detects balls
@@ -69,7 +75,8 @@ int main(int argc, char** argv)
   const long long maxFrames = options.integers.count("--max-frames") ? options.integers.at("--max-frames") : -1;
 
   // Everything that can be wrong with the files is found here, before any subscription.
-  std::string url, channelTop, channelBottom, timingChannel, perceptChannel, candidatesChannel, robotStateChannel;
+  std::string url, channelTop, channelBottom, timingChannel, perceptChannel, candidatesChannel, robotStateChannel,
+      modelChannel;
   bool publishCandidates = true;
   int queueCapacity = 4;
   int realtimePriority = 0;
@@ -86,6 +93,7 @@ int main(int argc, char** argv)
     perceptChannel = process.get<std::string>("percept_channel", "BALL_PERCEPT");
     candidatesChannel = process.get<std::string>("candidates_channel", "BALL_CANDIDATES");
     robotStateChannel = process.get<std::string>("robot_state_channel", "ROBOT_STATE");
+    modelChannel = process.get<std::string>("model_channel", "BALL_MODEL");  // "": no ball model comes back
     publishCandidates = process.get<bool>("publish_candidates", true);
     // 0: the processing thread at normal priority; 1..99: SCHED_FIFO at that priority
     realtimePriority = process.get<int>("realtime_priority", 0, true, 0, 99);
@@ -95,9 +103,10 @@ int main(int argc, char** argv)
     for(CameraPipeline& p : pipelines)
     {
       p.modules = std::make_unique<eeball::framework::ModuleManager>(options.config, config,
-                                                                     std::set<std::string>{"IncomingImage", "RobotStates"});
+                                                                     std::set<std::string>{"IncomingImage", "RobotStates", "IncomingBallModel"});
       p.incoming = &p.modules->blackboard().get<IncomingImage>("IncomingImage");
       p.robotStates = &p.modules->blackboard().get<RobotStates>("RobotStates");
+      p.ballModel = &p.modules->blackboard().get<IncomingBallModel>("IncomingBallModel");
       if(!p.modules->hasProvider("ImageStatus") || !p.modules->hasProvider("Image"))
         throw eeball::framework::ConfigError(options.config + ": [providers] must choose providers for ImageStatus and Image (ImageReceiver)");
       eeball::framework::Blackboard& bb = p.modules->blackboard();
@@ -161,6 +170,29 @@ int main(int argc, char** argv)
     std::fprintf(stderr, "perception: cannot subscribe to %s\n", robotStateChannel.c_str());
     return 3;
   }
+  // The ball model: decoded on the receive thread, the newest one kept for the processing thread.
+  std::mutex modelMutex;
+  IncomingBallModel incomingModel;  // guarded by modelMutex (model and counters; the evidence lives below)
+  if(!modelChannel.empty() &&
+     !subscriptions.subscribe(modelChannel, [&modelMutex, &incomingModel](const uint8_t* data, std::size_t size, const char*) {
+       spl::ball_model_t m;
+       const bool ok = eeball::infrastructure::decodeFixed(data, size, m);
+       std::lock_guard<std::mutex> lock(modelMutex);
+       if(!ok)
+       {
+         if(++incomingModel.rejected <= 10 || incomingModel.rejected % 1000 == 0)
+           std::fprintf(stderr, "perception: ball model rejected (%lld so far): not a ball_model_t\n",
+                        static_cast<long long>(incomingModel.rejected));
+         return;
+       }
+       incomingModel.model = eeball::infrastructure::fromMessage(m);
+       incomingModel.received = true;
+       ++incomingModel.messages;
+     }))
+  {
+    std::fprintf(stderr, "perception: cannot subscribe to %s\n", modelChannel.c_str());
+    return 3;
+  }
   for(const auto& [channel, camera] : {std::pair{channelTop, CameraId::top}, std::pair{channelBottom, CameraId::bottom}})
     if(!subscriptions.subscribe(channel, [&queue, &received, cam = camera](const uint8_t* data, std::size_t size, const char*) {
          ++received;
@@ -179,8 +211,8 @@ int main(int argc, char** argv)
         eeball::processes::requestStop();
       }
   });
-  std::fprintf(stderr, "perception: listening on %s (%s, %s, %s)\n", url.c_str(), channelTop.c_str(),
-               channelBottom.c_str(), robotStateChannel.c_str());
+  std::fprintf(stderr, "perception: listening on %s (%s, %s, %s, %s)\n", url.c_str(), channelTop.c_str(),
+               channelBottom.c_str(), robotStateChannel.c_str(), modelChannel.empty() ? "no ball model" : modelChannel.c_str());
 
   if(realtimePriority > 0)
   {
@@ -194,6 +226,7 @@ int main(int argc, char** argv)
   }
   eeball::infrastructure::RawFrame frame;
   int64_t poseRejections = 0;
+  BallEvidence evidence;  // both cameras' accepts at the plain threshold
   while(!eeball::processes::stopRequested())
   {
     if(!queue.pop(frame, std::chrono::milliseconds(50)))
@@ -201,6 +234,11 @@ int main(int argc, char** argv)
     CameraPipeline& p = pipelines[frame.camera == CameraId::top ? 0 : 1];
     *p.incoming = IncomingImage{frame.bytes.data(), frame.bytes.size(), frame.camera, frame.receiveUtime};
     robotStates.snapshot(*p.robotStates);  // copies only when states came in since this camera's last frame
+    {
+      std::lock_guard<std::mutex> lock(modelMutex);
+      *p.ballModel = incomingModel;
+    }
+    p.ballModel->evidence = evidence;
     bool ran = true;
     try
     {
@@ -234,6 +272,7 @@ int main(int argc, char** argv)
         counters.frameIdJumps += p.status->frameIdJump ? 1 : 0;
         if(p.percept)  // one percept per processed frame, seen or not
         {
+          evidence.note(*p.percept);
           const spl::ball_percept_t percept = eeball::infrastructure::toMessage(*p.percept);
           lcm.publish(perceptChannel, &percept);
           // the process's own latency, apart from the publisher's and the network's

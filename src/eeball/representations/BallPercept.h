@@ -22,4 +22,5 @@ struct BallPercept
   int candidates = 0;              ///< produced for this frame
   int candidatesTried = 0;         ///< looked at by the CNN before it stopped
   int earlyExits = 0;              ///< of those, rejected after stage 1
+  bool byPrediction = false;       ///< accepted only under the prediction's lowered threshold (BallPrediction)
 };

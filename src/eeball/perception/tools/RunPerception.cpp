@@ -5,11 +5,21 @@
 // EarlyExitBallDetector. The tool itself writes Image, CameraInfo and CameraMatrix from each
 // line of frames.jsonl (the simulator's camera pose), as test/consumer/main.cpp does.
 // Used by eeball-evaluate-frames (python/eeball/evaluation/evaluate_frames.py).
+//
+// --track runs the loop of the robot in the same process, frame after frame, so that a sequence's result does
+// not depend on LCM timing: after each frame the ball model (BallModelProvider with the parameters of
+// config/localization.modules.toml) takes the percept, with the odometry of the frame's robot state, and the
+// next frame's graph gets it back (IncomingBallModel -> BallPredictionProvider -> the candidate stage and the
+// detector), as the perception process gets BALL_MODEL. --no-feedback keeps the model running (its track is
+// written) but gives the graph nothing back: the same frames judged one by one. Used by
+// eeball-evaluate-sequences (python/eeball/evaluation/evaluate_sequences.py).
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -23,8 +33,14 @@
 #include "eeball/framework/DataPaths.h"
 #include "eeball/framework/ModuleManager.h"
 #include "eeball/image/YuyvConversion.h"
+#include "eeball/kinematics/NaoKinematics.h"
+#include "eeball/representations/BallModel.h"
 #include "eeball/representations/BallPercept.h"
+#include "eeball/representations/BallPerceptInput.h"
 #include "eeball/representations/BallPrediction.h"
+#include "eeball/representations/IncomingBallModel.h"
+#include "eeball/representations/RobotOdometry.h"
+#include "eeball/representations/RobotStates.h"
 #include "eeball/representations/CameraInfo.h"
 #include "eeball/representations/CameraMatrix.h"
 #include "eeball/representations/FrameTiming.h"
@@ -51,13 +67,13 @@ const char* statusName(BallPercept::Status s)
 
 int main(int argc, char** argv)
 {
-  std::string simDir, outFile, configFile, modelsDir;
+  std::string simDir, outFile, configFile, modelsDir, modelConfigFile;
   long limit = -1;
-  bool quiet = false;
+  bool quiet = false, track = false, noFeedback = false;
   namespace cl = eeball::commandline;
   cl::CommandLine cmd("run_perception",
                       "Runs the perception module graph on simulator frames read from files, one percept per frame.",
-                      "--sim DIR [--out FILE] [--config FILE] [--models DIR] [--limit N] [--quiet]");
+                      "--sim DIR [--out FILE] [--config FILE] [--models DIR] [--limit N] [--quiet] [--track [--no-feedback] [--model-config FILE]]");
   CLI::App& app = cmd.app();
   app.add_option("--sim", simDir, "simulator output (eeball-simulate --out DIR): DIR/frames.jsonl, images relative to DIR")
       ->required()->type_name("DIR");
@@ -75,8 +91,18 @@ int main(int argc, char** argv)
       ->type_name("DIR");
   app.add_option("--limit", limit, "only the first N lines of frames.jsonl")->check(cl::integerIn(0, 1000000000))->type_name("N");
   app.add_flag("--quiet", quiet, "no progress lines");
+  app.add_flag("--track", track,
+               "the ball model in the loop (frames in time order, e.g. eeball-simulate --scenario): BallPrediction = "
+               "BallPredictionProvider fed by the model after every frame; each line also has by_prediction, "
+               "prediction {x, y, radius, sigma, gate, weight} (or null) and model {valid, x, y, vx, vy} after the "
+               "frame's update");
+  app.add_flag("--no-feedback", noFeedback, "with --track: the model runs, the graph gets no prediction");
+  app.add_option("--model-config", modelConfigFile,
+                 "the ball model's parameters (default: the data root's config/localization.modules.toml)")
+      ->type_name("FILE");
   if(const auto exit = cmd.parse(argc, argv))
     return *exit;
+  const bool feedback = !noFeedback;
   cv::setNumThreads(1);  // one core per camera process, as on the robot
   try
   {
@@ -88,6 +114,8 @@ int main(int argc, char** argv)
       providers = *p;
     providers.insert_or_assign("BallPercept", "EarlyExitBallDetector");
     providers.insert_or_assign("BallCandidateDecisions", "EarlyExitBallDetector");
+    if(track)
+      providers.insert_or_assign("BallPrediction", "BallPredictionProvider");
     toml::table params;
     if(const toml::table* p = file["parameters"].as_table())
       params = *p;
@@ -103,14 +131,40 @@ int main(int argc, char** argv)
     toml::table config;
     config.insert("providers", providers);
     config.insert("parameters", params);
-    eeball::framework::ModuleManager graph(configFile, config, {"Image", "CameraInfo", "CameraMatrix", "BallPrediction"});
+    std::set<std::string> external{"Image", "CameraInfo", "CameraMatrix"};
+    if(track)
+      external.insert({"IncomingBallModel", "RobotStates"});
+    else
+      external.insert("BallPrediction");
+    eeball::framework::ModuleManager graph(configFile, config, external);
     eeball::framework::Blackboard& bb = graph.blackboard();
     Image& image = bb.get<Image>("Image");
     CameraInfo& info = bb.get<CameraInfo>("CameraInfo");
     CameraMatrix& matrix = bb.get<CameraMatrix>("CameraMatrix");
-    bb.get<BallPrediction>("BallPrediction").valid = false;  // no ball model: every frame on its own
+    const BallPrediction& prediction = bb.get<BallPrediction>("BallPrediction");  // without --track: invalid
     const BallPercept& percept = bb.get<BallPercept>("BallPercept");
     const FrameTiming& timing = graph.timing();
+
+    // --track: the ball model in the same process, as the localization process runs it
+    std::unique_ptr<eeball::framework::ModuleManager> localization;
+    IncomingBallModel* incomingModel = nullptr;
+    RobotStates* robotStates = nullptr;
+    BallPerceptInput* perceptInput = nullptr;
+    RobotOdometry* odometry = nullptr;
+    const BallModel* model = nullptr;
+    BallEvidence evidence;
+    if(track)
+    {
+      if(modelConfigFile.empty())
+        modelConfigFile = eeball::framework::dataPath("config/localization.modules.toml");
+      localization = std::make_unique<eeball::framework::ModuleManager>(
+          modelConfigFile, std::set<std::string>{"BallPerceptInput", "RobotOdometry"});
+      perceptInput = &localization->blackboard().get<BallPerceptInput>("BallPerceptInput");
+      odometry = &localization->blackboard().get<RobotOdometry>("RobotOdometry");
+      model = &localization->blackboard().get<BallModel>("BallModel");
+      incomingModel = &bb.get<IncomingBallModel>("IncomingBallModel");
+      robotStates = &bb.get<RobotStates>("RobotStates");
+    }
 
     const std::vector<eeball::tools::SimFrame> frames = eeball::tools::readSimFrames(simDir, limit);
     std::ofstream outStream;
@@ -136,6 +190,23 @@ int main(int argc, char** argv)
         ++skipped;
         continue;
       }
+      if(track && f.hasOdometry && (robotStates->states.empty() || robotStates->states.back().utime < f.utime))
+      {
+        eeball::kinematics::RobotState state;  // only its odometry matters here (the pose comes with the frame)
+        state.utime = f.utime;
+        state.odometry = Eigen::Vector3d(f.odometry[0], f.odometry[1], f.odometry[2]);
+        robotStates->states.push_back(state);
+        if(robotStates->states.size() > 64)
+          robotStates->states.erase(robotStates->states.begin());
+        ++robotStates->version;
+      }
+      if(track && feedback)
+      {
+        incomingModel->model = *model;
+        incomingModel->received = true;
+        ++incomingModel->messages;
+        incomingModel->evidence = evidence;
+      }
       graph.runFrame();
       seen += percept.seen;
       rec["seen"] = percept.seen;
@@ -148,6 +219,28 @@ int main(int argc, char** argv)
       rec["tried"] = percept.candidatesTried;
       rec["early_exits"] = percept.earlyExits;
       rec["us"] = timing.totalMicros;
+      if(track)
+      {
+        evidence.note(percept);
+        *perceptInput = BallPerceptInput{f.utime, true, percept};
+        *odometry = RobotOdometry{};
+        if(f.hasOdometry)
+        {
+          odometry->valid = true;
+          odometry->utime = f.utime;
+          odometry->translation = Eigen::Vector2d(f.odometry[0], f.odometry[1]);
+          odometry->rotation = f.odometry[2];
+        }
+        localization->runFrame();
+        rec["by_prediction"] = percept.byPrediction;
+        if(prediction.valid)
+          rec["prediction"] = {{"x", prediction.x}, {"y", prediction.y}, {"radius", prediction.radius},
+                               {"sigma", prediction.sigma}, {"gate", prediction.gate}, {"weight", prediction.weight}};
+        else
+          rec["prediction"] = nullptr;
+        rec["model"] = {{"valid", model->valid}, {"x", model->position.x()}, {"y", model->position.y()},
+                        {"vx", model->velocity.x()}, {"vy", model->velocity.y()}};
+      }
       out << rec.dump() << "\n";
     }
     out.flush();

@@ -68,6 +68,13 @@ std::vector<SimFrame> readSimFrames(const fs::path& dir, long limit)
     f.width = static_cast<int>(jsonNumber(j, "width", 0));
     f.height = static_cast<int>(jsonNumber(j, "height", 0));
     f.nv12 = j.contains("pixel_format") && j["pixel_format"] == "nv12";
+    if(auto o = j.find("odometry"); o != j.end() && o->is_array() && o->size() == 3 && (*o)[0].is_number() &&
+                                    (*o)[1].is_number() && (*o)[2].is_number())
+    {
+      for(int i = 0; i < 3; ++i)
+        f.odometry[i] = (*o)[i].get<double>();
+      f.hasOdometry = std::isfinite(f.odometry[0]) && std::isfinite(f.odometry[1]) && std::isfinite(f.odometry[2]);
+    }
     if(j.contains("ground_truth"))
       f.groundTruth = j["ground_truth"];
     frames.push_back(std::move(f));

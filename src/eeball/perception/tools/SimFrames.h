@@ -29,6 +29,8 @@ struct SimFrame
   bool nv12 = false;    ///< "pixel_format": "nv12": a raw NV12 file (eeball-simulate --pixel-format nv12), else
                         ///< an image file OpenCV reads
   int width = 0, height = 0;  ///< from frames.jsonl (needed for a raw NV12 file)
+  bool hasOdometry = false;  ///< the scenarios: the robot's odometry (x m, y m, rotation rad) at the capture time
+  double odometry[3] = {0, 0, 0};
   nlohmann::json groundTruth;
 };
 
