@@ -26,8 +26,11 @@ from .motion import DT, DT_US, BodyModel, Knot, body_to_state
 from .objects import BALL_RADIUS, axis_angle
 from .scene import Ball, Scene, sample_ball_appearance, sample_environment, sample_robots
 
-SCENARIOS = ("static", "rolling", "lost_and_found", "no_ball", "walk_rolling", "random")
+SCENARIOS = ("static", "rolling", "lost_and_found", "no_ball", "walk_rolling", "crossing", "far", "random")
 FRICTION = 0.35          # m/s^2, rolling deceleration on carpet
+CROSSING_PERIOD = 15.0   # s: a robot walks across in front of the ball and back (6.4 s each way, then waits)
+CROSSING_X = 1.1         # m ahead of us, the ball lies 2.2 m ahead
+CROSSING_SPEED = 0.5     # m/s
 LOST_AND_FOUND_PERIOD = 20.0
 HISTORY = 2000           # motion cycles kept (20 s); older ticks are recomputed from the start
 
@@ -98,6 +101,8 @@ class Scenario:
             s.ball.x, s.ball.y = b0.x + w * (b1.x - b0.x), b0.y + w * (b1.y - b0.y)
             s.ball.vx, s.ball.vy = b0.vx + w * (b1.vx - b0.vx), b0.vy + w * (b1.vy - b0.vy)
         s.time = u / 1e6
+        if self._crosser is not None:
+            s.robots = list(s.robots) + [self._crossing_robot(s.time)]
         return s
 
     def robot_states(self, tick: int, delay_us: int) -> list[K.RobotState]:
@@ -131,7 +136,7 @@ class Scenario:
         s.robot_pose = (rng.uniform(-2.5, 0.5), rng.uniform(-1.0, 1.0), rng.uniform(-0.4, 0.4))
         ball = None
         if self.name != "no_ball":
-            bx, by = (1.6, 0.3) if self.name == "walk_rolling" else (1.3, 0.15)
+            bx, by = {"walk_rolling": (1.6, 0.3), "crossing": (2.2, 0.1), "far": (4.5, 0.3)}.get(self.name, (1.3, 0.15))
             ball = Ball(*_to_field(s.robot_pose, bx, by))
             sample_ball_appearance(rng, ball)
         # other robots, kept away from the ball's paths in front of us
@@ -145,6 +150,10 @@ class Scenario:
             elif rx < 0.3 or rx > 2.8 or abs(ry) > 1.5 * max(rx, 0.1):
                 far.append(r)
         s.robots = far[:5]
+        self._crosser = None
+        if self.name == "crossing":        # one robot of the other team walks across between us and the ball
+            cr = sample_robots(rng, 1, s.robot_pose, None, [teams[1], teams[1]], start_obj=20)
+            self._crosser = cr[0] if cr else None
         s.ball = None
         self._base = s
         self.body = BodyModel(np.random.default_rng([self.seed, 78]), s.robot_pose)
@@ -170,6 +179,13 @@ class Scenario:
                     if self._pause > 1.0:
                         self._kick(b, self.body.pose, (0.6, 3.0), (-1.5, 1.5))
                         self._pause = 0.0
+            elif self.name == "far":          # kicked about 3.5-7 m ahead whenever it came to rest
+                self._roll(b, DT)
+                if math.hypot(b.vx, b.vy) < 1e-3:
+                    self._pause += DT
+                    if self._pause > 1.5:
+                        self._kick(b, self._pose0, (3.5, 7.0), (-1.5, 1.5))
+                        self._pause = 0.0
             elif self.name == "lost_and_found":
                 self._lost_and_found(b, t)
             elif self.name == "walk_rolling":
@@ -187,7 +203,7 @@ class Scenario:
         b, body = self.ball, self.body
         pose = body.pose
         h = body.torso_height()
-        if self.name in ("static", "rolling") and b is not None:
+        if self.name in ("static", "rolling", "crossing", "far") and b is not None:
             ty, tp = look_at(h, *_to_robot(pose, b.x, b.y))
             return (ty, min(tp, math.radians(29.0))), None
         if self.name == "lost_and_found":
@@ -231,6 +247,21 @@ class Scenario:
             turn = 0.35 if el < 1.5 else -0.35
             return (math.radians(45.0) * math.sin(2 * math.pi * el / 3.0), math.radians(14.0)), (0.0, 0.0, turn)
         return track, None
+
+    def _crossing_robot(self, t: float):
+        """The crossing robot at time t: walks from 1.6 m left to 1.6 m right of the line to the ball
+        (at CROSSING_X ahead, across it) and back, pausing at the ends."""
+        r = copy.copy(self._crosser)
+        r.fallen = 0
+        span = 3.2
+        walk = span / CROSSING_SPEED
+        ph = t % CROSSING_PERIOD
+        half = CROSSING_PERIOD / 2
+        f = min((ph % half) / walk, 1.0) if walk > 0 else 1.0
+        y = 1.6 - span * f if ph < half else -1.6 + span * f
+        r.x, r.y = _to_field(self._pose0, CROSSING_X, 0.1 + y)
+        r.theta = self._pose0[2] + (-math.pi / 2 if ph < half else math.pi / 2)
+        return r
 
     def _roll(self, b: Ball, dt: float):
         sp = math.hypot(b.vx, b.vy)

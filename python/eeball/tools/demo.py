@@ -39,6 +39,7 @@ from pathlib import Path
 from eeball import paths
 from eeball.bus.lcmtypes import spl
 from eeball.bus.process import Process, binary
+from eeball.evaluation.evaluate_sequences import track_figures
 from eeball.evaluation.matching import confusion, percentile
 
 URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608"
@@ -181,6 +182,30 @@ def model_errors(c: Collector):
     return errors
 
 
+def track_records(c: Collector, rate: float) -> list[list[dict]]:
+    """The demo's frames as eeball-evaluate-sequences counts them (one sequence): per image with ground truth its
+    percept and the newest ball model published up to its capture time (the model after that image's percept)."""
+    import bisect
+    models = sorted(((m.utime, i, m) for i, (_, m) in enumerate(c.models)), key=lambda x: (x[0], x[1]))
+    times = [u for u, _, _ in models]
+    keys = sorted((k for k in c.gt if k in c.percepts), key=lambda k: (c.gt[k].utime, k[0]))
+    if not keys:
+        return []
+    t0 = c.gt[keys[0]].utime
+    records = []
+    for k in keys:
+        g, (p, _) = c.gt[k], c.percepts[k]
+        i = bisect.bisect_right(times, g.utime) - 1
+        m = models[i][2] if i >= 0 else None
+        truth = {"ball_in_scene": g.ball_in_scene, "ball_visible": g.ball_visible, "center": [g.center_x, g.center_y],
+                 "radius": g.radius_px, "visibility": g.visibility, "visible_fraction": g.visible_fraction,
+                 "ball_robot": list(g.ball_robot)}
+        model = {"valid": bool(m.valid), "x": m.position[0], "y": m.position[1]} if m is not None else {"valid": False}
+        records.append({"camera": k[0], "frame_id": round((g.utime - t0) * rate / 1e6), "ground_truth": truth,
+                        "percept": {"seen": p.seen, "x": p.center_x, "y": p.center_y, "model": model}})
+    return [records]
+
+
 def annotate(path: Path, image, cands, percept):
     import cv2
     import numpy as np
@@ -247,6 +272,7 @@ def write_report(c: Collector, out: Path, args, ros2_out: dict | None = None) ->
                              if k in c.publish_utime]
         timings = list(c.timings)
         errors = model_errors(c)
+        track = track_figures(track_records(c, args.rate), args.rate)
         states = [b.state_name for b in c.behaviour]
         kept = dict(c.kept)
         models = list(c.models)
@@ -263,6 +289,9 @@ def write_report(c: Collector, out: Path, args, ros2_out: dict | None = None) ->
                                         "p99": percentile(capture_latencies, 99)}
     summary["ball_model_error_m"] = {"mean": statistics.fmean(errors) if errors else float("nan"),
                                      "p90": percentile(errors, 90), "samples": len(errors)}
+    # the figures of eeball-evaluate-sequences (its rule), over this run's frames
+    summary["track"] = {k: track[k] for k in ("known_share", "error_m_mean", "reacquire_ms_median", "false_track_frames",
+                                              "counted_frames", "reentries", "reentries_missed")}
     summary["behaviour_states"] = {s: states.count(s) for s in sorted(set(states))}
     modules = defaultdict(list)
     per_camera_total = defaultdict(list)
@@ -292,6 +321,7 @@ def write_report(c: Collector, out: Path, args, ros2_out: dict | None = None) ->
         summary["ros2"] = ros2_summary(c, summary, ros2_out or {})
     (out / "summary.json").write_text(json.dumps(summary, indent=2))
 
+    known = "–" if track["known_share"] is None else f"{100 * track['known_share']:.1f} %"
     lines = [f"# Demo report ({args.scenario}, {args.duration:.0f} s, camera pose from {summary['pose_source']})", ""]
     d = summary["detection"]
     lines += [f"- frames with ground truth: {len(pairs)}",
@@ -301,6 +331,11 @@ def write_report(c: Collector, out: Path, args, ros2_out: dict | None = None) ->
               f"balls not counted)",
               f"- ball model error: mean {summary['ball_model_error_m']['mean']:.3f} m, "
               f"p90 {summary['ball_model_error_m']['p90']:.3f} m over {len(errors)} updates",
+              f"- track (as eeball-evaluate-sequences counts it): ball known within 0.3 m in "
+              f"{known} of "
+              f"{track['counted_frames']} frames with a counted ball, mean error {track['error_m_mean']} m, "
+              f"reacquired after a median {track['reacquire_ms_median']} ms ({track['reentries']} re-entries, "
+              f"{track['reentries_missed']} missed), false-track frames {track['false_track_frames']}",
               f"- image publish → percept receipt: median {summary['latency_ms']['median']:.2f} ms, "
               f"p99 {summary['latency_ms']['p99']:.2f} ms, max {summary['latency_ms']['max']:.2f} ms "
               f"(from the capture time: median {summary['capture_to_percept_ms']['median']:.2f} ms)",
