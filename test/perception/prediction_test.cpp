@@ -320,27 +320,10 @@ void detectorThreshold()
 
 int main(int argc, char** argv)
 {
-  const char* which = argc > 1 ? argv[1] : "all";
-  int matched = 0;
-  auto want = [&](const char* n) {
-    const bool w = !std::strcmp(which, "all") || !std::strcmp(which, n);
-    matched += w;
-    return w;
-  };
-  if(want("projection"))
-    projection();
-  if(want("odometry"))
-    odometry();
-  if(want("invalid"))
-    invalid();
-  if(want("evidence"))
-    evidence();
-  if(want("detector_threshold"))
-    detectorThreshold();
-  if(!matched)
-  {
-    std::fprintf(stderr, "prediction_test: unknown case '%s'\n", which);
-    return 2;
-  }
-  return testing_support::finish("perception prediction_test");
+  const testing_support::Cases cases = {{"projection", projection},
+                                        {"odometry", odometry},
+                                        {"invalid", invalid},
+                                        {"evidence", evidence},
+                                        {"detector_threshold", detectorThreshold}};
+  return testing_support::runCases(argc, argv, cases);
 }
