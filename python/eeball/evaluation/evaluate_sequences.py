@@ -170,7 +170,29 @@ def figures(sequences: list[list[dict]], rate: float) -> dict:
     res.pop("fp_examples", None)
     res.pop("miss_examples", None)
     by_prediction = sum(1 for r in records if (r.get("percept") or {}).get("by_prediction"))
-    return {**res, "accepts_by_prediction": by_prediction, "track": track_figures(sequences, rate)}
+    return {**res, "accepts_by_prediction": by_prediction, "far_misses": far_misses(records),
+            "track": track_figures(sequences, rate)}
+
+
+def far_misses(records, beyond_m: float = 6.0) -> dict:
+    """Why the counted balls beyond beyond_m were missed: the percept's status (no_candidates: the candidate
+    stage found nothing; all_rejected: the network rejected every candidate; seen: it accepted something
+    else), and their image radius."""
+    status: dict[str, int] = {}
+    radii = []
+    for r in records:
+        gt = r.get("ground_truth") or {}
+        br = gt.get("ball_robot") or (math.nan, math.nan)
+        if not math.hypot(float(br[0]), float(br[1])) >= beyond_m:
+            continue
+        p = r.get("percept") or {}
+        o = judge(Percept(bool(p.get("seen")), float(p.get("x", math.nan)), float(p.get("y", math.nan))), Truth(gt))
+        if o.counted and not o.hit:
+            key = str(p.get("status", "unknown"))
+            status[key] = status.get(key, 0) + 1
+            radii.append(float(gt.get("radius", 0.0)))
+    return {"beyond_m": beyond_m, "by_status": dict(sorted(status.items())),
+            "radius_px_median": round(statistics.median(radii), 2) if radii else None}
 
 
 def run(seed: int, sequences: int, ticks: int, models: Path | None, workers: int, detector: dict[str, str],
