@@ -26,6 +26,10 @@ files; cached under ``data/evaluate_frames/seed_S_nv12``) and the graph reads th
 a conversion; the default ``yuyv`` is the NAO camera's 4:2:2.
 
     eeball-evaluate-frames --seed S --frames N [--format yuyv|nv12] [--json] [--models DIR]
+    eeball-evaluate-frames --coco ANNOTATIONS.json [--images DIR] [--poses SIDECAR.json] [--json] [--models DIR]
+
+``--coco``: a team's own labelled images instead of the simulator's (eeball.training.coco: the ball boxes and each
+image's camera matrix); the ball's distance comes from its box centre through the camera matrix onto the ground.
 """
 from __future__ import annotations
 
@@ -254,6 +258,36 @@ def run(seed: int, frames: int, models: Path | None, workers: int, sim_dir: Path
             "cpu": cpu_model(platform.processor() or "unknown"), "render_s": round(t1 - t0, 1), "perception_s": round(time.time() - t1, 1)}
 
 
+def run_coco(coco: Path, images: Path | None, poses: Path | None, models: Path | None,
+             detector: dict[str, str] | None = None) -> dict:
+    """The same graph and counting on a team's own COCO-labelled images."""
+    from eeball.training import coco as C
+    records_in = C.frame_records(coco, images, poses)
+    t0 = time.time()
+    with tempfile.TemporaryDirectory(prefix="evaluate_frames_coco_") as tmp:
+        (Path(tmp) / "frames.jsonl").write_text("".join(json.dumps(r) + "\n" for r in records_in))
+        cmd = [str(find_binary()), "--sim", tmp, "--quiet"]
+        if models:
+            cmd += ["--models", str(models)]
+        if detector:
+            cmd += ["--config", str(detector_config(detector, Path(tmp)))]
+        out = Path(tmp) / "percepts.jsonl"
+        r = subprocess.run(cmd + ["--out", str(out)], capture_output=True, text=True)
+        if r.returncode != 0:
+            raise SystemExit(f"evaluate_frames: run_perception failed ({r.returncode}): {r.stderr.strip()[-800:]}")
+        percepts = [json.loads(line) for line in out.read_text().splitlines() if line.strip()]
+    if len(percepts) != len(records_in):
+        raise SystemExit(f"evaluate_frames: {len(records_in)} images but {len(percepts)} percepts")
+    records = [{"file": t["file"], "camera": t["camera"], "ground_truth": t["ground_truth"], "percept": p}
+               for t, p in zip(records_in, percepts)]
+    res = evaluate(records)
+    return {"coco": str(coco), "scenes": None, "images_without_pose": sum(1 for t in records_in if "fx" not in t),
+            **res, "models": model_files(models or paths.models_dir()), "detector_parameters": detector or {},
+            "criterion": {"min_visible_fraction": MIN_VISIBILITY, "min_radius_px": MIN_RADIUS,
+                          "match_px": "max(radius, 4)"},
+            "cpu": cpu_model(platform.processor() or "unknown"), "perception_s": round(time.time() - t0, 1)}
+
+
 def table(res: dict) -> str:
     def pct(v):
         return "–" if v is None else f"{100 * v:.1f} %"
@@ -271,7 +305,10 @@ def table(res: dict) -> str:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                  epilog="Counting rule: eeball.evaluation.matching")
-    ap.add_argument("--seed", type=int, required=True, help="simulator seed (use one never used for training)")
+    ap.add_argument("--seed", type=int, help="simulator seed (use one never used for training)")
+    ap.add_argument("--coco", type=Path, help="a team's own COCO-labelled images instead of the simulator's")
+    ap.add_argument("--images", type=Path, help="image folder of --coco (default: its folder)")
+    ap.add_argument("--poses", type=Path, help="--coco: sidecar with each image's camera matrix (eeball.training.coco)")
     ap.add_argument("--frames", type=int, default=300, help="scenes; each gives a top and a bottom image")
     ap.add_argument("--models", type=Path, help="folder with ball_stage1.eenn and ball_stage2.eenn "
                     "(default: the data root's config/models)")
@@ -289,6 +326,21 @@ def main(argv=None) -> int:
         if not sep or not k.strip() or not v.strip():
             ap.error(f"--detector {kv!r}: expected KEY=VALUE")
         detector[k.strip()] = v.strip()
+    if (args.seed is None) == (args.coco is None):
+        ap.error("give exactly one of --seed and --coco")
+    if args.coco:
+        res = run_coco(args.coco.resolve(), args.images, args.poses, args.models.resolve() if args.models else None,
+                       detector or None)
+        res = {"command": f"eeball-evaluate-frames --coco {args.coco}", **res}
+        if args.json:
+            print(json.dumps(res))
+            return 0
+        print(f"evaluate_frames: {res['frames']} images of {args.coco} ({res['images_without_pose']} without a pose), "
+              f"models {res['models']['dir']}, CPU {res['cpu']}")
+        print(f"  {res['positives']} balls: {res['hits']} hits, {res['misses']} misses {res['misses_by_status']}; "
+              f"fp_frames {res['fp_frames']}")
+        print(table(res))
+        return 0
     res = run(args.seed, args.frames, args.models.resolve() if args.models else None, args.workers, args.sim,
               detector or None, args.format or "yuyv")
     cmd = ["eeball-evaluate-frames", "--seed", str(args.seed), "--frames", str(args.frames)]

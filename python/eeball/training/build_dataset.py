@@ -2,7 +2,7 @@
 """Build the ball patch dataset (docs/training.md).
 
     eeball-build-dataset --frames N --seed S --out DIR [--json] [--workers K]
-    eeball-build-dataset --coco ANNOTATIONS.json [--images DIR] --split val --out DIR
+    eeball-build-dataset --coco ANNOTATIONS.json [--images DIR] [--poses SIDECAR.json] [--split auto] --out DIR
 
 Simulator mode: renders N camera frames (scene i gives frames 2i (top) and 2i+1 (bottom)),
 70 % of them from seed S (training frames) and 30 % from seed S+1 (validation frames), runs the
@@ -13,8 +13,9 @@ frames (bootstrap + small Gaussian noise), cut by a bit-exact replica of the C++
 until the ball share reaches --ball-share. 15 % of the training scenes (scene index % 20 < 3) form the
 calibration split (early stopping, thresholds); validation is only read by eeball-evaluate.
 
-COCO mode: a folder of labelled real frames (COCO boxes, category "ball", camera pose per image
-entry, see docs/candidates.md) goes through the same candidate generator into one split.
+COCO mode: a folder of labelled real frames (COCO boxes, category "ball", each image's camera pose in its
+entry or in a sidecar file, eeball.training.coco) goes through the same candidate generator into one split, or
+with --split auto into all three by image order (index % 20 < 3: calib, < 6: val, else train).
 """
 from __future__ import annotations
 
@@ -214,7 +215,9 @@ def main(argv=None):
                          "jitter pool from DIR/jitter_pool.npy, else from the validation frames' own candidates")
     ap.add_argument("--coco", help="COCO annotation file of real frames (instead of the simulator)")
     ap.add_argument("--images", help="image folder of --coco (default: its folder)")
-    ap.add_argument("--split", default="val", choices=["train", "calib", "val"], help="split of --coco data")
+    ap.add_argument("--split", default="val", choices=["train", "calib", "val", "auto"],
+                    help="split of --coco data (auto: all three, by image index %% 20: < 3 calib, < 6 val, else train)")
+    ap.add_argument("--poses", help="--coco: sidecar with each image's (or each camera's) camera matrix")
     ap.add_argument("--hard-balls", type=float, default=0.0,
                     help="share of the training scenes whose ball is a hard case: cut by the image border, "
                          "3.5 m or more away in the top camera, or behind a robot (validation: 0)")
@@ -236,16 +239,31 @@ def main(argv=None):
                 "splits": {}, "shards": {}}
     pool_workers = Pool(a.workers)
     if a.coco:
+        from eeball.training import coco as CO
         coco = Path(a.coco).resolve()
         img_dir = (Path(a.images) if a.images else coco.parent).resolve()
-        summ = run_extractor(exe, ["--coco", str(coco), "--images", str(img_dir)], out / "cand_coco")
+        (out / "cand_coco").mkdir(parents=True, exist_ok=True)
+        posed, missing = CO.with_poses(coco, Path(a.poses).resolve() if a.poses else None,
+                                       out / "cand_coco" / "annotations_with_poses.json")
+        if missing and not a.quiet:
+            print(f"build_dataset: {missing} images without a camera pose get no candidates", file=sys.stderr)
+        summ = run_extractor(exe, ["--coco", str(posed), "--images", str(img_dir)], out / "cand_coco")
         frames, patches = read_candidates(out / "cand_coco")
         pool = jitter_pool(real_errors(frames, coco_ball))
-        d, info = label_set(frames, patches, coco_ball, pool, a.ball_share, -1, img_dir, a.workers, a.quiet,
-                            "label coco", 7)
-        manifest["splits"][a.split] = {**D.class_table(d), **info, "frames": len(frames), "source": str(coco),
-                                       "candidates_per_frame": summ.get("candidates_per_frame_mean")}
-        manifest["shards"][a.split] = D.save_split(out, a.split, d)
+        if a.split == "auto":
+            def part(fr):
+                k = int(fr["index"]) % 20
+                return "calib" if k < 3 else "val" if k < 6 else "train"
+            groups = {s: [fr for fr in frames if part(fr) == s] for s in ("train", "calib", "val")}
+        else:
+            groups = {a.split: frames}
+        for split, fr_split in groups.items():
+            d, info = label_set(fr_split, patches, coco_ball, pool, a.ball_share, -1, img_dir, a.workers, a.quiet,
+                                f"label coco {split}", 7)
+            manifest["splits"][split] = {**D.class_table(d), **info, "frames": len(fr_split), "source": str(coco),
+                                         "images_without_pose": missing,
+                                         "candidates_per_frame": summ.get("candidates_per_frame_mean")}
+            manifest["shards"][split] = D.save_split(out, split, d)
         if not a.keep_frames:
             shutil.rmtree(out / "cand_coco", ignore_errors=True)
     else:

@@ -209,6 +209,12 @@ def main(argv=None):
                                                              "many epochs without improvement")
     ap.add_argument("--cnn", help="skip phase 1: train the exit on this saved CNN (e.g. RUN/checkpoints/"
                                   "cnn_last.keras)")
+    ap.add_argument("--mix", action="append", default=[], metavar="DIR",
+                    help="also train on DIR's train split and calibrate on DIR's calib split where it has one (a "
+                         "team's own patches, eeball-build-dataset --coco --split auto, mixed with --dataset's "
+                         "simulator patches; repeatable)")
+    ap.add_argument("--mix-repeat", type=int, default=1,
+                    help="--mix: each of its training patches this many times (a small set among many)")
     ap.add_argument("--init", help="phase 1 starts from this saved CNN instead of random weights (fine-tuning, "
                                    "full augmentation from the first epoch)")
     ap.add_argument("--select", choices=["loss", "score"], default="loss",
@@ -264,6 +270,12 @@ def main(argv=None):
     tr, ca = D.load_split(args.dataset, "train"), D.load_split(args.dataset, "calib")
     if args.limit:
         tr = D.take(tr, slice(0, args.limit))
+    for extra in args.mix:
+        own = D.load_split(extra, "train")
+        tr = D.concat([tr] + [own] * max(1, args.mix_repeat))
+        if sorted(Path(extra).glob("calib-*.npz")):
+            ca = D.concat([ca, D.load_split(extra, "calib")])
+        log(f"mixed in {extra}: train {D.class_table(own)} x{max(1, args.mix_repeat)}")
     if args.real_positive_repeat > 1:
         tr = repeat_real_positives(tr, args.real_positive_repeat)
     x, t = tr["patches"], D.model_targets(tr)
