@@ -34,6 +34,9 @@ def test_demo_short_run_reports_percepts_against_truth(tmp_path):
     assert d["tp"] > 0 and d["frames"] == s["frames_with_truth"], d
     assert math.isfinite(s["latency_ms"]["median"]) and s["latency_ms"]["median"] > 0
     assert any(k.endswith("/EarlyExitBallDetector") for k in s["timing_us"]), s["timing_us"].keys()
+    # the track figures of eeball-evaluate-sequences over the same frames: the ball model found the ball
+    t = s["track"]
+    assert t["counted_frames"] > 0 and t["known_share"] is not None and t["known_share"] > 0, t
     assert (report / "summary.md").is_file()
 
 
