@@ -1,8 +1,8 @@
-"""eeball-box-headroom's pieces on hand-made inputs: which candidate is the ball's, what counts
+"""eeball-lab-box-headroom's pieces on hand-made inputs: which candidate is the ball's, what counts
 as cut by the border, the shift into the image, and the tables it sums."""
 import numpy as np
 
-from eeball.evaluation import box_headroom as bh
+from eeball.lab import box_headroom as bh
 from eeball.evaluation.matching import Truth
 
 

@@ -1,4 +1,4 @@
-"""config/models/REPORT.md from an evaluation (eeball-evaluate --json), the training summary
+"""A network's REPORT (experiments/<date>-<subject>/README.md) from an evaluation (eeball-evaluate --json), the training summary
 (RUN/summary.json) and the dataset manifest.
 
     python -m eeball.training.report --eval EVAL.json [--eval-keras EVAL_KERAS.json] --run RUN --dataset DIR --out REPORT.md

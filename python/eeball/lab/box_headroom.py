@@ -1,4 +1,4 @@
-"""eeball-box-headroom: is it the candidate box or the network that misses a ball?
+"""eeball-lab-box-headroom: is it the candidate box or the network that misses a ball?
 
 For every counted ball (the frame rule of eeball.evaluation.matching) of simulator frames it takes
 the robot's candidates (extract_candidates: the perception modules), scores their patches with the
@@ -9,7 +9,7 @@ better boxes could buy at most; what stays rejected in a perfect box is the netw
 the balls cut by the image border in a box shifted fully into the image (no fill), and how many
 border-crossing negatives that shift would accept.
 
-    eeball-box-headroom --seed S --frames N [--json]
+    eeball-lab-box-headroom --seed S --frames N [--json]
 
 Frames are rendered once into the cache of eeball-evaluate-frames (data/evaluate_frames/seed_S).
 A diagnostic: run it on tuning seeds, never on a test seed.
@@ -210,7 +210,7 @@ def main(argv=None) -> int:
     args = ap.parse_args(argv)
     models = args.models.resolve() if args.models else paths.models_dir()
     res = run(args.seed, args.frames, models, args.workers, args.sim)
-    res = {"command": f"eeball-box-headroom --seed {args.seed} --frames {args.frames}" +
+    res = {"command": f"eeball-lab-box-headroom --seed {args.seed} --frames {args.frames}" +
            (f" --models {args.models}" if args.models else ""), **res}
     if args.json:
         print(json.dumps(res))
