@@ -145,7 +145,14 @@ install(DIRECTORY src/eeball DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}
         FILES_MATCHING PATTERN "*.h"
         PATTERN "src/eeball/cnn/src" EXCLUDE     # the engine's kernels are private
         PATTERN "tools" EXCLUDE)
-install(DIRECTORY config/ DESTINATION ${EEBALL_INSTALL_DATADIR}/config)
+# What a robot needs: the configs and the shipped networks. Not the engine's test vectors (a 3.5 MB
+# parity fixture of the source tree's tests) nor any record of how a network was chosen (those are
+# in experiments/, outside config/); scripts/test.sh checks the installed prefix for them.
+install(DIRECTORY config/ DESTINATION ${EEBALL_INSTALL_DATADIR}/config
+        PATTERN "test_vectors.bin" EXCLUDE
+        PATTERN "records" EXCLUDE
+        PATTERN "DECISION*.md" EXCLUDE
+        PATTERN "REPORT*.md" EXCLUDE)
 install(FILES src/eeball/cnn/MODEL_FORMAT.md DESTINATION ${CMAKE_INSTALL_DOCDIR})
 
 install(EXPORT eeballTargets NAMESPACE eeball:: DESTINATION ${EEBALL_INSTALL_CMAKEDIR})

@@ -30,7 +30,13 @@ cmake --install build --prefix "$WORK/prefix" >/dev/null
 cmake -S test/consumer -B "$WORK/consumer" -G Ninja -DCMAKE_PREFIX_PATH="$WORK/prefix;$SITE" >/dev/null
 ninja -C "$WORK/consumer" | { grep -vE '^\[[0-9]+/[0-9]+\]|^ninja: Entering' || true; }
 .venv/bin/eeball-simulate --seed 11 --frames 20 --scenario static --out "$WORK/frames" --quiet
-"$WORK/consumer/eeball_consumer" "$WORK/frames"
+"$WORK/consumer/eeball_consumer" "$WORK/frames" config/models/test_vectors.bin
+# the prefix holds what a robot needs, not the laboratory: no test vectors, records or decision files
+leftovers=$(find "$WORK/prefix" \( -name 'test_vectors*' -o -name 'records' -o -name 'DECISION*' -o -name 'REPORT*' \
+                                   -o -name 'experiments' -o -name '*_manifest.json' \) -print)
+if [ -n "$leftovers" ]; then
+  echo "install: the prefix holds files that are not for a robot:" >&2; echo "$leftovers" >&2; exit 1
+fi
 # an installed process runs from anywhere with the installed config and models
 (cd / && "$WORK/prefix/bin/perception" --print-graph > "$WORK/graph.txt")
 grep "module graph from $WORK/prefix/share/eeball/config/" "$WORK/graph.txt"

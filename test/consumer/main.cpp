@@ -1,10 +1,10 @@
 // A team's own program on the installed eeball package:
-//  1. loads the shipped networks through eeball::cnn and checks its scores against the Keras
-//     test vectors that ship beside them;
+//  1. loads the installed networks through eeball::cnn and checks its scores against the Keras
+//     test vectors of the source tree (config/models/test_vectors.bin: not installed);
 //  2. runs the perception module graph (field colour ... EarlyExitBallDetector) in its own main()
 //     on simulator frames (eeball-simulate --out DIR), feeding Image, CameraInfo and CameraMatrix
 //     itself, and counts the balls found near the ground truth.
-//   eeball_consumer SIM_DIR      exit 0 when both parts hold, 1 otherwise
+//   eeball_consumer SIM_DIR TEST_VECTORS      exit 0 when both parts hold, 1 otherwise
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
@@ -30,10 +30,10 @@ namespace
 {
 const fs::path models = fs::path(EEBALL_DATA_DIR) / "config" / "models";
 
-int checkNetwork()
+int checkNetwork(const fs::path& testVectors)
 {
   const auto net = eeball::cnn::BallNetwork::load(models / "ball_stage1.eenn", models / "ball_stage2.eenn");
-  const auto tv = eeball::cnn::TestVectors::read(models / "test_vectors.bin");
+  const auto tv = eeball::cnn::TestVectors::read(testVectors);
   eeball::cnn::Scratch scratch;
   int bad = 0;
   double worst = 0;
@@ -122,14 +122,15 @@ int runGraph(const fs::path& simDir)
 
 int main(int argc, char** argv)
 {
-  if(argc != 2 || std::string(argv[1]) == "--help")
+  if(argc != 3 || std::string(argv[1]) == "--help")
   {
-    std::printf("usage: eeball_consumer SIM_DIR   (a folder written by eeball-simulate --out)\n");
-    return argc == 2 ? 0 : 2;
+    std::printf("usage: eeball_consumer SIM_DIR TEST_VECTORS   (a folder written by eeball-simulate --out; "
+                "the networks' test_vectors.bin)\n");
+    return argc >= 2 && std::string(argv[1]) == "--help" ? 0 : 2;
   }
   try
   {
-    const int network = checkNetwork();
+    const int network = checkNetwork(argv[2]);
     const int graph = runGraph(argv[1]);
     return network || graph ? 1 : 0;
   }

@@ -258,6 +258,8 @@ def test_pose_from_robot_state_without_states_drops_and_counts(sim_dir, tmp_path
     r, s = run_camera("--video", video, "--pose-from-robot-state", "--rate", 100, "--state-wait-ms", 300)
     assert r.returncode == 0, r.stderr
     assert s["published"] == 0 and s["state_rejects"] == {"state_missing": n}, s
+    # it waited the --state-wait-ms it was given before giving up: a lower bound, which load can only
+    # make later (it checks the option, not a speed)
     assert "no ROBOT_STATE within 300 ms" in r.stderr and time.monotonic() - t0 >= 0.3, r.stderr
 
 

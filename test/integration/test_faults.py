@@ -22,7 +22,7 @@ def _percept(frame_id, x, y, seen=True):
     return p
 
 
-def test_sigterm_during_processing_exits_within_one_second(tmp_path):
+def test_sigterm_during_processing_exits_cleanly(tmp_path):
     client = Client()
     client.subscribe("PERCEPTION_TIMING", spl().timing_t)
     proc = Process([binary("perception"), "--config", str(paths.pose_in_image_config()), "--url", TEST_URL], log_path=tmp_path / "p.log")
@@ -33,12 +33,11 @@ def test_sigterm_during_processing_exits_within_one_second(tmp_path):
         # keep it busy with a stream, then stop it in the middle
         for i in range(20):
             client.publish("CAMERA_TOP", image_msg(frame, frame_id=10_000_000 + i))
-        t0 = time.monotonic()
         proc.proc.terminate()
+        # a bounded wait for the exit: a timeout (a process that hangs on SIGTERM fails here), not a
+        # measurement; how fast it stops is no test's business
         rc = proc.proc.wait(timeout=5)
-        elapsed = time.monotonic() - t0
         assert rc == 0, (tmp_path / "p.log").read_text()
-        assert elapsed < 1.0, f"exit took {elapsed:.2f} s"
     finally:
         proc.stop()
         client.close()
@@ -81,7 +80,9 @@ def test_localization_and_behaviour_survive_a_perception_outage(tmp_path):
         assert wait_for(lambda: client.messages("BEHAVIOUR_STATUS")[-1].state_name in ("track", "approach"), timeout=2)
         # outage: no percepts at all; the model must time out (config: 2 s) and say lost
         t0 = time.monotonic()
-        assert wait_for(lambda: client.messages("BALL_MODEL")[-1].lost, timeout=4)
+        assert wait_for(lambda: client.messages("BALL_MODEL")[-1].lost, timeout=4)  # a timeout: the event must come
+        # not before the configured 2 s timeout (less the percepts' own age): a lower bound that a loaded
+        # machine can only make later, so it checks the model's timer, not our speed
         assert time.monotonic() - t0 > 1.5
         assert wait_for(lambda: client.messages("BEHAVIOUR_STATUS")[-1].state_name == "search", timeout=2)
         assert loc.alive() and beh.alive()

@@ -147,31 +147,3 @@ def test_bench_cnn_reports_every_runtime_from_its_median_round():
     assert median_round(rounds, lambda r: r["full"])["full"] == 2.0   # lower middle of 1, 2, 3, 9
     assert median_round(rounds[:3], lambda r: r["full"])["full"] == 2.0
     assert median_round(rounds[1:2], lambda r: r["full"])["full"] == 1.0
-
-
-def test_widen_stage2_keeps_the_function_and_the_first_block():
-    # the capacity experiment's variant: a trained CNN embedded in a wider stage 2 computes the same
-    # output until training moves the zero weights; the first block (and so the exit) stays the paper's
-    keras.utils.set_random_seed(3)
-    base = M.build_cnn()
-    rng = np.random.default_rng(3)
-    for layer in base.layers:  # non-trivial weights and BN statistics, so zeros in the wrong place show
-        w = layer.get_weights()
-        if w:
-            layer.set_weights([rng.uniform(0.5, 1.5, v.shape).astype(np.float32) if "_bn" in layer.name
-                               else rng.normal(0, 0.3, v.shape).astype(np.float32) for v in w])
-    wide = M.widen_stage2(base, 2, seed=5)
-    assert M.stage2_width_of(base) == 1 and M.stage2_width_of(wide) == 2
-    assert wide.get_layer("sep1").filters == base.get_layer("sep1").filters == 8
-    assert wide.get_layer("conv4").filters == 32 and wide.count_params() > 3 * base.count_params()
-    x = rng.integers(0, 256, (64, 32, 32, 3)).astype(np.float32)
-    ya, yw = base.predict(x, verbose=0), wide.predict(x, verbose=0)
-    assert np.allclose(ya, yw, rtol=1e-4, atol=1e-4), np.abs(ya - yw).max()
-    # the new units are live: moving one zero weight into a trained unit changes the output
-    k = wide.get_layer("conv4").get_weights()
-    assert k[0][0, 0, 40, 0] == 0.0  # sep4 has 32 trained + 32 new outputs: new output 40 -> trained unit 0
-    k[0][0, 0, 40, 0] = 1.0
-    wide.get_layer("conv4").set_weights(k)
-    assert not np.allclose(ya, wide.predict(x, verbose=0), rtol=1e-4, atol=1e-4)
-    with pytest.raises(ValueError):
-        M.widen_stage2(wide, 2)

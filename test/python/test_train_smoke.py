@@ -113,12 +113,11 @@ def test_mining_then_fine_tuning(pipeline):
 
     s = json.loads(run(["-m", "eeball.training.train", "--dataset", str(mined), "--out", str(tmp / "run_ft"), "--epochs", "1",
                         "--exit-epochs", "1", "--batch", "128", "--init", str(pipeline["run"] / "cnn.keras"),
-                        "--fp-weight", "100", "--quiet", "--json"]))
+                        "--quiet", "--json"]))
     assert s["train"]["total"] == len(grown["label"]) and s["cnn"]["init"].endswith("cnn.keras")
     assert s["params"] == {"cnn": 6686, "exit": 513}
-    # --fp-weight reaches the CNN's loss (and its record); without it, the paper's 1000
-    assert s["loss"]["cnn_cells"] == {"w_tp": 1.0, "w_fn": 1.0, "w_fp": 100.0, "w_tn": 1.0}
-    assert pipeline["train"]["loss"]["cnn_cells"]["w_fp"] == 1000.0
+    # the paper's confusion-cell weights reach the CNN's loss and its record
+    assert s["loss"]["cnn_cells"] == {"w_tp": 1.0, "w_fn": 1.0, "w_fp": 1000.0, "w_tn": 1.0}
 
 
 def test_recalibration_on_a_stand_alone_split(pipeline):

@@ -48,6 +48,8 @@ class Process:
 
 
 def wait_for(predicate, timeout: float, interval: float = 0.01) -> bool:
+    """A bounded wait for an event: True as soon as predicate() holds. timeout is a deadline after
+    which a test fails (the event did not come), never a measured time."""
     end = time.monotonic() + timeout
     while time.monotonic() < end:
         if predicate():

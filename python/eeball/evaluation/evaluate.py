@@ -45,8 +45,7 @@ def engine_binary(build: bool = True) -> Path | None:
 
 
 def has_engine_files(model_dir: Path) -> bool:
-    """The C++ engine's two stage files are there (a Keras-only network, e.g. eeball-train
-    --stage2-width 2, has none)."""
+    """The C++ engine's two stage files are there (a network trained without --export has none)."""
     return (model_dir / "ball_stage1.eenn").is_file() and (model_dir / "ball_stage2.eenn").is_file()
 
 

@@ -12,11 +12,6 @@ followed by BatchNormalization and LeakyReLU, padding='same':
 
 Early exit (table "EarlyExit") after the first block (*, 16x16x8):
     MaxPooling2D(2x2, s2) -> Flatten(512) -> Dense(1, sigmoid)  513 parameters
-
-A capacity experiment (not the shipped default, and not what the C++ engine runs): `stage2_width`
-multiplies the filters of every block after the exit (conv1 .. conv4), so the first block, the exit and
-stage 1's cost stay the paper's; `widen_stage2` embeds a trained CNN in the wider one so that both
-compute the same function before fine-tuning.
 """
 from __future__ import annotations
 
@@ -66,74 +61,16 @@ def _block(x, name, kind, filters, dm, alpha):
     return layers.LeakyReLU(negative_slope=alpha, name=name + "_act")(x)
 
 
-def build_cnn(alpha: float = LEAKY_ALPHA, stage2_width: int = 1) -> keras.Model:
-    """The paper's CNN: uint8-valued RGB patch (float tensor 0..255) -> [confidence, x, y].
-    stage2_width > 1: the capacity experiment's variant (module docstring)."""
-    if stage2_width < 1:
-        raise ValueError(f"stage2_width must be >= 1, got {stage2_width}")
+def build_cnn(alpha: float = LEAKY_ALPHA) -> keras.Model:
+    """The paper's CNN: uint8-valued RGB patch (float tensor 0..255) -> [confidence, x, y]."""
     inp = keras.Input((32, 32, 3), name="patch")
     x = layers.Rescaling(INPUT_SCALE, name="scale")(inp)
-    for i, (name, kind, filters, dm) in enumerate(BLOCKS):
-        x = _block(x, name, kind, filters * (stage2_width if i > 0 else 1), dm, alpha)
+    for name, kind, filters, dm in BLOCKS:
+        x = _block(x, name, kind, filters, dm, alpha)
     x = layers.Flatten(name="flatten")(x)
     x = layers.Dense(3, name="dense")(x)
     out = BallHead(name="head")(x)
     return keras.Model(inp, out, name="ball_cnn")
-
-
-def stage2_width_of(cnn: keras.Model) -> int:
-    """The stage2_width a CNN of this family was built with (1 = the paper's)."""
-    return cnn.get_layer("conv1").filters // BLOCKS[1][2]
-
-
-def _embed(new: np.ndarray, old: np.ndarray, in_axis: int | None, n_in_old: int) -> np.ndarray:
-    """new with old in its leading corner and zeros where old output units would read new inputs."""
-    out = np.array(new, copy=True)
-    if in_axis is not None:  # old units must not see the new inputs
-        idx = [slice(None)] * out.ndim
-        idx[in_axis] = slice(n_in_old, None)
-        idx[-1] = slice(0, old.shape[-1])
-        out[tuple(idx)] = 0.0
-    out[tuple(slice(0, n) for n in old.shape)] = old
-    return out
-
-
-def widen_stage2(cnn: keras.Model, width: int, seed: int = 0) -> keras.Model:
-    """A CNN of stage2_width `width` computing the same function as `cnn` (stage2_width 1): the trained
-    units keep their weights, the new units start from a fresh initialisation, and every weight from a new
-    unit into a trained one (and into the head) is zero, so the new units only change the output once
-    training moves those weights. BatchNorm of new units: gamma 1, beta 0, mean 0, variance 1."""
-    if stage2_width_of(cnn) != 1:
-        raise ValueError("widen_stage2 widens the paper's CNN (stage2_width 1)")
-    keras.utils.set_random_seed(seed)
-    wide = build_cnn(stage2_width=width)
-    for layer in cnn.layers:
-        w_old = layer.get_weights()
-        if not w_old:
-            continue
-        target = wide.get_layer(layer.name)
-        w_new = target.get_weights()
-        if isinstance(layer, layers.SeparableConv2D):
-            cin = w_old[0].shape[2]
-            dm = w_old[0].shape[3]
-            # depthwise (3,3,C,dm): channel c of the input feeds outputs c*dm .. c*dm+dm-1, so the trained
-            # inputs' outputs come first; pointwise (1,1,C*dm,F)
-            w_new = [_embed(w_new[0], w_old[0], None, 0), _embed(w_new[1], w_old[1], 2, cin * dm)]
-        elif isinstance(layer, layers.Conv2D):
-            w_new = [_embed(w_new[0], w_old[0], 2, w_old[0].shape[2])]
-        elif isinstance(layer, layers.BatchNormalization):
-            n = w_old[0].shape[0]
-            w_new = [np.concatenate([o, nw[n:]]) for o, nw in zip(w_old, w_new)]
-        elif isinstance(layer, layers.Dense):
-            # Flatten of (2,2,C): row (cell, c) of the kernel; the new channels' rows are zero
-            c_old, c_new = cnn.get_layer("conv4").filters, wide.get_layer("conv4").filters
-            k = np.zeros((4, c_new, w_old[0].shape[1]), w_old[0].dtype)
-            k[:, :c_old] = w_old[0].reshape(4, c_old, -1)
-            w_new = [k.reshape(4 * c_new, -1), w_old[1]]
-        else:
-            raise ValueError(f"widen_stage2: unexpected layer with weights {layer.name}")
-        target.set_weights(w_new)
-    return wide
 
 
 def build_ee_cnn(base: keras.Model) -> keras.Model:

@@ -8,7 +8,7 @@ camera the median and p99 of the whole frame and the median of each module, next
 reference: one OpenCV ``cvtColor(COLOR_YUV2RGB_YUYV)`` of a 640x480 frame, timed in the same
 process. See docs/frame-cost.md.
 
-  eeball-bench-frame [--frames N] [--seed S] [--json] [--levels avx2,sse42[,scalar]] [--ab]
+  eeball-bench-frame [--frames N] [--seed S] [--json] [--levels avx2,sse42[,scalar]]
                      [--cache cold|warm]
 
 --cache: the frame's bytes before each run, outside the timing (and the reference's input alike):
@@ -66,27 +66,18 @@ def table(res: dict) -> str:
              f"{res['frames_bottom']} bottom 320x240 frames)",
              f"reference: cvtColor(YUYV->RGB) 640x480, median {ref:.1f} us; frame bytes {res.get('cache', 'cold')} "
              "before each run", ""]
-    groups = [("", res["levels"])]
-    if "levels_reference_patches" in res:
-        groups.append(("(former patches) ", res["levels_reference_patches"]))
     order = None
-    for _, levels in groups:
-        for cams in levels.values():
-            order = order or cams["top"]["module_order"]
+    for cams in res["levels"].values():
+        order = order or cams["top"]["module_order"]
     hdr = f"{'level':<26}{'camera':<8}{'median':>9}{'x ref':>7}{'p99':>9} | " + " ".join(f"{m[:14]:>14}" for m in order)
     lines += [hdr, "-" * len(hdr)]
-    for prefix, levels in groups:
-        for level, cams in levels.items():
-            for cam in ("top", "bottom"):
-                c = cams[cam]
-                mods = " ".join(f"{c['modules_us_median'].get(m, 0.0):>14.1f}" for m in order)
-                name = prefix + level + (f" ({cams['patch_kernels']})" if "patch_kernels" in cams else "")
-                lines.append(f"{name:<26}{cam:<8}{c['frame_us_median']:>9.1f}{c['frame_us_median'] / ref:>7.2f}"
-                             f"{c['frame_us_p99']:>9.1f} | {mods}")
-    if "ab" in res:
-        lines.append("")
-        lines.append(f"A/B check (same percepts and patch bytes): {res['ab']['percept_mismatches']} percept, "
-                     f"{res['ab']['patch_mismatches']} patch mismatches")
+    for level, cams in res["levels"].items():
+        for cam in ("top", "bottom"):
+            c = cams[cam]
+            mods = " ".join(f"{c['modules_us_median'].get(m, 0.0):>14.1f}" for m in order)
+            name = level + (f" ({cams['patch_kernels']})" if "patch_kernels" in cams else "")
+            lines.append(f"{name:<26}{cam:<8}{c['frame_us_median']:>9.1f}{c['frame_us_median'] / ref:>7.2f}"
+                         f"{c['frame_us_p99']:>9.1f} | {mods}")
     lines.append("(us; medians per module; frame = ModuleManager::runFrame from the image_t bytes)")
     return "\n".join(lines)
 
@@ -97,7 +88,6 @@ def main(argv=None):
     ap.add_argument("--seed", type=int, default=7)
     ap.add_argument("--json", action="store_true", help="print one JSON object on stdout")
     ap.add_argument("--levels", help="CNN levels, comma separated, or 'all' (default: every supported but scalar)")
-    ap.add_argument("--ab", action="store_true", help="also run the former patch extraction, check identical results")
     ap.add_argument("--cache", choices=["cold", "warm"], default="cold",
                     help="frame bytes flushed from the caches (cold) or read once (warm) before each run")
     ap.add_argument("--config", help="perception modules file (default: the pose-in-image config)")
@@ -111,8 +101,6 @@ def main(argv=None):
     cmd = [str(exe), "--sim", str(sim), "--config", config, "--json", "--cache", args.cache]
     if args.levels:
         cmd += ["--levels", args.levels]
-    if args.ab:
-        cmd.append("--ab")
     if args.taskset:
         cmd = ["taskset", "-c", args.taskset] + cmd
     proc = subprocess.run(cmd, capture_output=True, text=True, cwd=paths.data_root())

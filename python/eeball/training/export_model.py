@@ -14,6 +14,7 @@ import argparse
 import json
 import os
 import sys
+from pathlib import Path
 
 os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "2")
 
@@ -22,12 +23,15 @@ def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--keras", required=True)
     ap.add_argument("--out", default="config/models")
+    ap.add_argument("--force", action="store_true", help="overwrite the shipped networks when --out holds them")
     ap.add_argument("--exit-threshold", type=float)
     ap.add_argument("--accept-threshold", type=float)
     ap.add_argument("--patches")
     ap.add_argument("--no-peers", action="store_true")
     ap.add_argument("--json", action="store_true")
     args = ap.parse_args(argv)
+    from eeball.training.shipped import refuse_unless_forced
+    refuse_unless_forced(Path(args.out), args.force, "eeball-export")
     import keras
     import numpy as np
     from eeball.nn import export, model as M  # noqa: F401 - registers BallHead

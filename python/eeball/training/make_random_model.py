@@ -2,10 +2,11 @@
 """Create the paper-architecture EE-CNN with random weights and random, non-trivial
 BatchNorm statistics (calibrated so activations stay O(1)), save it and export it.
 
-    eeball-make-random-model [--out config/models] [--seed 7]
+    eeball-make-random-model --out DIR [--seed 7] [--force]
 
-Until a trained model exists this is what config/models/ holds; it exercises BN folding,
-every kernel and both exit/accept decisions in the C++ parity tests.
+A network with random weights exercises BN folding, every kernel and both exit/accept decisions in
+the C++ parity tests. The default --out is config/models, which holds the shipped networks: they are
+replaced only with --force.
 """
 import argparse
 import os
@@ -53,7 +54,10 @@ def main(argv=None):
     ap.add_argument("--out", default="config/models")
     ap.add_argument("--seed", type=int, default=7)
     ap.add_argument("--no-peers", action="store_true", help="skip .tflite/.onnx")
+    ap.add_argument("--force", action="store_true", help="overwrite the shipped networks when --out holds them")
     args = ap.parse_args(argv)
+    from eeball.training.shipped import refuse_unless_forced
+    refuse_unless_forced(Path(args.out), args.force, "eeball-make-random-model")
     import keras
     from eeball.nn import export, model as M
     keras.utils.set_random_seed(args.seed)

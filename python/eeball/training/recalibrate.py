@@ -42,6 +42,7 @@ def main(argv=None):
     ap.add_argument("--dataset", required=True, help="dataset folder holding the calibration split")
     ap.add_argument("--split", default="val", help="split of --dataset to calibrate on (default: val)")
     ap.add_argument("--out", required=True, help="folder for the recalibrated copy (must not be --model)")
+    ap.add_argument("--force", action="store_true", help="let --out overwrite the shipped networks")
     ap.add_argument("--max-recall-cost", type=float, default=0.3, help="recall points the exit may cost")
     ap.add_argument("--accept", type=float, help="keep this acceptance threshold (0 < T < 1); only the exit is chosen")
     ap.add_argument("--json", action="store_true")
@@ -54,6 +55,8 @@ def main(argv=None):
         sys.exit(f"{model}: needs ball_stage1.eenn, ball_stage2.eenn and ball_ee_cnn.keras")
     if out.resolve() == model.resolve():
         sys.exit("--out must be a new folder: the model's own files are kept as they are")
+    from eeball.training.shipped import refuse_unless_forced
+    refuse_unless_forced(out, a.force, "eeball-calibrate")
     if not list(Path(a.dataset).glob(f"{a.split}-*.npz")):
         sys.exit(f"{a.dataset}: no '{a.split}' split")
     d = D.load_split(Path(a.dataset), a.split)

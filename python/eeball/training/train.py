@@ -195,6 +195,7 @@ def main(argv=None):
     ap.add_argument("--out", default="data/run")
     ap.add_argument("--export", help="export the trained EE-CNN to this folder (e.g. config/models)")
     ap.add_argument("--no-peers", action="store_true", help="export without .tflite/.onnx")
+    ap.add_argument("--force", action="store_true", help="let --export overwrite the shipped networks")
     ap.add_argument("--batch", type=int, default=512)
     ap.add_argument("--lr", type=float, default=3e-3)
     ap.add_argument("--exit-lr", type=float, default=3e-3)
@@ -235,13 +236,6 @@ def main(argv=None):
     ap.add_argument("--real-positive-repeat", type=int, default=1,
                     help="repeat every real ball candidate of the train split K times (the robot's own "
                          "positives, scarce beside the jittered ones; calibration is never repeated)")
-    ap.add_argument("--fp-weight", type=float, default=None,
-                    help="the CNN loss's weight of a false positive (a negative at confidence >= 0.5); default "
-                         "the paper's (loss.CNN_CELLS, 1000); other values are experiments (docs/training.md)")
-    ap.add_argument("--stage2-width", type=int, default=1,
-                    help="capacity experiment: filters of the blocks after the exit times K (eeball.nn.model); "
-                         "with --init the loaded CNN is embedded unchanged (widen_stage2). The C++ engine runs "
-                         "only K = 1, so K > 1 excludes --export")
     ap.add_argument("--seed", type=int, default=1)
     ap.add_argument("--progress", action="store_true", help="Keras progress bar even without a terminal")
     ap.add_argument("--quiet", action="store_true")
@@ -249,9 +243,9 @@ def main(argv=None):
     args = ap.parse_args(argv)
     if args.init and args.cnn:
         ap.error("--init and --cnn exclude each other (--cnn skips the phase --init starts)")
-    if args.stage2_width != 1 and (args.export or args.cnn):
-        ap.error("--stage2-width K > 1 is a Keras-only experiment: no --export (the engine runs the paper's "
-                 "network) and no --cnn")
+    if args.export:  # before hours of training, not after
+        from eeball.training.shipped import refuse_unless_forced
+        refuse_unless_forced(Path(args.export), args.force, "eeball-train --export")
     real_stdout = sys.stdout
     if args.json:  # Keras progress bars print to stdout: keep stdout for the one JSON line
         sys.stdout = sys.stderr
@@ -262,7 +256,7 @@ def main(argv=None):
     from eeball.training import augment as A, calibrate as C, dataset as D, loss as L
 
     keras.utils.set_random_seed(args.seed)
-    cnn_cells = dict(L.CNN_CELLS) if args.fp_weight is None else dict(L.CNN_CELLS, w_fp=args.fp_weight)
+    cnn_cells = dict(L.CNN_CELLS)
     t_start = time.time()
     out = Path(args.out)
     ckpt = out / "checkpoints"
@@ -293,13 +287,10 @@ def main(argv=None):
     else:
         if args.init:
             cnn = load_cnn(args.init)
-            if args.stage2_width != 1:
-                cnn = M.widen_stage2(cnn, args.stage2_width, seed=args.seed)
-                log(f"cnn: widened stage 2 x{args.stage2_width} ({cnn.count_params()} parameters, same function)")
             aug0 = full_aug_epoch  # the augmentation the loaded CNN ended with
             log(f"cnn: starting from {args.init}")
         else:
-            cnn = M.build_cnn(stage2_width=args.stage2_width)
+            cnn = M.build_cnn()
             w, b = cnn.get_layer("dense").get_weights()
             cnn.get_layer("dense").set_weights([w, np.array([0.0, 16.0, 16.0], np.float32)])  # start at the centre
             aug0 = 0
