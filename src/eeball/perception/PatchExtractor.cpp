@@ -3,7 +3,6 @@
 #include "eeball/perception/PatchKernels.h"
 
 #include <algorithm>
-#include <atomic>
 #include <cmath>
 #if defined(__SSE2__) || defined(_M_X64)
 #include <emmintrin.h>
@@ -16,13 +15,8 @@ namespace eeball
 {
 namespace
 {
-std::atomic<bool> gUseReference{false};
-
 int16_t fixedWeight(float w) { return static_cast<int16_t>(std::clamp<long>(std::lrint(w * 2048.f), -32768, 32767)); }
 }  // namespace
-
-void PatchExtractor::setUseReference(bool reference) { gUseReference.store(reference, std::memory_order_relaxed); }
-bool PatchExtractor::useReference() { return gUseReference.load(std::memory_order_relaxed); }
 
 const PatchExtractor::LinearTable& PatchExtractor::linearTable(int n)
 {
@@ -435,10 +429,7 @@ void PatchExtractor::cut(const Image& image, BallPatch& patch)
 {
   // the box is integer (boxes()): origin and side convert back exactly
   const int x0 = static_cast<int>(patch.originX), y0 = static_cast<int>(patch.originY), s = static_cast<int>(patch.size);
-  if(useReference())
-    extractBoxReference(image, x0, y0, s, patch);
-  else
-    extractBox(image, x0, y0, s, patch);
+  extractBox(image, x0, y0, s, patch);
 }
 
 std::vector<const char*> PatchExtractor::kernelSets()

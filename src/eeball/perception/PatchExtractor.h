@@ -9,8 +9,7 @@
 // extractBox samples the YUYV or NV12 image directly into the patch with integer arithmetic that
 // reproduces OpenCV's cv::resize (INTER_AREA at integer factors, INTER_LINEAR's fixed-point
 // weights) and cv::cvtColor(COLOR_YCrCb2RGB) bit for bit; extractBoxReference is the former
-// implementation (a box buffer plus those two OpenCV calls), kept for parity checks and A/B
-// benchmarks (setUseReference switches extract() to it, process-wide).
+// implementation (a box buffer plus those two OpenCV calls), kept as the parity checks' reference.
 #include <array>
 #include <cstdint>
 #include <vector>
@@ -51,10 +50,6 @@ public:
   void extractBox(const Image& image, int x0, int y0, int s, BallPatch& patch);
   /// The former implementation (box buffer, cv::resize, cv::cvtColor): the same bytes, slower.
   void extractBoxReference(const Image& image, int x0, int y0, int s, BallPatch& patch);
-
-  /// extract() uses extractBoxReference instead (all extractors of the process; benchmarks only).
-  static void setUseReference(bool reference);
-  static bool useReference();
 
   /// The kernel sets of extractBox (PatchKernels.h: row sampling, the enlarging path's horizontal
   /// pass, the YCrCb -> RGB rows) this machine runs: "scalar" first, then "ssse3", "avx2" where

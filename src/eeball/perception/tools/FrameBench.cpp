@@ -224,44 +224,26 @@ struct Variant
 {
   std::string level;
   std::string patchKernels;  ///< PatchExtractor's kernel set while this variant runs
-  bool reference = false;  ///< the former patch extraction
   std::unique_ptr<eeball::framework::ModuleManager> graphs[2];
   IncomingImage* incoming[2] = {nullptr, nullptr};
   const BallPercept* percept[2] = {nullptr, nullptr};
   const BallPatches* patches[2] = {nullptr, nullptr};
   const ImageStatus* status[2] = {nullptr, nullptr};
   CameraStats stats[2];
-  std::string name() const { return reference ? level + "/reference-patches" : level; }
+  std::string name() const { return level; }
 };
 
-bool samePercept(const BallPercept& a, const BallPercept& b)
-{
-  return a.seen == b.seen && a.status == b.status && a.positionInImage == b.positionInImage &&
-         a.radiusInImage == b.radiusInImage && a.confidence == b.confidence && a.candidates == b.candidates &&
-         a.candidatesTried == b.candidatesTried && a.earlyExits == b.earlyExits;
-}
-
-bool samePatches(const BallPatches& a, const BallPatches& b)
-{
-  if(a.patches.size() != b.patches.size())
-    return false;
-  for(size_t i = 0; i < a.patches.size(); ++i)  // pixels(i): the lazily cut ones too (after the timing)
-    if(a.pixels(i).rgb != b.pixels(i).rgb || a.patches[i].originX != b.patches[i].originX ||
-       a.patches[i].originY != b.patches[i].originY || a.patches[i].size != b.patches[i].size)
-      return false;
-  return true;
-}
 }  // namespace
 
 int main(int argc, char** argv)
 {
   std::string simDir, configFile = "config/perception.pose_in_image.modules.toml", levelsArg;
   long limit = -1, passes = 1;
-  bool jsonOut = false, ab = false, warm = false;
+  bool jsonOut = false, warm = false;
   namespace cl = eeball::commandline;
   cl::CommandLine cmd("frame_bench", "Times the perception module graph per frame, image_t in, as the process runs it.",
                       "--sim DIR [--config FILE] [--levels LIST] [--limit N] [--passes N] [--cache cold|warm]\n"
-                      "                   [--ab] [--json] | --check-patches");
+                      "                   [--json] | --check-patches");
   CLI::App& app = cmd.app();
   auto* sim = app.add_option("--sim", simDir, "simulator output (eeball-simulate --out DIR): DIR/frames.jsonl, both cameras")
                   ->type_name("DIR");
@@ -282,9 +264,6 @@ int main(int argc, char** argv)
                  "timing: cold (default) flushed from every cache, as a camera's DMA buffer or a frame that waited "
                  "leaves them; warm: read once, as LCM's copy of a message it has just received leaves them")
       ->check(cl::oneOf({"cold", "warm"}))->type_name("MODE");
-  app.add_flag("--ab", ab,
-               "also run every level with the former patch extraction (PatchExtractor's reference path) and check "
-               "that percepts and patches are identical");
   app.add_flag("--json", jsonOut, "one JSON object on stdout instead of the table");
   bool onlyCheckPatches = false;
   auto* check = app.add_flag("--check-patches", onlyCheckPatches,
@@ -366,12 +345,10 @@ int main(int argc, char** argv)
     const toml::table base = eeball::framework::parseConfigFile(configFile);
     std::vector<std::unique_ptr<Variant>> variants;
     for(const std::string& level : levels)
-      for(int r = 0; r < (ab ? 2 : 1); ++r)
       {
         auto v = std::make_unique<Variant>();
         v->level = level;
         v->patchKernels = patchKernelsFor(level);
-        v->reference = r == 1;
         toml::table config = base;
         if(!config.contains("parameters"))
           config.insert("parameters", toml::table{});
@@ -397,7 +374,7 @@ int main(int argc, char** argv)
     // frame by frame: every variant (rotating order), then the reference conversion
     std::vector<double> reference;
     cv::Mat rgb;
-    long rejected = 0, perceptMismatches = 0, patchMismatches = 0, seen[2] = {0, 0}, processed[2] = {0, 0};
+    long rejected = 0, seen[2] = {0, 0}, processed[2] = {0, 0};
     if(passes < 1)
       throw std::runtime_error("--passes must be at least 1");
     for(size_t step = 0; step < static_cast<size_t>(passes) * messages.size(); ++step)
@@ -420,13 +397,11 @@ int main(int argc, char** argv)
         Variant& v = *variants[(f + k) % variants.size()];
         *v.incoming[m.camera] = IncomingImage{m.bytes.data(), m.bytes.size(),
                                               m.camera ? CameraId::bottom : CameraId::top, 0};
-        eeball::PatchExtractor::setUseReference(v.reference);
         eeball::PatchExtractor::setKernelSet(v.patchKernels.c_str());
         prepare(warm, m.bytes.data(), m.bytes.size());
         const auto t0 = Clock::now();
         v.graphs[m.camera]->runFrame();
         const auto t1 = Clock::now();
-        eeball::PatchExtractor::setUseReference(false);
         if(!v.status[m.camera]->accepted)
         {
           ++rejected;
@@ -439,15 +414,6 @@ int main(int argc, char** argv)
           s.order = timing.moduleNames;
         for(size_t i = 0; i < timing.moduleNames.size(); ++i)
           s.modules[timing.moduleNames[i]].push_back(timing.moduleMicros[i]);
-      }
-      // identical results: each level's reference-patch twin
-      for(size_t k = 0; ab && k + 1 < variants.size(); k += 2)
-      {
-        const Variant &a = *variants[k], &b = *variants[k + 1];
-        if(a.percept[m.camera] && !samePercept(*a.percept[m.camera], *b.percept[m.camera]))
-          ++perceptMismatches;
-        if(a.patches[m.camera] && !samePatches(*a.patches[m.camera], *b.patches[m.camera]))
-          ++patchMismatches;
       }
       if(pass == 0 && variants[0]->percept[m.camera] && variants[0]->status[m.camera]->accepted)
       {
@@ -476,9 +442,7 @@ int main(int argc, char** argv)
                 {"balls_seen_bottom", seen[1]},
                 {"rejected", rejected},
                 {"config", configFile}};
-    if(ab)
-      out["ab"] = {{"percept_mismatches", perceptMismatches}, {"patch_mismatches", patchMismatches}};
-    json lv = json::object(), refLv = json::object();
+    json lv = json::object();
     for(const auto& v : variants)
     {
       json cams = json::object();
@@ -495,16 +459,14 @@ int main(int argc, char** argv)
                                       {"module_order", s.order}};
       }
       cams["patch_kernels"] = v->patchKernels;
-      (v->reference ? refLv : lv)[v->level] = cams;
+      lv[v->level] = cams;
     }
     out["levels"] = lv;
-    if(ab)
-      out["levels_reference_patches"] = refLv;
 
     if(jsonOut)
     {
       std::cout << out.dump(2) << "\n";
-      return perceptMismatches || patchMismatches ? 1 : 0;
+      return 0;
     }
     std::printf("frames: %zu messages (%ld top, %ld bottom processed), reference cvtColor(YUYV->RGB) 640x480: %.1f us median\n",
                 messages.size(), processed[0], processed[1], median(reference));
@@ -519,9 +481,7 @@ int main(int argc, char** argv)
           std::printf(" %s %.1f", name.c_str(), median(s.modules.at(name)));
         std::printf("\n");
       }
-    if(ab)
-      std::printf("A/B check: %ld percept mismatches, %ld patch mismatches\n", perceptMismatches, patchMismatches);
-    return perceptMismatches || patchMismatches ? 1 : 0;
+    return 0;
   }
   catch(const std::exception& e)
   {
