@@ -53,7 +53,7 @@ def render(seed: int, frames: int) -> Path:
     exe = Path(sys.executable).with_name("eeball-simulate")
     cmd = [str(exe) if exe.exists() else "eeball-simulate", "--seed", str(seed), "--frames", str(frames),
            "--out", str(tmp), "--quiet"]
-    subprocess.run(cmd, check=True)
+    subprocess.run(cmd, check=True, stdout=sys.stderr)  # stdout holds only this tool's table or JSON
     tmp.rename(out)
     return out
 
