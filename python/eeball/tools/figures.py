@@ -190,6 +190,11 @@ def run_step(step: Step, root: Path, log) -> tuple[dict | None, dict]:
     log(f"[{step.name}] {' '.join(step.command)}")
     r = subprocess.run([_exe(step.command[0]), *step.command[1:]], cwd=root, capture_output=True, text=True)
     info = {"seconds": round(time.time() - t0), "returncode": r.returncode}
+    # the step's whole output, for what figures.json does not hold (git-ignored)
+    raw = root / "data" / "figures" / f"{step.name}.json"
+    raw.parent.mkdir(parents=True, exist_ok=True)
+    raw.write_text(r.stdout)
+    info["output"] = str(raw.relative_to(root))
     try:
         res = json.loads(r.stdout)
     except json.JSONDecodeError:
@@ -198,9 +203,14 @@ def run_step(step: Step, root: Path, log) -> tuple[dict | None, dict]:
     return res, info
 
 
+def command_line(step: Step) -> str:
+    """The step's commands as one shell line (preparation first)."""
+    return " && ".join(" ".join(shlex.quote(a) for a in c) for c in [*step.prepare, step.command])
+
+
 def figures_of(step: Step, res: dict | None, info: dict, when: str, commit: str, cpu: str) -> list[dict]:
     out = []
-    command = " ".join(shlex.quote(a) for c in [*step.prepare, step.command] for a in (c + ["&&"]))[:-3].strip()
+    command = command_line(step)
     for f in FIGURES:
         if f.step != step.name:
             continue
