@@ -55,7 +55,10 @@ B=$(cd / && "$WORK/prefix/bin/camera_matrix" --robot nao-b --state "$WORK/state.
 grep "param maxStateAgeUs = 25000 .*set in $DATA/robots/nao-b/perception.modules.toml:2:17" "$WORK/graph_b.txt"
 
 stage "NAO V6 build under ASan + UBSan (build-nao-asan/: cmake/nao-v6.cmake, Silvermont, CNN levels scalar + sse42, -O1 -g1) and the whole ctest suite on it, build.no_avx included"
-BUILD_DIR=build-nao-asan CMAKE_ARGS="--toolchain cmake/nao-v6.cmake -DEEBALL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo" \
+# The ROS 2 bridge is left out here: the NAO speaks LCM only, and the DDS libraries (not built with the
+# sanitizers) hold allocations past exit that LeakSanitizer would report as the project's; the bridge's
+# decoding is fuzzed under ASan in build-fuzz/, its tests run in build/.
+BUILD_DIR=build-nao-asan CMAKE_ARGS="--toolchain cmake/nao-v6.cmake -DEEBALL_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo -DEEBALL_ROS2=OFF -DEEBALL_ROS2_FASTDDS=OFF" \
   ./scripts/setup.sh
 ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
   ctest --test-dir build-nao-asan --output-on-failure -j"$(nproc)"
