@@ -53,7 +53,10 @@ def test_soak_counts_every_malformed_message():
     # malformed ones that arrived were rejected (none processed as a frame)
     assert s["unaccounted"] == 0, s
     lost = s["lost_before_process"]
-    assert 50 - lost <= s["malformed_rejected"] <= 50, s
+    # a malformed message that arrived was rejected, or dropped from the full frame queue before it was
+    # decoded (the queue holds raw messages); none was processed as a frame
+    assert 50 - lost - s["frames_dropped"] <= s["malformed_rejected"] <= 50, s
+    assert s["frames_processed"] <= 200, s
     assert s["frames_processed"] > 0 and s["frames_processed"] + s["frames_dropped"] >= 200 - lost, s
     assert sum(s["reject_reasons"].values()) == s["malformed_rejected"], s
 
