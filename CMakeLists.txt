@@ -17,6 +17,13 @@ option(EEBALL_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
 option(EEBALL_BUILD_TESTS "Build the ctest suite" ON)
 option(EEBALL_ROS2 "Build the ROS 2 bridge on Cyclone DDS (cyclonedds-dev, cyclonedds-tools; docs/ros2.md)" ON)
 option(EEBALL_ROS2_FASTDDS "Build the Fast DDS peer ros2_cdr_pipe (libfastrtps-dev; docs/ros2.md)" ON)
+# a sanitized or cross-compiled extension cannot be imported by the build machine's Python
+if(EEBALL_SANITIZE OR CMAKE_CROSSCOMPILING)
+  set(_eeball_python_default OFF)
+else()
+  set(_eeball_python_default ON)
+endif()
+option(EEBALL_PYTHON "Build the Python bindings eeball.native (src/eeball/python)" ${_eeball_python_default})
 
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
@@ -137,6 +144,9 @@ foreach(dir framework commandline representations image kinematics cnn infrastru
            processes camera ros2)
   add_subdirectory(src/eeball/${dir})
 endforeach()
+if(EEBALL_PYTHON)
+  add_subdirectory(src/eeball/python)
+endif()
 
 # ---------------------------------------------------------------------------
 # Install: headers, configs and models, the CMake package

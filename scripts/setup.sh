@@ -18,13 +18,15 @@ log() { printf '[setup] %s\n' "$*"; }
 # --- 1. System packages: only what is missing -------------------------------
 APT_PACKAGES=(cmake ninja-build g++ pkg-config libopencv-dev libeigen3-dev libglib2.0-0
               libglib2.0-dev libtomlplusplus-dev nlohmann-json3-dev libcli11-dev default-jdk-headless
-              iproute2 util-linux clang libclang-rt-14-dev python3-venv
+              iproute2 util-linux clang libclang-rt-14-dev python3-venv python3-dev
               cyclonedds-dev cyclonedds-tools libfastrtps-dev)   # the ROS 2 bridge and its Fast DDS peer
 missing=()
 for p in "${APT_PACKAGES[@]}"; do
   # A JDK or a Python venv module that came with the machine (not from apt) is fine too.
   [ "$p" = default-jdk-headless ] && command -v javac >/dev/null 2>&1 && continue
   [ "$p" = python3-venv ] && python3 -m venv --help >/dev/null 2>&1 && continue
+  # the Python headers eeball.native is built against: those of the python3 that makes .venv
+  [ "$p" = python3-dev ] && python3 -c 'import os, sysconfig, sys; sys.exit(not os.path.isfile(os.path.join(sysconfig.get_paths()["include"], "Python.h")))' 2>/dev/null && continue
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
 done
 if [ ${#missing[@]} -gt 0 ]; then

@@ -37,6 +37,18 @@ leftovers=$(find "$WORK/prefix" \( -name 'test_vectors*' -o -name 'records' -o -
 if [ -n "$leftovers" ]; then
   echo "install: the prefix holds files that are not for a robot:" >&2; echo "$leftovers" >&2; exit 1
 fi
+# the installed Python package with its bindings (eeball.native) imports away from the checkout
+REPO=$PWD
+PYDIR=$(.venv/bin/python -c 'import sys; print("lib/python%d.%d/site-packages" % sys.version_info[:2])')
+(cd / && PYTHONPATH="$WORK/prefix/$PYDIR" "$REPO/.venv/bin/python" - "$WORK/prefix" <<'EOF'
+import sys
+import numpy as np
+from eeball import native
+assert native.extension_file.startswith(sys.argv[1]), native.extension_file
+net = native.network(sys.argv[1] + "/share/eeball/config/models")
+print("installed eeball.native:", native.extension_file, net.level, net.infer(np.zeros((2, 32, 32, 3), np.uint8))[1])
+EOF
+)
 # an installed process runs from anywhere with the installed config and models
 (cd / && "$WORK/prefix/bin/perception" --print-graph > "$WORK/graph.txt")
 grep "module graph from $WORK/prefix/share/eeball/config/" "$WORK/graph.txt"

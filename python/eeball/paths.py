@@ -42,6 +42,20 @@ def bin_dir() -> Path:
     return build_dir() / "bin"
 
 
+class NotBuilt(RuntimeError):
+    """A program of the build is missing."""
+
+
+def binary(name: str) -> Path:
+    """The built program ``name`` in ``bin_dir()``: the one place the Python package looks for the
+    C++ programs (another build folder: ``$EEBALL_BUILD_DIR``). NotBuilt says how to build it."""
+    path = bin_dir() / name
+    if not path.is_file():
+        raise NotBuilt(f"{path} not built: run ./scripts/setup.sh (or: ninja -C {build_dir()} {name}; "
+                       f"another build folder: EEBALL_BUILD_DIR)")
+    return path
+
+
 def data_root() -> Path:
     """The folder holding ``config/``: ``$EEBALL_DATA_DIR`` (the C++ processes read the same
     variable), else the root."""

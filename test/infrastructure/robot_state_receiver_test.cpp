@@ -1,6 +1,6 @@
 // RobotStateReceiver: robot_state_t off the wire without trusting its bytes (wrong size,
-// fingerprint, support foot: counted and dropped), NaN states kept for the provider to reject,
-// time order, a publisher restart, and the snapshot the processing thread copies.
+// fingerprint, support foot, implausible time or odometry: counted and dropped), NaN states kept for
+// the provider to reject, time order, a publisher restart, and the snapshot the processing thread copies.
 #include <cmath>
 #include <limits>
 #include <map>
@@ -120,14 +120,27 @@ void testOrderAndRestart()
   CHECK(snap.version != v);
   CHECK(snap.states.size() == 4);
   CHECK(snap.states.front().utime == 1'010'000 && snap.states.back().utime == 1'040'000);
-  // the publisher restarts with a clock 5 s back: its old states are dropped, the new ones kept
-  CHECK(push(r, encode(message(1'040'000 - 5'000'000))) == RobotStateReceiver::Result::ok);
+  // the publisher restarts with a clock 1.02 s back: its old states are dropped, the new ones kept
+  CHECK(push(r, encode(message(20'000))) == RobotStateReceiver::Result::ok);
   r.snapshot(snap);
   CHECK(snap.states.size() == 1);
-  CHECK(snap.states[0].utime == 1'040'000 - 5'000'000);
-  // extreme utimes do not overflow anything
+  CHECK(snap.states[0].utime == 20'000);
+  // extreme utimes do not overflow anything; a time <= 0 is implausible (counted, dropped)
   CHECK(push(r, encode(message(std::numeric_limits<int64_t>::max()))) == RobotStateReceiver::Result::ok);
-  CHECK(push(r, encode(message(std::numeric_limits<int64_t>::min()))) == RobotStateReceiver::Result::ok);
+  const int64_t before = r.rejected();
+  std::string detail;
+  for(int64_t t : {int64_t(0), int64_t(-5'000'000), std::numeric_limits<int64_t>::min()})
+  {
+    const std::vector<uint8_t> b = encode(message(t));
+    CHECK(r.push(b.data(), b.size(), &detail) == RobotStateReceiver::Result::implausible);
+    CHECK(detail.find("utime") != std::string::npos);
+  }
+  spl::robot_state_t far = message(std::numeric_limits<int64_t>::max());
+  far.odometry_x = 2e4;  // 20 km: a broken counter
+  CHECK(push(r, encode(far)) == RobotStateReceiver::Result::implausible);
+  CHECK(r.rejected() == before + 4);
+  r.snapshot(snap);
+  CHECK(snap.states.size() == 1 && snap.states[0].utime == std::numeric_limits<int64_t>::max());
 }
 } // namespace
 

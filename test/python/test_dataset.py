@@ -1,44 +1,10 @@
-"""eeball.training.dataset, calibrate, metrics: labels, shard IO, the Python replica of the
-C++ patch extractor (bit-exact against extract_candidates when it is built) and the thresholds."""
-import json
-import subprocess
+"""eeball.training.dataset, calibrate, metrics: labels, shard IO and the thresholds (the patch cut:
+test_native.py)."""
 
-import cv2
 import numpy as np
 import pytest
 
 from eeball.training import calibrate as C, dataset as D, metrics as MET
-from eeball.training.build_dataset import locate_extractor
-
-
-def test_lround_and_box_follow_the_cpp_rounding():
-    assert [D.lround(v) for v in (2.5, -2.5, 1.49, -0.5, 0.0)] == [3, -3, 1, -1, 0]
-    # side = round(2 * 1.5 * r) clamped to >= 6, origin = round(centre - side / 2)
-    assert D.box_for(100.0, 50.0, 10.0) == (85, 35, 30)
-    assert D.box_for(10.2, 10.2, 1.0) == (7, 7, 6)
-    assert D.box_for(-3.0, 4.0, 5.0) == (-11, -4, 15)
-
-
-def test_extract_box_fills_outside_and_resamples_to_32():
-    img = np.zeros((40, 60, 3), np.uint8)
-    img[:, :, 1] = 200
-    ycc = D.robot_ycrcb(img[..., ::-1].copy())
-    p = D.extract_box(ycc, -32, -32, 64)
-    assert p.shape == (32, 32, 3)
-    assert (np.abs(p[:15, :15].astype(int) - 128) <= 1).all()        # outside: neutral grey
-    assert (np.abs(p[17:, 17:, 1].astype(int) - 200) <= 2).all()
-    q = D.extract_box(ycc, 5, 5, 32)
-    assert (np.abs(q[..., 1].astype(int) - 200) <= 2).all()
-
-
-def test_robot_rgb_shares_chroma_within_pixel_pairs():
-    rng = np.random.default_rng(0)
-    bgr = rng.integers(90, 170, (8, 16, 3), dtype=np.uint8)  # no clipping in YUV -> RGB
-    rgb = D.robot_rgb(bgr)
-    yuv = cv2.cvtColor(rgb, cv2.COLOR_RGB2YUV).astype(int)
-    assert np.abs(yuv[:, 0::2, 1:] - yuv[:, 1::2, 1:]).max() <= 3   # up to RGB rounding/clipping
-    flat = np.full((4, 4, 3), (40, 160, 90), np.uint8)
-    assert np.abs(D.robot_rgb(flat).astype(int) - flat[..., ::-1]).max() <= 1
 
 
 def test_label_patch_in_patch_coordinates():
@@ -76,30 +42,6 @@ def test_shards_round_trip_with_the_schema(tmp_path):
     t = D.model_targets(e)
     assert t.shape == (7, 5) and t[:3, 0].tolist() == [1, 1, 1]
     assert D.class_table(e)["ball_share"] == pytest.approx(3 / 7)
-
-
-@pytest.mark.skipif(locate_extractor() is None, reason="extract_candidates is not built")
-def test_python_patches_are_bit_exact_with_the_cpp_extractor(tmp_path):
-    from eeball import sim
-    lines = []
-    (tmp_path / "images").mkdir()
-    for f in range(6):
-        rgb, fields, gt = sim.render_frame(5, f // 2, f % 2)
-        name = f"images/{f}.png"
-        cv2.imwrite(str(tmp_path / name), cv2.cvtColor(rgb, cv2.COLOR_RGB2BGR))
-        lines.append(json.dumps({"file": name, "frame_id": f, "utime": 0, **fields, "ground_truth": gt}))
-    (tmp_path / "frames.jsonl").write_text("\n".join(lines) + "\n")
-    subprocess.run([str(locate_extractor()), "--sim", str(tmp_path), "--out", str(tmp_path / "c"), "--quiet"], check=True)
-    patches = np.fromfile(tmp_path / "c" / "patches.u8", np.uint8).reshape(-1, 32, 32, 3)
-    n = 0
-    for line in (tmp_path / "c" / "candidates.jsonl").read_text().splitlines():
-        fr = json.loads(line)
-        img = D.robot_ycrcb(cv2.imread(fr["file"]))
-        for c in fr["candidates"]:
-            assert D.box_for(c["x"], c["y"], c["radius"]) == tuple(int(v) for v in c["box"])
-            assert np.array_equal(D.extract_box(img, *(int(v) for v in c["box"])), patches[c["patch"]])
-            n += 1
-    assert n > 0
 
 
 def test_acceptance_threshold_is_the_lowest_without_false_positives():

@@ -1,6 +1,6 @@
 """Smoke run of the whole training pipeline (CI): a tiny simulated dataset through the C++
 candidate generator, one CNN epoch, one exit epoch, threshold calibration, export to the engine
-files, evaluation, and (build/bin/cnn_infer) C++-vs-Keras parity.
+files, evaluation, and (eeball.native) C++-vs-Keras parity.
 The full training is not run here (docs/training.md)."""
 import json
 import os
@@ -12,7 +12,6 @@ import numpy as np
 import pytest
 
 from eeball import paths
-from eeball.training.build_dataset import locate_extractor
 
 ROOT = paths.root()
 PY = sys.executable
@@ -29,12 +28,10 @@ def run(args, **kw):
 @pytest.fixture(scope="module")
 def pipeline(tmp_path_factory):
     """dataset -> train (1 + 1 epochs) -> export; shared by the tests below."""
-    if locate_extractor() is None:
-        pytest.skip("extract_candidates is not built (needed for the dataset)")
     tmp_path = tmp_path_factory.mktemp("smoke")
     ds, run_dir, models = tmp_path / "ds", tmp_path / "run", tmp_path / "models"
     out = json.loads(run(["-m", "eeball.training.build_dataset", "--frames", "40", "--seed", "901", "--out", str(ds),
-                          "--json", "--quiet", "--workers", "1", "--extractor", str(locate_extractor())]))
+                          "--json", "--quiet", "--workers", "1"]))
     for split in ("train", "calib", "val"):
         assert out["splits"][split]["total"] > 0
     assert 0.3 < out["training_frames"]["ball_share"] < 0.5
@@ -72,8 +69,6 @@ def test_pipeline_smoke(pipeline):
 
 def test_engine_parity_on_the_exported_model(pipeline):
     from eeball.evaluation import evaluate as EV
-    if EV.engine_binary(build=False) is None:
-        pytest.fail("build/bin/cnn_infer is not built: run ./scripts/setup.sh")
     from eeball.training import dataset as D
     models = pipeline["models"]
     x = D.load_split(pipeline["ds"], "val")["patches"]
@@ -98,7 +93,7 @@ def test_mining_then_fine_tuning(pipeline):
     assert used.returncode != 0 and "already used" in used.stderr  # 902 = the smoke set's validation seed
     info = json.loads(run(["-m", "eeball.training.mine_patches", "--dataset", str(ds), "--model", str(models), "--frames", "16",
                            "--seed", "951", "--negatives", "40", "--out", str(mined), "--json", "--quiet",
-                           "--workers", "1", "--extractor", str(locate_extractor())]))
+                           "--workers", "1"]))
     assert info["negatives_kept"] == min(40, info["negatives_scored"]) > 0
     m = D.load_split(mined, "train-mined951")
     neg = m["label"] == 0
@@ -129,8 +124,7 @@ def test_recalibration_on_a_stand_alone_split(pipeline):
     tmp, models = pipeline["tmp"], pipeline["models"]
     cal, out = tmp / "cal", tmp / "recal"
     b = json.loads(run(["-m", "eeball.training.build_dataset", "--only-val", "--val-frames", "16", "--seed", "960",
-                        "--out", str(cal), "--json", "--quiet", "--workers", "1", "--extractor",
-                        str(locate_extractor())]))
+                        "--out", str(cal), "--json", "--quiet", "--workers", "1"]))
     assert list(b["splits"]) == ["val"] and b["splits"]["val"]["seed"] == 961
     before = {f.name: f.read_bytes() for f in models.iterdir() if f.is_file()}
     refused = subprocess.run([PY, "-m", "eeball.training.recalibrate", "--model", str(models), "--dataset", str(cal),

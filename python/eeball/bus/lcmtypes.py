@@ -9,8 +9,6 @@ from __future__ import annotations
 
 import importlib
 
-DEFAULT_LCM_URL = "udpm://239.255.76.67:7667?ttl=0"
-
 _spl = None
 
 

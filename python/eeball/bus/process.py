@@ -9,11 +9,7 @@ from pathlib import Path
 from eeball import paths
 
 
-def binary(name: str) -> Path:
-    path = paths.bin_dir() / name
-    if not path.exists():
-        raise RuntimeError(f"{path} not built: run ./scripts/setup.sh")
-    return path
+binary = paths.binary  # the built program of that name (NotBuilt, a RuntimeError, when it is not)
 
 
 class Process:

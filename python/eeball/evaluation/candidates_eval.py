@@ -2,8 +2,8 @@
 """Measure the scan-line ball candidates on simulator frames.
 
 Renders ``--frames N`` scenes of seed ``--seed S`` (top and bottom camera each,
-so 2N images), runs ``build/bin/extract_candidates`` on them (the C++ module
-code; nothing is re-implemented here) and reports
+so 2N images), runs the perception process's candidate modules on them (the C++
+module code through eeball.native; nothing is re-implemented here) and reports
 
 * candidate recall: the share of balls at least 25 % visible (ground truth
   ``visible_fraction`` >= 0.25: inside the image and not hidden) and at least
@@ -34,7 +34,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
-from eeball import paths
+from eeball.native import frames as NF
 
 DEFAULT_SEED = 7
 TUNING_SEEDS = (101, 102, 103)
@@ -81,15 +81,6 @@ def render(seed: int, frames: int, out: Path, jobs: int) -> None:
     with open(out / "frames.jsonl", "w") as f:
         for _, _, line in lines:
             f.write(line + "\n")
-
-
-def find_binary() -> Path:
-    cands = [paths.bin_dir() / "extract_candidates", paths.root() / "build" / "bin" / "extract_candidates",
-             paths.root() / "build-cand" / "bin" / "extract_candidates"]
-    for c in cands:
-        if c.exists():
-            return c
-    raise SystemExit("candidates_eval: extract_candidates not found (build first: ./scripts/setup.sh)")
 
 
 def pct(values, p):
@@ -199,13 +190,12 @@ def main(argv=None) -> int:
     ap.add_argument("--json", action="store_true", help="one JSON object on stdout")
     ap.add_argument("--keep", type=Path, help="render into / reuse this folder and keep it")
     ap.add_argument("--config", type=Path, help="TOML with [parameters.<Module>] (default: code defaults)")
-    ap.add_argument("--repeat", type=int, default=3, help="runs per image; the fastest is timed")
+    ap.add_argument("--repeat", type=int, default=3, help="runs per image; each module's median run is timed")
     ap.add_argument("--jobs", type=int, default=2, help="render processes")
     args = ap.parse_args(argv)
     if args.seed in TUNING_SEEDS:
         print(f"candidates_eval: warning: seed {args.seed} is a tuning seed", file=sys.stderr)
 
-    binary = find_binary()
     tmp = None
     if args.keep:
         data = args.keep
@@ -222,18 +212,13 @@ def main(argv=None) -> int:
             render(args.seed, args.frames, data, max(1, args.jobs))
             meta.write_text(json.dumps({"seed": args.seed, "frames": args.frames}))
         t1 = time.time()
-        out = data / "candidates"
-        cmd = [str(binary), "--sim", str(data), "--out", str(out), "--no-patches", "--json",
-               "--repeat", str(max(1, args.repeat))]
-        if args.config:
-            cmd += ["--config", str(args.config)]
-        r = subprocess.run(["taskset", "-c", "0", *cmd] if shutil.which("taskset") else cmd,
-                           capture_output=True, text=True)
-        if r.returncode != 0:
-            print(r.stderr, file=sys.stderr)
-            return 1
-        with open(out / "candidates.jsonl") as f:
-            frames = [json.loads(line) for line in f if line.strip()]
+        # the candidate modules on one core (as on the robot: one core per camera process)
+        cpus = os.sched_getaffinity(0)
+        os.sched_setaffinity(0, {min(cpus)})
+        try:
+            frames, _, _ = NF.candidates_of_folder(data, config=args.config, repeat=max(1, args.repeat))
+        finally:
+            os.sched_setaffinity(0, cpus)
         res = {"seed": args.seed, "frames": args.frames, **evaluate(frames),
                "render_s": round(t1 - t0, 1), "extract_s": round(time.time() - t1, 1)}
     finally:

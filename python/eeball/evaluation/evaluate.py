@@ -7,7 +7,7 @@
 --model: a folder with ball_stage1.eenn + ball_stage2.eenn (engine backend; their metadata hold
 the exit and acceptance thresholds) and ball_ee_cnn.keras (keras backend, thresholds read from
 the .eenn files, else thresholds.json). Default backend: the C++ engine (the robot's code) through
-build/bin/cnn_infer (the engine's cnn_infer tool, built by ./scripts/setup.sh).
+its Python bindings (eeball.native, built by ./scripts/setup.sh).
 Tables for "training" (train + calib splits: all training frames) and "validation" (val split):
 TP, FP, TN, FN, precision, recall for the CNN alone and for the EE-CNN, number and share of early
 exits, centre error (Euclidean, px, on true positives), expected mean time per patch from the
@@ -21,9 +21,7 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
 os.environ.setdefault("TF_CPP_MIN_LOG_LEVEL", "2")
@@ -32,16 +30,6 @@ import numpy as np  # noqa: E402
 
 from eeball import paths  # noqa: E402
 from eeball.training import calibrate as C, dataset as D, metrics as MET  # noqa: E402
-
-
-def engine_binary(build: bool = True) -> Path | None:
-    """build/bin/cnn_infer (batch inference of the C++ engine), or $EEBALL_ENGINE_INFER."""
-    exe = Path(os.environ.get("EEBALL_ENGINE_INFER", paths.bin_dir() / "cnn_infer"))
-    if exe.is_file():
-        return exe
-    if build:
-        sys.exit(f"{exe} not built: run ./scripts/setup.sh, or use --backend keras")
-    return None
 
 
 def has_engine_files(model_dir: Path) -> bool:
@@ -58,19 +46,18 @@ def thresholds_of(model_dir: Path) -> tuple[float, float]:
     return float(t["exit_threshold"]), float(t["accept_threshold"])
 
 
-def infer_engine(model_dir: Path, patches: np.ndarray, repeat: int = 1, level: str | None = None):
-    """-> (exit_conf [N], out [N, 3], timing dict) from the C++ engine."""
-    exe = engine_binary()
-    with tempfile.TemporaryDirectory() as tmp:
-        pin, pout = Path(tmp) / "p.u8", Path(tmp) / "o.f32"
-        np.ascontiguousarray(patches, np.uint8).tofile(pin)
-        cmd = [str(exe), str(model_dir / "ball_stage1.eenn"), str(model_dir / "ball_stage2.eenn"), str(pin), str(pout),
-               "--repeat", str(repeat)] + (["--level", level] if level else [])
-        r = subprocess.run(cmd, capture_output=True, text=True)
-        if r.returncode != 0:
-            sys.exit(f"cnn_infer failed: {r.stderr.strip()}")
-        o = np.fromfile(pout, np.float32).reshape(-1, 4)
-        return o[:, 0], o[:, 1:4], json.loads(r.stdout.strip().splitlines()[-1])
+def infer_engine(model_dir: Path, patches: np.ndarray, repeat: int = 1, level: str | None = None,
+                 timing: bool = False):
+    """-> (exit_conf [N], out [N, 3] = confidence, x, y, info dict) from the C++ engine (eeball.native);
+    stage 2 runs on every patch. info: n, level, thresholds; with timing, also the mean microseconds
+    per patch of stage1, stage2 and full (the median of `repeat` passes)."""
+    from eeball import native
+    net = native.network(model_dir, level)
+    e, conf, centre = net.infer(patches)
+    info = (net.time_stages(patches, repeat) if timing else
+            {"n": len(e), "level": net.level, "exit_threshold": net.exit_threshold,
+             "accept_threshold": net.accept_threshold})
+    return e, np.column_stack([conf, centre]), info
 
 
 def infer_keras(model_dir_or_file: Path, patches: np.ndarray):
@@ -323,13 +310,12 @@ def main(argv=None):
         if a.backend == "engine":
             e, out, _ = infer_engine(model, d["patches"])
             # stage times: the median of --repeat passes over 4,000 patches (never the fastest)
-            timing = timing or infer_engine(model, d["patches"][:4000], repeat=a.repeat)[2]
+            timing = timing or infer_engine(model, d["patches"][:4000], repeat=a.repeat, timing=True)[2]
         else:
             e, out = infer_keras(model, d["patches"])
             if timing is None:
-                exe = engine_binary(build=False)
-                timing = (infer_engine(model, d["patches"][:4000], repeat=a.repeat)[2]
-                          if exe and has_engine_files(model) else keras_timing(model))
+                timing = (infer_engine(model, d["patches"][:4000], repeat=a.repeat, timing=True)[2]
+                          if has_engine_files(model) else keras_timing(model))
         looked = None
         if a.mirror_gate is not None:
             om = (infer_engine(model, mirrored(d["patches"]))[1] if a.backend == "engine"

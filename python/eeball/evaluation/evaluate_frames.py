@@ -196,10 +196,10 @@ def render(seed: int, frames: int, out: Path, workers: int, fmt: str = "yuyv") -
 
 
 def find_binary() -> Path:
-    b = paths.bin_dir() / "run_perception"
-    if not b.exists():
-        raise SystemExit(f"evaluate_frames: {b} not found (build first, or set EEBALL_BUILD_DIR)")
-    return b
+    try:
+        return paths.binary("run_perception")
+    except paths.NotBuilt as e:
+        raise SystemExit(f"evaluate_frames: {e}") from None
 
 
 def model_files(models: Path) -> dict:

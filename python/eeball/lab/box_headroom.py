@@ -1,8 +1,8 @@
 """eeball-lab-box-headroom: is it the candidate box or the network that misses a ball?
 
 For every counted ball (the frame rule of eeball.evaluation.matching) of simulator frames it takes
-the robot's candidates (extract_candidates: the perception modules), scores their patches with the
-shipped networks (cnn_infer), keeps the best candidate whose box holds the ball's centre, and scores
+the robot's candidates (the perception modules through eeball.native), scores their patches with the
+shipped networks (the C++ engine), keeps the best candidate whose box holds the ball's centre, and scores
 the same ball again in boxes a perfect candidate stage would give: centred on the true centre with
 the candidate's side, and with the side of the true radius. The difference in accepted balls is what
 better boxes could buy at most; what stays rejected in a perfect box is the network's part. Also
@@ -20,9 +20,7 @@ import argparse
 import functools
 import json
 import platform
-import subprocess
 import sys
-import tempfile
 from pathlib import Path
 
 import numpy as np
@@ -91,34 +89,27 @@ def summarise(balls: list[dict]) -> dict:
 
 
 def infer(models: Path, patches: np.ndarray) -> np.ndarray:
-    """The C++ engine's rows [exit confidence, confidence, x, y] (eeball-evaluate's call of cnn_infer)."""
+    """The C++ engine's rows [exit confidence, confidence, x, y] (eeball-evaluate's infer_engine)."""
     exit_conf, out, _ = EV.infer_engine(models, patches)
     return np.column_stack([exit_conf, out])
 
 
 def run(seed: int, frames: int, models: Path, workers: int, sim_dir: Path | None = None) -> dict:
-    import cv2
-    from eeball.training import build_dataset
-    from eeball.training import dataset as D
+    from eeball import native
+    from eeball.native import frames as NF
 
     data = sim_dir or ef.cache_dir(seed)
     ef.render(seed, frames, data, workers)
     with open(data / "frames.jsonl") as f:
         truth = [json.loads(line) for line in f if line.strip()][:2 * frames]
-    with tempfile.TemporaryDirectory(prefix="box_headroom_") as tmp:
-        tmp = Path(tmp)
-        exe = build_dataset.find_extractor(None)
-        r = subprocess.run([str(exe), "--sim", str(data), "--limit", str(2 * frames), "--out", str(tmp), "--quiet"],
-                           capture_output=True, text=True)
-        if r.returncode != 0:
-            raise SystemExit(f"box_headroom: extract_candidates failed ({r.returncode}): {r.stderr.strip()[-500:]}")
-        cands = [json.loads(line) for line in (tmp / "candidates.jsonl").read_text().splitlines() if line.strip()]
-        if len(cands) != len(truth):
-            raise SystemExit(f"box_headroom: {len(truth)} frames but {len(cands)} candidate records")
-        out = infer(models, np.fromfile(tmp / "patches.u8", np.uint8).reshape(-1, D.PATCH, D.PATCH, 3))
+    cands, patches, _ = NF.candidates_of_folder(data, limit=2 * frames)
+    if len(cands) != len(truth):
+        raise SystemExit(f"box_headroom: {len(truth)} frames but {len(cands)} candidate records")
+    out = infer(models, patches)
+    extractor = native.PatchExtractor()  # the robot's boxes and patch cut
     exit_t, acc_t = EV.thresholds_of(models)
     # each image read once, by whichever of the two loops below needs it first
-    image = functools.lru_cache(maxsize=1)(lambda f: D.robot_ycrcb(cv2.imread(str(data / f), cv2.IMREAD_COLOR)))
+    image = functools.lru_cache(maxsize=1)(lambda f: native.Image.read(str(data / f)))
 
     balls, extra, border_negatives = [], [], []
     no_candidate = 0
@@ -135,15 +126,15 @@ def run(seed: int, frames: int, models: Path, workers: int, sim_dir: Path | None
                 img = image(fr["file"])
                 conf, box = best
                 s = box[2]
-                boxes = {"true_centre": D.box_for(t.center_x, t.center_y, s / 3.0),  # side = 3 r (patch_scale 1.5)
-                         "true_centre_true_side": D.box_for(t.center_x, t.center_y, t.radius_px)}
+                boxes = {"true_centre": extractor.box(t.center_x, t.center_y, s / 3.0),  # side = 3 r (patch_scale 1.5)
+                         "true_centre_true_side": extractor.box(t.center_x, t.center_y, t.radius_px)}
                 if crosses_border(box, w, h):
                     boxes["candidate_shifted_inside"] = shifted_inside(box, w, h)
                 ball = {"visible": visible_share(t), "radius": t.radius_px, "border": cut_by_border(t, w, h),
                         "accepted": {"candidate": conf >= acc_t}, "boxes": {}}
                 for name, b in boxes.items():
                     ball["boxes"][name] = len(extra)
-                    extra.append(D.extract_box(img, *b))
+                    extra.append(extractor.cut(img, [b])[0])
                 balls.append(ball)
         # negatives whose box crosses the border: would shifting them inside accept more?
         for k in c["candidates"]:
@@ -153,7 +144,7 @@ def run(seed: int, frames: int, models: Path, workers: int, sim_dir: Path | None
             if not near and crosses_border(box, w, h):
                 img = image(fr["file"])
                 border_negatives.append((confidence(out[k["patch"]], exit_t) >= acc_t, len(extra)))
-                extra.append(D.extract_box(img, *shifted_inside(box, w, h)))
+                extra.append(extractor.cut(img, [shifted_inside(box, w, h)])[0])
     eo = infer(models, np.stack(extra)) if extra else np.zeros((0, 4), np.float32)
     accept = lambda i: confidence(eo[i], exit_t) >= acc_t  # the one decision rule of the candidates above
     rejected = []   # confidences of the balls that a box on the true centre does not save

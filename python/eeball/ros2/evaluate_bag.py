@@ -22,12 +22,13 @@ import threading
 import time
 from pathlib import Path
 
+from eeball.bus import channels as CH
 from eeball import paths
 from eeball.bus.netns import ensure_private_network
 from eeball.bus.process import Process, binary
 from eeball.ros2.pipe import dds_loopback_env
 
-URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608"
+URL = CH.IMAGE_URL
 
 
 def truth_of_labels(labels: dict) -> dict:
@@ -59,8 +60,8 @@ class Percepts:
         self.lc, self.t = lcm.LCM(url), spl().ball_percept_t
         self.by_key, self.bridge = {}, None
         self.bridge_t = spl().timing_t
-        self.lc.subscribe("BALL_PERCEPT", self._on)
-        self.lc.subscribe("ROS2_BRIDGE_TIMING", self._on_bridge)
+        self.lc.subscribe(CH.BALL_PERCEPT, self._on)
+        self.lc.subscribe(CH.ROS2_BRIDGE_TIMING, self._on_bridge)
         self.stop = False
         self.thread = threading.Thread(target=self._pump, daemon=True)
         self.thread.start()

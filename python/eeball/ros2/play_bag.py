@@ -19,6 +19,7 @@ import threading
 import time
 from pathlib import Path
 
+from eeball.bus import channels as CH
 from eeball.ros2 import schemas
 from eeball.ros2.pipe import CdrPipe, Topic
 
@@ -63,7 +64,7 @@ class AckWaiter:
 
 
 def play(bag: Path, topics: list[str] | None = None, rate: float = 1.0, fast: bool = False,
-         url: str = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608", ack_channel: str = "PERCEPTION_TIMING",
+         url: str = CH.IMAGE_URL, ack_channel: str = CH.PERCEPTION_TIMING,
          ack_timeout_ms: int = 1000, log_path: Path | None = None, wait_match_ms: int = 5000) -> dict:
     from mcap.reader import make_reader
 
@@ -120,8 +121,8 @@ def main(argv=None) -> int:
     speed = ap.add_mutually_exclusive_group()
     speed.add_argument("--rate", type=float, default=1.0, help="times the recorded rate (default 1)")
     speed.add_argument("--as-fast-as-possible", action="store_true")
-    ap.add_argument("--url", default="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608")
-    ap.add_argument("--ack-channel", default="PERCEPTION_TIMING")
+    ap.add_argument("--url", default=CH.IMAGE_URL)
+    ap.add_argument("--ack-channel", default=CH.PERCEPTION_TIMING)
     ap.add_argument("--ack-timeout-ms", type=int, default=1000)
     ap.add_argument("--log", type=Path, help="the Fast DDS peer's log")
     args = ap.parse_args(argv)

@@ -20,6 +20,7 @@ import time
 
 import numpy as np
 
+from eeball.bus import channels as CH
 from eeball.ros2 import cdr, schemas
 from eeball.ros2.pipe import CdrPipe, Topic
 
@@ -125,7 +126,7 @@ def frame_messages(camera: int, stamp_ns: int, width: int, height: int, intrinsi
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--sim-url", required=True, help="the simulator's LCM URL (images with their pose)")
-    ap.add_argument("--url", default="udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608",
+    ap.add_argument("--url", default=CH.IMAGE_URL,
                     help="the stack's LCM URL (ground truth and robot state are forwarded there)")
     ap.add_argument("--encoding", default="yuv422_yuy2", choices=ENCODINGS)
     ap.add_argument("--log", help="the Fast DDS peer's log file")
@@ -157,10 +158,10 @@ def main(argv=None) -> int:
         out.publish(channel, data)
         stats["forwarded"] += 1
 
-    sim.subscribe("CAMERA_TOP", on_image)
-    sim.subscribe("CAMERA_BOTTOM", on_image)
-    sim.subscribe("SIM_GROUND_TRUTH", forward)
-    sim.subscribe("ROBOT_STATE", forward)
+    sim.subscribe(CH.CAMERA_TOP, on_image)
+    sim.subscribe(CH.CAMERA_BOTTOM, on_image)
+    sim.subscribe(CH.SIM_GROUND_TRUTH, forward)
+    sim.subscribe(CH.ROBOT_STATE, forward)
     stop = threading.Event()
     signal.signal(signal.SIGTERM, lambda *_: stop.set())
     try:

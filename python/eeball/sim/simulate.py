@@ -30,6 +30,7 @@ from pathlib import Path
 
 import cv2
 
+from eeball.bus import channels as CH
 from eeball import sim
 from eeball.sim import render as R
 from eeball.sim import yuv
@@ -280,7 +281,7 @@ class Publisher(threading.Thread):
             time.sleep(min(d, 0.05))
 
     def run(self):
-        channels = {0: "CAMERA_TOP", 1: "CAMERA_BOTTOM"}
+        channels = {0: CH.CAMERA_TOP, 1: CH.CAMERA_BOTTOM}
         try:
             while not self.stop.is_set():
                 item = self.queue.get()
@@ -294,7 +295,7 @@ class Publisher(threading.Thread):
                     self._wait(u)
                     if self.stop.is_set():
                         return
-                    self.lc.publish("ROBOT_STATE", state_message(self.spl, st, u, self.seq).encode())
+                    self.lc.publish(CH.ROBOT_STATE, state_message(self.spl, st, u, self.seq).encode())
                     self.last_state_utime = u
                     self.seq += 1
                     self.states += 1
@@ -305,7 +306,7 @@ class Publisher(threading.Thread):
                     img, gt = make_messages(self.spl, fr, c, self.frame_ids[c], capture, self.name_,
                                             self.args.pose_in_image, self.args.pixel_format)
                     self.lc.publish(channels[c], img.encode())
-                    self.lc.publish("SIM_GROUND_TRUTH", gt.encode())
+                    self.lc.publish(CH.SIM_GROUND_TRUTH, gt.encode())
                     self.frame_ids[c] += 1
                     self.sent += 1
         except Exception as e:                 # pragma: no cover - reported by publish()
@@ -314,9 +315,9 @@ class Publisher(threading.Thread):
 
 def publish(args) -> int:
     import lcm
-    from eeball.bus.lcmtypes import DEFAULT_LCM_URL, spl as load_spl
+    from eeball.bus.lcmtypes import spl as load_spl
     spl = load_spl()
-    url = args.url or DEFAULT_LCM_URL
+    url = args.url or CH.URL
     if url.startswith("udpm://") and "ttl=0" not in url:
         raise SystemExit("refusing to publish over udpm without ttl=0")
     if not hasattr(spl, "robot_state_t"):
@@ -451,7 +452,7 @@ def main(argv=None) -> int:
     ap.add_argument("--duration", type=float, default=None, help="stop publishing after SECONDS")
     ap.add_argument("--pool", type=int, default=0,
                     help="pre-render N ticks and replay them with fresh frame ids/utimes")
-    ap.add_argument("--url", default=None, help="LCM URL (default DEFAULT_LCM_URL, ttl=0)")
+    ap.add_argument("--url", default=None, help=f"LCM URL (default {CH.URL})")
     ap.add_argument("--workers", type=int, default=1,
                     help="render files / the --pool in N processes (same output as 1)")
     ap.add_argument("--pose-in-image", action=argparse.BooleanOptionalAction, default=False,

@@ -26,7 +26,7 @@ content, only on whether it exits); ours' pass over the test vectors is then lis
 ee_mean_testvectors_us. Without that file the test-vector exit rate is used (see
 "exit_rate_source"). ours.<level>.ee_measured_us_mean is that measured pass (the test vectors'
 patches with their real exit decisions) unless simulator candidates are available: with
-extract_candidates built (same build folder), --cand-frames simulator frames (seed --cand-seed, both
+with eeball.native built (same build folder), --cand-frames simulator frames (seed --cand-seed, both
 cameras) are rendered into a temporary folder, the robot's candidate modules cut their patches, and
 cnn_bench times the early-exit pipeline over those real candidates with their real exit decisions
 (every candidate timed in 7 rounds, median per candidate, mean over candidates; its full pass the same
@@ -215,19 +215,18 @@ def bench_peer(make, files, tv, n):
 def find_bench(explicit):
     if explicit:
         return Path(explicit)
-    root = paths.root()
-    for c in [paths.bin_dir() / "cnn_bench", root / "build/bin/cnn_bench", *sorted(root.glob("build*/bin/cnn_bench"))]:
-        if c.exists():
-            return c
-    sys.exit("cnn_bench not found: build it (ninja -C build cnn_bench) or pass --bench-exe")
+    try:
+        return paths.binary("cnn_bench")
+    except paths.NotBuilt as e:
+        sys.exit(f"{e}; or pass --bench-exe")
 
 
 def find_litert_bench():
-    root = paths.root()
-    for c in [paths.bin_dir() / "litert_bench", *sorted(root.glob("build*/bin/litert_bench"))]:
-        if c.exists():
-            return c
-    return None
+    """litert_bench, built only where the LiteRT C API was found (None otherwise)."""
+    try:
+        return paths.binary("litert_bench")
+    except paths.NotBuilt:
+        return None
 
 
 def export_litert_models(model_dir: Path, out_dir: Path) -> None:
@@ -275,21 +274,15 @@ def write_plain_vectors(path: Path, patches: np.ndarray, like: Path) -> None:
 
 def candidate_patches(frames: int, seed: int, folder: Path):
     """Real candidates of simulator frames: render `frames` frames (seed, both cameras), run the robot's
-    candidate modules (extract_candidates) on them. Returns (patches uint8 [N,32,32,3], info) or raises."""
+    candidate modules (eeball.native) on them. Returns (patches uint8 [N,32,32,3], info) or raises."""
     from multiprocessing import Pool
     from eeball.training import build_dataset as B
-    exe = B.locate_extractor()
-    if exe is None:
-        raise RuntimeError("extract_candidates not built")
     with Pool(2) as pool:
         B.render_frames(seed, frames, folder, pool, quiet=True)
-    try:
-        B.run_extractor(exe, ["--sim", str(folder)], folder / "cand")
-    except SystemExit as e:
-        raise RuntimeError(str(e)) from None
-    fr, patches = B.read_candidates(folder / "cand")
+    _, patches, _ = B.run_candidates(folder)
     return patches, {"frames": frames, "seed": seed, "candidates": int(len(patches)),
-                     "candidates_per_frame": float(len(patches) / max(1, frames)), "extractor": str(exe)}
+                     "candidates_per_frame": float(len(patches) / max(1, frames)),
+                     "extractor": "eeball.native.CandidateStage"}
 
 
 def median_round(rounds: list, key):

@@ -37,11 +37,10 @@ from eeball.bus.procstat import cpu_model
 def find_exe(explicit: str | None) -> Path:
     if explicit:
         return Path(explicit)
-    root = paths.root()
-    for c in [paths.bin_dir() / "frame_bench", *sorted(root.glob("build*/bin/frame_bench"))]:
-        if c.exists():
-            return c
-    sys.exit("frame_bench not found: build it (ninja -C build frame_bench) or pass --bench-exe")
+    try:
+        return paths.binary("frame_bench")
+    except paths.NotBuilt as e:
+        sys.exit(f"{e}; or pass --bench-exe")
 
 
 def render(seed: int, frames: int) -> Path:

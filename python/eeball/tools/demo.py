@@ -36,14 +36,15 @@ import time
 from collections import OrderedDict, defaultdict
 from pathlib import Path
 
+from eeball.bus import channels as CH
 from eeball import paths
 from eeball.bus.lcmtypes import spl
 from eeball.bus.process import Process, binary
 from eeball.evaluation.evaluate_sequences import track_figures
 from eeball.evaluation.matching import confusion, percentile
 
-URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608"
-SIM_URL = "udpm://239.255.76.68:7668?ttl=0&recv_buf_size=8388608"   # --ros2: the simulator's own bus
+URL = CH.IMAGE_URL
+SIM_URL = CH.SIM_IMAGE_URL   # --ros2: the simulator's own bus
 
 
 def pose_in_image_config() -> Path:
@@ -73,11 +74,7 @@ class Collector:
         self.models = []                  # (receipt µs, ball_model_t)
         self.behaviour = []
         self.kept = {}                    # key -> (image, candidates, percept) for annotation
-        types = {"SIM_GROUND_TRUTH": spl().sim_ground_truth_t, "BALL_PERCEPT": spl().ball_percept_t,
-                 "BALL_CANDIDATES": spl().ball_candidates_t, "PERCEPTION_TIMING": spl().timing_t,
-                 "BALL_MODEL": spl().ball_model_t, "BEHAVIOUR_STATUS": spl().behaviour_status_t,
-                 "CAMERA_TOP": spl().image_t, "CAMERA_BOTTOM": spl().image_t,
-                 "ROS2_BRIDGE_TIMING": spl().timing_t}
+        types = {ch: t for ch, t in CH.message_types(spl()).items() if ch != CH.ROBOT_STATE}
         self.types = types
         for ch in types:
             lc.subscribe(ch, self.on_message)
@@ -86,7 +83,7 @@ class Collector:
         now = int(time.time() * 1e6)
         msg = self.types[channel].decode(data)
         with self.lock:
-            if channel == "ROS2_BRIDGE_TIMING":
+            if channel == CH.ROS2_BRIDGE_TIMING:
                 self.bridge = msg
                 return
             key = (msg.camera, msg.utime if self.key_by_utime else msg.frame_id) if hasattr(msg, "camera") else None
@@ -96,18 +93,18 @@ class Collector:
                 self.images[key] = msg
                 while len(self.images) > 90:
                     self.images.popitem(last=False)
-            elif channel == "SIM_GROUND_TRUTH":
+            elif channel == CH.SIM_GROUND_TRUTH:
                 self.gt[key] = msg
-            elif channel == "BALL_PERCEPT":
+            elif channel == CH.BALL_PERCEPT:
                 self.percepts[key] = (msg, now)
-            elif channel == "BALL_CANDIDATES":
+            elif channel == CH.BALL_CANDIDATES:
                 self.candidates[key] = msg
                 self.keep_for_annotation(key)
-            elif channel == "PERCEPTION_TIMING":
+            elif channel == CH.PERCEPTION_TIMING:
                 self.timings.append(msg)
-            elif channel == "BALL_MODEL":
+            elif channel == CH.BALL_MODEL:
                 self.models.append((now, msg))
-            elif channel == "BEHAVIOUR_STATUS":
+            elif channel == CH.BEHAVIOUR_STATUS:
                 self.behaviour.append(msg)
 
     def keep_for_annotation(self, key):

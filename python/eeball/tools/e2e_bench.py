@@ -26,9 +26,10 @@ import threading
 import time
 from pathlib import Path
 
+from eeball.bus import channels as CH
 from eeball.bus.netns import ensure_private_network
 
-URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608"
+URL = CH.IMAGE_URL
 
 
 def _read(path: Path) -> str:
@@ -76,9 +77,9 @@ def main(argv=None) -> int:
         with lock:
             models.append(spl().ball_model_t.decode(data))
 
-    lc.subscribe("BALL_PERCEPT", on_percept)
-    lc.subscribe("PERCEPTION_TIMING", on_timing)
-    lc.subscribe("BALL_MODEL", on_model)
+    lc.subscribe(CH.BALL_PERCEPT, on_percept)
+    lc.subscribe(CH.PERCEPTION_TIMING, on_timing)
+    lc.subscribe(CH.BALL_MODEL, on_model)
     stop = threading.Event()
     pump = threading.Thread(target=lambda: [lc.handle_timeout(10) for _ in iter(stop.is_set, True)], daemon=True)
     report = paths.reports_dir() / "e2e"
@@ -103,7 +104,7 @@ def main(argv=None) -> int:
             truth[key] = Truth(f.ground_truth)
             data = f.message(ids[f.camera], int(time.time() * 1e6))
             sent_at[key] = time.monotonic()
-            lc.publish("CAMERA_TOP" if f.camera == 0 else "CAMERA_BOTTOM", data)
+            lc.publish(CH.camera_channel(f.camera), data)
             delay = t0 + (i + 1) * period - time.monotonic()
             if delay > 0:
                 time.sleep(delay)

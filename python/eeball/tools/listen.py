@@ -13,7 +13,8 @@ import sys
 import time
 from pathlib import Path
 
-from eeball.bus.lcmtypes import DEFAULT_LCM_URL, spl
+from eeball.bus import channels as CH
+from eeball.bus.lcmtypes import spl
 
 TYPES = ["image_t", "ball_percept_t", "ball_candidates_t", "timing_t", "ball_model_t",
          "behaviour_status_t", "sim_ground_truth_t"]
@@ -48,7 +49,7 @@ def describe(msg, full=False) -> str:
 def main(argv=None) -> int:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("channels", nargs="*", help="channels to print (default: all)")
-    ap.add_argument("--url", default=DEFAULT_LCM_URL + "&recv_buf_size=8388608")
+    ap.add_argument("--url", default=CH.IMAGE_URL)
     ap.add_argument("--count", type=int, default=0, help="stop after this many messages")
     ap.add_argument("--duration", type=float, default=0, help="stop after this many seconds")
     ap.add_argument("--full", action="store_true", help="print whole arrays")

@@ -18,12 +18,13 @@ import sys
 import time
 from pathlib import Path
 
+from eeball.bus import channels as CH
 from eeball.bus.netns import ensure_private_network
 
-URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608"
+URL = CH.IMAGE_URL
 
 
-def read_percepts(path: Path, channel: str = "BALL_PERCEPT") -> dict:
+def read_percepts(path: Path, channel: str = CH.BALL_PERCEPT) -> dict:
     import lcm
     from eeball.bus.lcmtypes import spl
     out = {}
@@ -47,7 +48,7 @@ def compare(recorded: dict, replayed: dict) -> dict:
             "examples": [list(k) for k in (differing + missing)[:5]]}
 
 
-def has_robot_states(path: Path, channel: str = "ROBOT_STATE") -> bool:
+def has_robot_states(path: Path, channel: str = CH.ROBOT_STATE) -> bool:
     import lcm
     return any(event.channel == channel for event in lcm.EventLog(str(path), "r"))
 

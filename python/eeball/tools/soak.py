@@ -20,6 +20,7 @@ from pathlib import Path
 
 import numpy as np
 
+from eeball.bus import channels as CH
 from eeball.bus.netns import ensure_private_network
 
 
@@ -41,14 +42,14 @@ def main(argv=None) -> int:
     from eeball.bus.process import Process, binary, wait_for
     import lcm
 
-    url = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608"
+    url = CH.IMAGE_URL
     def log(*a, **kw):
         print(*a, file=sys.stderr, flush=True, **kw)
     pool = synthetic_pool(args.pool) if args.synthetic else simulated_pool(args.pool, seed=4242, progress=True)
     rng = np.random.default_rng(1)
     lc = lcm.LCM(url)
     timings = []
-    lc.subscribe("PERCEPTION_TIMING", lambda ch, data: timings.append(spl().timing_t.decode(data)))
+    lc.subscribe(CH.PERCEPTION_TIMING, lambda ch, data: timings.append(spl().timing_t.decode(data)))
     report_dir = paths.reports_dir() / "soak"
     report_dir.mkdir(parents=True, exist_ok=True)
     # the frame pool's images carry their pose
@@ -70,7 +71,7 @@ def main(argv=None) -> int:
         warmup = int(args.frames * args.warmup)
         for i in range(args.frames):
             f = pool[i % len(pool)]
-            channel = "CAMERA_TOP" if f.camera == 0 else "CAMERA_BOTTOM"
+            channel = CH.camera_channel(f.camera)
             frame_ids[f.camera] += 1
             lc.publish(channel, f.message(frame_ids[f.camera], int(time.time() * 1e6)))
             sent_good += 1

@@ -6,10 +6,10 @@
 
 Simulator mode: renders N camera frames (scene i gives frames 2i (top) and 2i+1 (bottom)),
 70 % of them from seed S (training frames) and 30 % from seed S+1 (validation frames), runs the
-project's C++ candidate generator (extract_candidates: the robot's modules) on them and labels
+project's C++ candidate generator (the robot's modules, through eeball.native) on them and labels
 every patch from the ground truth. Positives are added by jittered ball-centred candidates whose
 offsets and scale errors are drawn from those of the real positive candidates of the training
-frames (bootstrap + small Gaussian noise), cut by a bit-exact replica of the C++ patch extractor,
+frames (bootstrap + small Gaussian noise), cut by the C++ patch extractor (eeball.native),
 until the ball share reaches --ball-share. 15 % of the training scenes (scene index % 20 < 3) form the
 calibration split (early stopping, thresholds); validation is only read by eeball-evaluate.
 
@@ -22,9 +22,7 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import os
 import shutil
-import subprocess
 import sys
 import time
 from multiprocessing import Pool
@@ -32,31 +30,10 @@ from pathlib import Path
 
 import numpy as np
 
-from eeball import paths
 from eeball.training import dataset as D
 
 CALIB_MOD, CALIB_LT = 20, 3  # calibration split: scene index % 20 < 3 (15 % of the training scenes)
 DEFAULT_POOL = None  # filled from real candidates; fallback in jitter_pool()
-
-
-def locate_extractor(explicit: str | None = None) -> Path | None:
-    """The extract_candidates binary: explicit, $EEBALL_EXTRACT_CANDIDATES, then the build folders."""
-    cands = [explicit] if explicit else []
-    cands += [os.environ.get("EEBALL_EXTRACT_CANDIDATES")]
-    cands += [str(paths.bin_dir() / "extract_candidates")]
-    cands += [str(paths.root() / b / "bin" / "extract_candidates") for b in ("build", "build-train", "build-cand")]
-    for c in cands:
-        if c and Path(c).is_file() and os.access(c, os.X_OK):
-            return Path(c)
-    return None
-
-
-def find_extractor(explicit: str | None) -> Path:
-    exe = locate_extractor(explicit)
-    if exe is not None:
-        return exe
-    sys.exit("extract_candidates not found: build it (ninja -C build-train extract_candidates) or pass "
-             "--extractor")
 
 
 # ----------------------------------------------------------------------------- rendering
@@ -80,21 +57,14 @@ def render_frames(seed: int, n: int, folder: Path, pool, quiet: bool, hard_balls
     (folder / "frames.jsonl").write_text("\n".join(lines) + "\n")
 
 
-def run_extractor(exe: Path, args: list[str], out: Path) -> dict:
-    cmd = [str(exe), *args, "--out", str(out), "--json"]
-    r = subprocess.run(cmd, capture_output=True, text=True)
-    if r.returncode != 0:
-        sys.exit(f"extract_candidates failed ({r.returncode}): {r.stderr.strip()}")
-    return json.loads(r.stdout.strip().splitlines()[-1])
+def run_candidates(frames_dir: Path | None = None, coco: Path | None = None, images: Path | None = None):
+    """The robot's candidate modules (eeball.native) on a simulator folder or a COCO file:
+    (records, patches, summary) in extract_candidates' --out format."""
+    from eeball.native import frames as NF
+    return NF.candidates_of_coco(coco, images) if coco else NF.candidates_of_folder(frames_dir)
 
 
 # ----------------------------------------------------------------------------- labelling
-def read_candidates(cand_dir: Path):
-    frames = [json.loads(l) for l in (cand_dir / "candidates.jsonl").read_text().splitlines() if l.strip()]
-    patches = np.fromfile(cand_dir / "patches.u8", np.uint8).reshape(-1, 32, 32, 3)
-    return frames, patches
-
-
 def real_errors(frames, ball_of) -> np.ndarray:
     """(dx/r, dy/r, radius_cand/r) of every real positive candidate."""
     out = []
@@ -139,24 +109,28 @@ def _label_frame(args):
         rows.append(D.row(cand_patches[c["patch"] - fr["patch_offset"]], lab, (x0, y0, s), D.SOURCE_CANDIDATE,
                           fr["frame_id"], seed, fr["camera"], len(rows)))
     if n_jitter > 0:
-        import cv2
-        rgb = D.robot_ycrcb(cv2.imread(image_file, cv2.IMREAD_COLOR))  # what the robot's YUYV holds
+        from eeball import native
+        extractor = native.PatchExtractor()  # the robot's boxes and patch cut
         rng = np.random.default_rng(rng_seed)
         r = ball["radius"]
         made, tries = 0, 0
+        jittered = []
         while made < n_jitter and tries < 4 * n_jitter:
             tries += 1
             dx, dy, sc = pool[rng.integers(len(pool))]
             dx, dy = dx + rng.normal(0, 0.05), dy + rng.normal(0, 0.05)
             sc = sc * math.exp(rng.normal(0, 0.03))
             cx, cy = ball["center"][0] + dx * r, ball["center"][1] + dy * r
-            x0, y0, s = D.box_for(cx, cy, sc * r)
+            x0, y0, s = extractor.box(cx, cy, sc * r)
             lab = D.label_patch(ball, x0, y0, s)
             if not lab["label"]:
                 continue
-            rows.append(D.row(D.extract_box(rgb, x0, y0, s), lab, (x0, y0, s), D.SOURCE_JITTER, fr["frame_id"],
-                              seed, fr["camera"], -1))
+            jittered.append(((x0, y0, s), lab))
             made += 1
+        if jittered:
+            cut = extractor.cut(native.Image.read(image_file), [b for b, _ in jittered])  # what the robot's YUYV holds
+            for patch, (box, lab) in zip(cut, jittered):
+                rows.append(D.row(patch, lab, box, D.SOURCE_JITTER, fr["frame_id"], seed, fr["camera"], -1))
     return D.rows_to_arrays(rows)
 
 
@@ -222,7 +196,6 @@ def main(argv=None):
                     help="share of the training scenes whose ball is a hard case: cut by the image border, "
                          "3.5 m or more away in the top camera, or behind a robot (validation: 0)")
     ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--extractor", help="extract_candidates binary (default: build/bin, build-train/bin, ...)")
     ap.add_argument("--keep-frames", action="store_true", help="keep the rendered frames under OUT/frames")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--quiet", action="store_true")
@@ -231,11 +204,10 @@ def main(argv=None):
     out.mkdir(parents=True, exist_ok=True)
     for old in out.glob("val-*.npz" if a.only_val else "*.npz"):
         old.unlink()
-    exe = find_extractor(a.extractor)
     t0 = time.time()
     manifest = {"format": D.FORMAT, "schema": {k: {"dtype": np.dtype(v[0]).name, "shape": list(v[1]),
                                                   "meaning": v[2]} for k, v in D.SCHEMA.items()},
-                "extractor": str(exe), "ball_share_target": a.ball_share, "hard_balls": a.hard_balls,
+                "extractor": "eeball.native.CandidateStage", "ball_share_target": a.ball_share, "hard_balls": a.hard_balls,
                 "splits": {}, "shards": {}}
     pool_workers = Pool(a.workers)
     if a.coco:
@@ -247,8 +219,7 @@ def main(argv=None):
                                        out / "cand_coco" / "annotations_with_poses.json")
         if missing and not a.quiet:
             print(f"build_dataset: {missing} images without a camera pose get no candidates", file=sys.stderr)
-        summ = run_extractor(exe, ["--coco", str(posed), "--images", str(img_dir)], out / "cand_coco")
-        frames, patches = read_candidates(out / "cand_coco")
+        frames, patches, summ = run_candidates(coco=posed, images=img_dir)
         pool = jitter_pool(real_errors(frames, coco_ball))
         if a.split == "auto":
             def part(fr):
@@ -281,8 +252,7 @@ def main(argv=None):
         for seed, n, name in todo:
             fdir = out / "frames" / f"seed{seed}"
             render_frames(seed, n, fdir, pool_workers, a.quiet, a.hard_balls if name == "train" else 0.0)
-            summ = run_extractor(exe, ["--sim", str(fdir)], fdir / "cand")
-            frames, patches = read_candidates(fdir / "cand")
+            frames, patches, summ = run_candidates(fdir)
             sets[name] = (seed, n, fdir, frames, patches, summ)
         if a.only_val and (out / "jitter_pool.npy").is_file():
             pool, pool_from = np.load(out / "jitter_pool.npy"), "real positive candidates of the training frames"

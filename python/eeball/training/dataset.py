@@ -1,5 +1,5 @@
-"""Patch dataset: schema, shard IO, labelling and a bit-exact Python replica of the C++ patch
-extractor (modules/perception/PatchExtractor.cpp) for jittered positives. docs/training.md.
+"""Patch dataset: schema, shard IO and labelling (the patches themselves are cut by the C++ patch
+extractor through eeball.native). docs/training.md.
 
 A dataset folder holds manifest.json and shards <split>-NNN.npz (np.savez_compressed), split in
 {train, calib, val}; every shard has the arrays of SCHEMA, one row per patch.
@@ -7,10 +7,8 @@ A dataset folder holds manifest.json and shards <split>-NNN.npz (np.savez_compre
 from __future__ import annotations
 
 import json
-import math
 from pathlib import Path
 
-import cv2
 import numpy as np
 
 PATCH = 32
@@ -90,59 +88,6 @@ def model_targets(d: dict) -> np.ndarray:
     c = np.nan_to_num(d["center"], nan=16.0)
     return np.stack([d["label"].astype(np.float32), c[:, 0], c[:, 1], d["visibility"],
                      d["concealed"].astype(np.float32)], 1).astype(np.float32)
-
-
-# ----------------------------------------------------------------------------- C++ replica
-def lround(x: float) -> int:
-    """std::lround: halves away from zero."""
-    return int(math.copysign(math.floor(abs(x) + 0.5), x))
-
-
-def robot_ycrcb(bgr: np.ndarray) -> np.ndarray:
-    """What the C++ pipeline holds for an image file read as BGR: bgrToYuyv (full-range BT.601
-    YCbCr as in JPEG, the chroma of each pixel pair averaged, (a + b + 1) >> 1), as a
-    per-pixel image in OpenCV's Y, Cr, Cb order (modules/image/YuyvConversion)."""
-    ycc = cv2.cvtColor(bgr, cv2.COLOR_BGR2YCrCb).astype(np.uint16)
-    c = (ycc[:, 0::2, 1:] + ycc[:, 1::2, 1:] + 1) >> 1
-    ycc[:, 0::2, 1:] = c
-    ycc[:, 1::2, 1:] = c
-    return ycc.astype(np.uint8)
-
-
-def robot_rgb(bgr: np.ndarray) -> np.ndarray:
-    """The RGB the C++ pipeline sees for an image file read as BGR (bgrToYuyv then yuyvToRgb)."""
-    return cv2.cvtColor(robot_ycrcb(bgr), cv2.COLOR_YCrCb2RGB)
-
-
-def box_for(cx: float, cy: float, radius: float, patch_scale: float = 1.5, min_box: int = 6):
-    """PatchExtractor::extract: the integer box (x0, y0, side) of a candidate (centre, radius)."""
-    r = float(np.float32(radius)) if math.isfinite(radius) else 0.0
-    side = np.float32(2.0) * np.float32(patch_scale) * np.float32(r)
-    s = int(np.clip(lround(float(side)), max(2, min_box), 4096))
-    half = np.float32(0.5) * np.float32(s)
-    x0 = lround(float(np.float32(cx) - half))
-    y0 = lround(float(np.float32(cy) - half))
-    return x0, y0, s
-
-
-def extract_box(ycrcb: np.ndarray, x0: int, y0: int, s: int, fill: int = 128) -> np.ndarray:
-    """PatchExtractor::extractBox on an image from robot_ycrcb, step for step: the box is
-    sampled at n x n points (the pixel nearest each cell centre; n = s below 32 px, else
-    32 * min(4, s // 32)), resampled to 32 x 32 in YCbCr (bilinear up, area down), then
-    converted to RGB. Outside the image: (fill, 128, 128)."""
-    h, w = ycrcb.shape[:2]
-    m = int(np.clip(s // PATCH, 1, 4))
-    n = s if s < PATCH else PATCH * m
-    cell = s / n
-    idx = np.floor((np.arange(n) + 0.5) * cell).astype(np.int64)
-    xs, ys = x0 + idx, y0 + idx
-    box = np.empty((n, n, 3), np.uint8)
-    box[:] = (fill, 128, 128)
-    vx, vy = (xs >= 0) & (xs < w), (ys >= 0) & (ys < h)
-    box[np.ix_(vy, vx)] = ycrcb[np.ix_(ys[vy], xs[vx])]
-    if n != PATCH:
-        box = cv2.resize(box, (PATCH, PATCH), interpolation=cv2.INTER_AREA if n > PATCH else cv2.INTER_LINEAR)
-    return cv2.cvtColor(box, cv2.COLOR_YCrCb2RGB)
 
 
 # ----------------------------------------------------------------------------- labelling

@@ -6,8 +6,9 @@
 
 Renders N new training frames (seed S, which must be none of the dataset's seeds: validation stays
 unseen, training frames are not repeated), runs the robot's candidate generator on them
-(extract_candidates, as eeball-build-dataset does), labels every candidate from the ground truth and
-scores the background ones with the C++ engine (cnn_infer, the full CNN's confidence). Kept: the K
+(its C++ modules through eeball.native, as eeball-build-dataset does), labels every candidate from the
+ground truth and scores the background ones with the C++ engine (eeball.native, the full CNN's
+confidence). Kept: the K
 highest-scoring background patches and every real ball candidate (the generator's own positives,
 scarce in the base set, where jittered positives fill the ball share). They are written as
 OUT/train-minedS-NNN.npz; the base dataset's shards are linked into OUT unchanged, so calibration
@@ -76,7 +77,6 @@ def main(argv=None):
     ap.add_argument("--no-positives", action="store_true", help="keep only the mined negatives")
     ap.add_argument("--out", required=True)
     ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--extractor", help="extract_candidates binary (default: build/bin, build-train/bin, ...)")
     ap.add_argument("--json", action="store_true")
     ap.add_argument("--quiet", action="store_true")
     a = ap.parse_args(argv)
@@ -93,7 +93,6 @@ def main(argv=None):
     for f in ("ball_stage1.eenn", "ball_stage2.eenn"):
         if not (model / f).is_file():
             sys.exit(f"{model / f}: missing (give --model a folder exported by eeball-train / eeball-export)")
-    exe = B.find_extractor(a.extractor)
     t0 = time.time()
     out.mkdir(parents=True, exist_ok=True)
     prefix = mined_prefix(a.seed)
@@ -102,8 +101,7 @@ def main(argv=None):
     fdir = out / "frames" / f"seed{a.seed}"
     with Pool(a.workers) as pool:
         B.render_frames(a.seed, a.frames, fdir, pool, a.quiet)
-    summ = B.run_extractor(exe, ["--sim", str(fdir)], fdir / "cand")
-    frames, patches = B.read_candidates(fdir / "cand")
+    frames, patches, summ = B.run_candidates(fdir)
     d, info = B.label_set(frames, patches, B.sim_ball, np.zeros((0, 3)), 0.0, a.seed, fdir, a.workers, a.quiet,
                           "label mined", a.seed * 7 + 5)
     shutil.rmtree(out / "frames", ignore_errors=True)

@@ -10,7 +10,7 @@ DS/--split: the calibration patches, e.g. a stand-alone split of frames the robo
 (`eeball-build-dataset --only-val --val-frames N --seed S --out DS`). Never a split that is used
 to choose between networks or to test one.
 
-The confidences come from the C++ engine (build/bin/cnn_infer), the code the robot runs; the
+The confidences come from the C++ engine (eeball.native), the code the robot runs; the
 rules are eeball-train's (eeball.training.calibrate): acceptance = the lowest threshold with no
 false positive on the split, exit = the largest threshold costing at most --max-recall-cost recall
 points on it. --accept T keeps an acceptance threshold instead of choosing it (a network whose
@@ -91,7 +91,7 @@ def main(argv=None):
                                  "seed": split_info.get("seed"), "frames": split_info.get("frames")},
            "max_recall_cost_points": a.max_recall_cost, "recalibrated_from": str(model),
            "previous": {"exit_threshold": old_et, "accept_threshold": old_accept},
-           "confidences": "C++ engine (cnn_infer); the re-exported files checked equal on every patch",
+           "confidences": "C++ engine (eeball.native); the re-exported files checked equal on every patch",
            "rule": C.rule(a.max_recall_cost) if a.accept is None else
                    {**C.rule(a.max_recall_cost), "accept": f"kept at {accept:.9g} (--accept)"}}
     (out / "thresholds.json").write_text(json.dumps(thr, indent=2))

@@ -86,7 +86,7 @@ def main(argv=None):
          f"acceptance threshold **{ev['accept_threshold']:.9g}** (a ball when confidence >= it); both chosen "
          "on the calibration split (training frames), never on validation.",
          f"- backend of the tables: **{ev['backend']}**" + (" (C++ engine, modules/cnn, via "
-                                                           "build/bin/cnn_infer)" if ev['backend'] == 'engine' else ""),
+                                                           "eeball.native)" if ev['backend'] == 'engine' else ""),
          ""]
     L += ["## Dataset", "", "| | Ball | No ball | Total | frames | seed |", "|---|---:|---:|---:|---:|---:|"]
     tf_, vf = man["training_frames"], man["validation_frames"]

@@ -8,7 +8,9 @@ from collections.abc import Iterator
 
 import lcm
 
-DEFAULT_URL = "udpm://239.255.76.67:7667?ttl=0&recv_buf_size=8388608"   # the project's (README)
+from eeball.bus import channels as CH
+
+DEFAULT_URL = CH.IMAGE_URL
 
 
 class Stop:

@@ -29,10 +29,11 @@ import numpy as np
 import rerun as rr
 import rerun.blueprint as rrb
 
+from eeball.bus import channels as CH
 from eeball.viewer import field, images
 
 CAMERAS = {0: "top", 1: "bottom"}
-IMAGE_CHANNELS = {"CAMERA_TOP": 0, "CAMERA_BOTTOM": 1}
+IMAGE_CHANNELS = {CH.CAMERA_TOP: 0, CH.CAMERA_BOTTOM: 1}
 
 DECISIONS = [  # ball_candidate_t.DECISION_*: id, name, colour (those of the demo's annotated frames)
     (0, "not run", (150, 150, 150)),
@@ -47,10 +48,7 @@ MODEL_COLOUR, LOST_COLOUR = (255, 120, 0), (140, 140, 140)
 
 
 def channel_types(spl) -> dict:
-    return {"CAMERA_TOP": spl.image_t, "CAMERA_BOTTOM": spl.image_t,
-            "BALL_CANDIDATES": spl.ball_candidates_t, "BALL_PERCEPT": spl.ball_percept_t,
-            "BALL_MODEL": spl.ball_model_t, "PERCEPTION_TIMING": spl.timing_t,
-            "BEHAVIOUR_STATUS": spl.behaviour_status_t, "SIM_GROUND_TRUTH": spl.sim_ground_truth_t}
+    return {ch: t for ch, t in CH.message_types(spl).items() if ch not in (CH.ROBOT_STATE, CH.ROS2_BRIDGE_TIMING)}
 
 
 def blueprint() -> rrb.Blueprint:

@@ -1,6 +1,7 @@
 #include "eeball/infrastructure/RobotStateReceiver.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace eeball::infrastructure
 {
@@ -51,6 +52,36 @@ kinematics::RobotState RobotStateReceiver::toRobotState(const spl::robot_state_t
   return s;
 }
 
+RobotStateReceiver::Check RobotStateReceiver::check(const kinematics::RobotState& s, std::string* detail)
+{
+  if(!s.finite())
+  {
+    if(detail)
+      *detail = "NaN or infinity in the joints, IMU or odometry";
+    return Check::nonFinite;
+  }
+  constexpr double kMaxDistance = 1e4, kMaxRotation = 1e6;  // a counter beyond these is broken
+  if(s.utime <= 0 || std::fabs(s.odometry.x()) > kMaxDistance || std::fabs(s.odometry.y()) > kMaxDistance ||
+     std::fabs(s.odometry.z()) > kMaxRotation)
+  {
+    if(detail)
+      *detail = s.utime <= 0 ? "utime " + std::to_string(s.utime) + " <= 0" : std::string("odometry beyond 10 km or 1e6 rad");
+    return Check::implausible;
+  }
+  return Check::ok;
+}
+
+const char* RobotStateReceiver::checkName(Check c)
+{
+  switch(c)
+  {
+    case Check::ok: return "ok";
+    case Check::implausible: return "implausible";
+    case Check::nonFinite: return "non_finite";
+  }
+  return "?";
+}
+
 RobotStateReceiver::Result RobotStateReceiver::push(const uint8_t* data, std::size_t size, std::string* detail)
 {
   spl::robot_state_t msg;
@@ -65,6 +96,15 @@ RobotStateReceiver::Result RobotStateReceiver::push(const uint8_t* data, std::si
     return Result::decodeFailed;
   }
   const kinematics::RobotState state = toRobotState(msg);
+  if(check(state, &why) == Check::implausible)  // a non-finite state is kept: see the header
+  {
+    std::lock_guard<std::mutex> lock(mutex_);
+    ++received_;
+    ++rejected_;
+    if(detail)
+      *detail = why;
+    return Result::implausible;
+  }
   std::lock_guard<std::mutex> lock(mutex_);
   ++received_;
   const Result r = keep(state);

@@ -2,9 +2,16 @@
 // ROBOT_STATE off the wire: robot_state_t decoded without trusting its bytes, converted to
 // kinematics::RobotState and kept (the newest `capacity`, in time order) for the processing
 // thread. The LCM receive thread calls push(); the processing thread copies a snapshot into the
-// blackboard's RobotStates before each frame. Nothing here throws on bad input: an undecodable
-// message is counted and dropped. A state with NaN or infinite values is kept: the frame whose
-// capture time needs it is rejected (state_invalid) by CameraMatrixProvider, the others are not.
+// blackboard's RobotStates before each frame. Nothing here throws on bad input.
+//
+// decode() + toRobotState() + check() are the one reading of ROBOT_STATE (perception, localization's
+// odometry, eeball.native), with one rule for what a state is worth:
+//   undecodable  wrong size or fingerprint, LCM decoding failed, unknown support_foot: dropped, counted
+//   implausible  utime <= 0, odometry beyond 10 km or 1e6 rad: dropped, counted
+//   nonFinite    a NaN or infinity in the joints, IMU or odometry: the state is invalid, its values are
+//                used by no one. Perception keeps it, so that a frame whose capture time needs it is
+//                rejected (state_invalid, CameraMatrixProvider) instead of being interpolated across it;
+//                localization drops it (its odometry is not used).
 #include <cstddef>
 #include <cstdint>
 #include <deque>
@@ -24,7 +31,16 @@ public:
   {
     ok,
     decodeFailed,  ///< wrong size or fingerprint, LCM decoding failed, unknown support_foot
+    implausible,   ///< check(): utime <= 0 or odometry beyond 10 km / 1e6 rad
     outOfOrder,    ///< utime not after the newest state (a state older by > restartUs restarts instead)
+  };
+
+  /// check() of a decoded state (see above).
+  enum class Check
+  {
+    ok,
+    implausible,
+    nonFinite,
   };
 
   /// @param capacity   states kept (256 at 100 Hz: 2.5 s)
@@ -48,6 +64,9 @@ public:
   static bool decode(const uint8_t* data, std::size_t size, spl::robot_state_t& msg, std::string& detail);
   /// The message in the kinematics library's types (joints, IMU, support, odometry as they are).
   static kinematics::RobotState toRobotState(const spl::robot_state_t& msg);
+  /// The rule for a decoded state (see above); detail says what is wrong.
+  static Check check(const kinematics::RobotState& state, std::string* detail = nullptr);
+  static const char* checkName(Check c);  ///< "ok", "implausible", "non_finite"
 
 private:
   Result keep(const kinematics::RobotState& state);  // mutex held

@@ -1,16 +1,17 @@
 #pragma once
-// The localization process's side of ROBOT_STATE: decoding robot_state_t defensively (a
-// message that does not decode to exactly its size, or whose odometry or time is not finite
-// and plausible, is rejected with a reason and counted, never used), a short history of the
-// odometry, and the odometry at an update's time (interpolated between the two states around
-// it, never extrapolated further than maxAgeUs). Header-only so that tests use the same code.
+// The localization process's side of ROBOT_STATE: the processes' one decoder and rule
+// (infrastructure/RobotStateReceiver.h: a message that does not decode, or a state with a NaN or
+// infinity anywhere or an implausible time or odometry, is rejected with a reason and counted, never
+// used), a short history of the odometry, and the odometry at an update's time (interpolated between
+// the two states around it, never extrapolated further than maxAgeUs).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cstring>
 #include <deque>
 #include <numbers>
+#include <string>
 
+#include "eeball/infrastructure/RobotStateReceiver.h"
 #include "eeball/representations/RobotOdometry.h"
 #include "spl/robot_state_t.hpp"
 
@@ -27,7 +28,7 @@ enum class RobotStateResult
 {
   ok,
   undecodable,   ///< not a robot_state_t of exactly this size
-  nonFinite,     ///< NaN or infinity in the odometry
+  nonFinite,     ///< NaN or infinity in the joints, IMU or odometry
   implausible,   ///< utime <= 0, or odometry beyond 10 km
 };
 
@@ -43,37 +44,22 @@ inline const char* name(RobotStateResult r)
   return "?";
 }
 
-/// A double field of a decoded LCM message. lcm-gen's decoder writes doubles through an
-/// int64_t* (lcm_coretypes.h), which GCC's strict aliasing may not see when the field is then
-/// read as a double (at -O2 it returned the zero-initialised value); memcpy reads the bytes.
-inline double lcmDouble(const double& field)
-{
-  double v;
-  std::memcpy(&v, &field, sizeof v);
-  return v;
-}
-
-/// Decodes the odometry of one ROBOT_STATE message; out is written only for ok.
+/// Decodes the odometry of one ROBOT_STATE message by the processes' one reading of it
+/// (RobotStateReceiver::decode and check); out is written only for ok.
 inline RobotStateResult decodeRobotOdometry(const void* data, std::size_t size, OdometrySample& out)
 {
-  if(!data || size == 0 || size > (1u << 16))
-    return RobotStateResult::undecodable;
   spl::robot_state_t message{};
-  if(message.decode(data, 0, static_cast<int>(size)) != static_cast<int>(size))
+  std::string detail;
+  if(!data || !infrastructure::RobotStateReceiver::decode(static_cast<const uint8_t*>(data), size, message, detail))
     return RobotStateResult::undecodable;
-  struct
+  const kinematics::RobotState s = infrastructure::RobotStateReceiver::toRobotState(message);
+  switch(infrastructure::RobotStateReceiver::check(s))
   {
-    int64_t utime, seq;
-    double odometry_x, odometry_y, odometry_rotation;
-  } m{message.utime, message.seq, lcmDouble(message.odometry_x), lcmDouble(message.odometry_y),
-      lcmDouble(message.odometry_rotation)};
-  if(!std::isfinite(m.odometry_x) || !std::isfinite(m.odometry_y) || !std::isfinite(m.odometry_rotation))
-    return RobotStateResult::nonFinite;
-  constexpr double kMaxDistance = 1e4, kMaxRotation = 1e6;  // a counter beyond these is broken
-  if(m.utime <= 0 || std::fabs(m.odometry_x) > kMaxDistance || std::fabs(m.odometry_y) > kMaxDistance ||
-     std::fabs(m.odometry_rotation) > kMaxRotation)
-    return RobotStateResult::implausible;
-  out = OdometrySample{m.utime, m.seq, m.odometry_x, m.odometry_y, m.odometry_rotation};
+    case infrastructure::RobotStateReceiver::Check::nonFinite: return RobotStateResult::nonFinite;
+    case infrastructure::RobotStateReceiver::Check::implausible: return RobotStateResult::implausible;
+    case infrastructure::RobotStateReceiver::Check::ok: break;
+  }
+  out = OdometrySample{s.utime, message.seq, s.odometry.x(), s.odometry.y(), s.odometry.z()};
   return RobotStateResult::ok;
 }
 

@@ -44,6 +44,29 @@ void readPose(const json& j, SimFrame& f)
   f.poseOk = ok;
 }
 
+SimFrame frameFromRecord(const json& j, const fs::path& dir)
+{
+  SimFrame f;
+  f.name = j.contains("file") && j["file"].is_string() ? j["file"].get<std::string>() : std::string();
+  f.file = (dir / f.name).string();
+  f.frameId = static_cast<int64_t>(jsonNumber(j, "frame_id", -1));
+  f.utime = static_cast<int64_t>(jsonNumber(j, "utime", 0));
+  readPose(j, f);
+  f.width = static_cast<int>(jsonNumber(j, "width", 0));
+  f.height = static_cast<int>(jsonNumber(j, "height", 0));
+  f.nv12 = j.contains("pixel_format") && j["pixel_format"] == "nv12";
+  if(auto o = j.find("odometry"); o != j.end() && o->is_array() && o->size() == 3 && (*o)[0].is_number() &&
+                                  (*o)[1].is_number() && (*o)[2].is_number())
+  {
+    for(int i = 0; i < 3; ++i)
+      f.odometry[i] = (*o)[i].get<double>();
+    f.hasOdometry = std::isfinite(f.odometry[0]) && std::isfinite(f.odometry[1]) && std::isfinite(f.odometry[2]);
+  }
+  if(j.contains("ground_truth"))
+    f.groundTruth = j["ground_truth"];
+  return f;
+}
+
 std::vector<SimFrame> readSimFrames(const fs::path& dir, long limit)
 {
   const fs::path list = dir / "frames.jsonl";
@@ -59,31 +82,11 @@ std::vector<SimFrame> readSimFrames(const fs::path& dir, long limit)
     const json j = json::parse(line, nullptr, false);
     if(j.is_discarded() || !j.is_object() || !j.contains("file") || !j["file"].is_string())
       throw std::runtime_error(list.string() + ":" + std::to_string(n) + ": not a frame object");
-    SimFrame f;
-    f.name = j["file"].get<std::string>();
-    f.file = (dir / f.name).string();
-    f.frameId = static_cast<int64_t>(jsonNumber(j, "frame_id", -1));
-    f.utime = static_cast<int64_t>(jsonNumber(j, "utime", 0));
-    readPose(j, f);
-    f.width = static_cast<int>(jsonNumber(j, "width", 0));
-    f.height = static_cast<int>(jsonNumber(j, "height", 0));
-    f.nv12 = j.contains("pixel_format") && j["pixel_format"] == "nv12";
-    if(auto o = j.find("odometry"); o != j.end() && o->is_array() && o->size() == 3 && (*o)[0].is_number() &&
-                                    (*o)[1].is_number() && (*o)[2].is_number())
-    {
-      for(int i = 0; i < 3; ++i)
-        f.odometry[i] = (*o)[i].get<double>();
-      f.hasOdometry = std::isfinite(f.odometry[0]) && std::isfinite(f.odometry[1]) && std::isfinite(f.odometry[2]);
-    }
-    if(j.contains("ground_truth"))
-      f.groundTruth = j["ground_truth"];
-    frames.push_back(std::move(f));
+    frames.push_back(frameFromRecord(j, dir));
   }
   return frames;
 }
 
-namespace
-{
 void fillCamera(const SimFrame& f, int width, int height, Image& image, CameraInfo& info, CameraMatrix& matrix)
 {
   image.valid = true;
@@ -100,7 +103,6 @@ void fillCamera(const SimFrame& f, int width, int height, Image& image, CameraIn
   matrix.setPose(f.R, f.t);
   matrix.valid = f.poseOk && matrix.cameraToRobot.matrix().allFinite();
 }
-}  // namespace
 
 void fillRepresentations(const SimFrame& f, const cv::Mat& bgr, Image& image, CameraInfo& info, CameraMatrix& matrix)
 {

@@ -38,12 +38,17 @@ struct SimFrame
 double jsonNumber(const nlohmann::json& j, const char* key, double def = NAN);
 /// camera, intrinsics and pose of j into f (poseOk false when any is missing or not finite).
 void readPose(const nlohmann::json& j, SimFrame& f);
+/// One frames.jsonl record (file joined to dir; camera, pose, size, pixel format, ground truth).
+SimFrame frameFromRecord(const nlohmann::json& record, const std::filesystem::path& dir);
 /// Every frame of dir/frames.jsonl (the first limit ones when limit >= 0); blank lines are skipped,
 /// anything else that is not a frame object throws with the file and line.
 std::vector<SimFrame> readSimFrames(const std::filesystem::path& dir, long limit = -1);
 /// The process's inputs for a frame whose pixels are bgr (even width): Image (YUYV), CameraInfo
 /// and CameraMatrix, valid when the frame's intrinsics and pose are.
 void fillRepresentations(const SimFrame& f, const cv::Mat& bgr, Image& image, CameraInfo& info, CameraMatrix& matrix);
+/// fillRepresentations without the pixels (the image's pixels already set, width x height): the frame's
+/// ids and camera, CameraInfo and CameraMatrix.
+void fillCamera(const SimFrame& f, int width, int height, Image& image, CameraInfo& info, CameraMatrix& matrix);
 /// Reads the frame's file and fills the representations as fillRepresentations: an image file as
 /// YUYV, a raw NV12 file as an NV12 Image whose planes point into pixels (kept by the caller for
 /// the frame). False with why set when the file is missing, unreadable, of odd width or (NV12) not
