@@ -296,3 +296,15 @@ def test_candidate_stage_on_nv12_files_matches_extract_candidates(tmp_path):
         assert (a["candidates"], a["pose_valid"], a["field_color"]) == (b["candidates"], b["pose_valid"], b["field_color"])
     with pytest.raises(ValueError, match="cannot load"):
         native.Image.load({"file": str(sim / "nothing.nv12"), "pixel_format": "nv12", "width": 64, "height": 48})
+
+
+def test_one_ball_specification():
+    """config/ball.toml is the ball's one home: the simulator and the C++ modules' defaults."""
+    import re
+    import tomllib
+    from eeball.sim.objects import BALL_RADIUS
+    with open(paths.config_dir() / "ball.toml", "rb") as f:
+        radius = tomllib.load(f)["radius"]
+    assert BALL_RADIUS == radius
+    found = [float(v) for v in re.findall(r"ballRadius\W+([0-9.]+)", native.CandidateStage().describe())]
+    assert len(found) == 2 and found == pytest.approx([radius, radius], rel=1e-6), found  # scan lines, candidates

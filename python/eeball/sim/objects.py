@@ -13,7 +13,18 @@ import numpy as np
 from . import field as F
 from .camera import rot_y, rot_z
 
-BALL_RADIUS = 0.05
+
+def _ball_radius() -> float:
+    """The ball's radius from config/ball.toml, its one home (the C++ modules' ballRadius default
+    is generated from the same file)."""
+    import tomllib
+
+    from eeball import paths
+    with open(paths.config_dir() / "ball.toml", "rb") as f:
+        return float(tomllib.load(f)["radius"])
+
+
+BALL_RADIUS = _ball_radius()  # m
 
 # --------------------------------------------------------------------------- ball pattern
 

@@ -61,6 +61,13 @@ void StatePose::onState(const uint8_t* data, std::size_t size)
     return;
   }
   k::RobotState s = eeball::infrastructure::RobotStateReceiver::toRobotState(msg);
+  // the processes' one rule: implausible states are dropped; non-finite ones kept (the frames that need
+  // them get no pose)
+  if(eeball::infrastructure::RobotStateReceiver::check(s) == eeball::infrastructure::RobotStateReceiver::Check::implausible)
+  {
+    ++stats_.robotStatesRejected;
+    return;
+  }
   if(buffer_.size() != 0 && s.utime + 1000000 < newest_)
     buffer_.clear();  // a publisher restart (its clock went back by more than a second)
   if(!buffer_.push(s))

@@ -14,6 +14,7 @@
 
 #include "eeball/perception/geometry/CameraGeometry.h"
 #include "eeball/representations/BallCandidates.h"
+#include "eeball/representations/BallSpecification.h"
 #include "eeball/representations/BallPrediction.h"
 #include "eeball/representations/FieldBoundary.h"
 #include "eeball/representations/FieldColor.h"
@@ -24,7 +25,7 @@ namespace eeball
 {
 struct BallCandidateParams
 {
-  float ballRadius = 0.05f;        ///< m
+  float ballRadius = static_cast<float>(BallSpecification::radius);  ///< m (config/ball.toml)
   float minRadius = 2.0f;          ///< px: smaller expected balls are not looked for
   float minRunRatio = 0.3f;        ///< run length / expected diameter, lower bound
   float minBorderRatio = 0.12f;    ///< lower bound for chords of balls cut by the left or right image border

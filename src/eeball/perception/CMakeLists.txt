@@ -16,7 +16,7 @@ add_library(eeball_perception_core STATIC
   PatchExtractor.cpp
   PatchKernels.cpp
   CandidatePipeline.cpp)
-target_link_libraries(eeball_perception_core PUBLIC eeball_image ${OpenCV_LIBS} Eigen3::Eigen)
+target_link_libraries(eeball_perception_core PUBLIC eeball_image eeball_representations ${OpenCV_LIBS} Eigen3::Eigen)
 eeball_export(eeball_perception_core perception_core)
 # PatchExtractor::extractBox gets an AVX2 clone (chosen at load time) only where the build has the AVX2 level
 if(EEBALL_CNN_MAX_LEVEL STREQUAL "avx2")

@@ -24,6 +24,7 @@
 #include "eeball/cnn/BallNetwork.h"
 #include "eeball/framework/Module.h"
 #include "eeball/representations/BallCandidateDecisions.h"
+#include "eeball/representations/BallSpecification.h"
 #include "eeball/representations/BallCandidates.h"
 #include "eeball/representations/BallPatches.h"
 #include "eeball/representations/BallPercept.h"
@@ -53,7 +54,7 @@ MODULE(EarlyExitBallDetector,
   PARAMETER(double, mirrorAcceptThreshold, -1.0, -1.0, 1.0),  // on the mean of the two; < 0: acceptThreshold's
   PARAMETER(double, predictionAcceptThreshold, -1.0, -1.0, 1.0),  // inside a confirmed prediction; < 0: no lowering
   PARAMETER(bool, predictionSkipsExit, true),           // inside a confirmed prediction stage 2 always runs
-  PARAMETER(double, ballRadius, 0.05, 0.01, 1.0));      // m (SPL ball: 100 mm diameter)
+  PARAMETER(double, ballRadius, BallSpecification::radius, 0.01, 1.0));  // m (config/ball.toml)
 
 class EarlyExitBallDetector : public EarlyExitBallDetectorBase
 {

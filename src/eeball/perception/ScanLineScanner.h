@@ -5,6 +5,7 @@
 // radius makes the next coarser column set dense enough, so near the horizon
 // (small balls) all columns run, further down only the coarse ones.
 #include "eeball/perception/geometry/CameraGeometry.h"
+#include "eeball/representations/BallSpecification.h"
 #include "eeball/representations/FieldColor.h"
 #include "eeball/representations/Image.h"
 #include "eeball/representations/ScanLines.h"
@@ -18,7 +19,7 @@ struct ScanLineParams
   float spacingPerRadius = 1.0f; ///< a column set of spacing S suffices where S <= this * expected radius
   float yStepPerRadius = 0.15f;  ///< vertical step along a column: max(1, this * expected radius) ...
   int maxYStep = 4;              ///< ... at most this
-  float ballRadius = 0.05f;      ///< m
+  float ballRadius = static_cast<float>(BallSpecification::radius);  ///< m (config/ball.toml)
 
   template<class V> void visit(V&& v)
   {
