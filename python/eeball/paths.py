@@ -4,7 +4,8 @@ reports) and the CMake build folder (binaries, generated LCM types).
 - root: ``$EEBALL_ROOT``; else the checkout this package is installed from (editable
   install: ``python/eeball`` inside the repository); else the current directory.
 - data root (``config/``: process configs and shipped models): ``$EEBALL_DATA_DIR``, as for
-  the C++ processes; else the root.
+  the C++ processes; else, for the package cmake --install put into ``<prefix>/lib/pythonX.Y/
+  site-packages``, ``<prefix>/share/eeball``; else the root.
 - build dir: ``$EEBALL_BUILD_DIR``; else ``<root>/build``.
 
 Everything is looked up on each call, so the environment variables may change at run time.
@@ -15,6 +16,9 @@ import os
 from pathlib import Path
 
 _PACKAGE_ROOT = Path(__file__).resolve().parents[2]   # <repo>/python/eeball/paths.py -> <repo>
+# cmake --install: <prefix>/lib/pythonX.Y/site-packages/eeball/paths.py, the data in <prefix>/share/eeball
+_UP = Path(__file__).resolve().parents
+_INSTALLED_DATA = _UP[4] / "share" / "eeball" if len(_UP) > 4 else None
 
 
 def _is_checkout(path: Path) -> bool:
@@ -60,7 +64,11 @@ def data_root() -> Path:
     """The folder holding ``config/``: ``$EEBALL_DATA_DIR`` (the C++ processes read the same
     variable), else the root."""
     env = os.environ.get("EEBALL_DATA_DIR")
-    return Path(env).resolve() if env else root()
+    if env:
+        return Path(env).resolve()
+    if not _is_checkout(_PACKAGE_ROOT) and _INSTALLED_DATA is not None and (_INSTALLED_DATA / "config").is_dir():
+        return _INSTALLED_DATA  # the package installed by cmake --install, beside its config
+    return root()
 
 
 def config_dir() -> Path:

@@ -140,7 +140,7 @@ void testOrderAndRestart()
   CHECK(push(r, encode(far)) == RobotStateReceiver::Result::implausible);
   CHECK(r.rejected() == before + 4);
   r.snapshot(snap);
-  CHECK(snap.states.size() == 1 && snap.states[0].utime == std::numeric_limits<int64_t>::max());
+  CHECK(snap.states.size() == 2 && snap.states.back().utime == std::numeric_limits<int64_t>::max());
 }
 } // namespace
 

@@ -531,14 +531,20 @@ void testRobotStateDecode()
   CHECK(rejected(encodeRobotState(0, 1, Pose{})) == RobotStateResult::implausible);
   CHECK(rejected(encodeRobotState(-5, 1, Pose{})) == RobotStateResult::implausible);
   CHECK(rejected(encodeRobotState(kStart, 1, Pose{2e4, 0, 0})) == RobotStateResult::implausible);
-  {  // NaN in a joint is perception's concern, not the odometry's
+  {  // the processes' one rule: NaN anywhere (here a joint) makes the whole state invalid, its odometry too
     spl::robot_state_t m{};
     m.utime = kStart;
     const float nanf = std::numeric_limits<float>::quiet_NaN();
     std::memcpy(&m.joints[3], &nanf, sizeof nanf);
     std::vector<uint8_t> bytes(static_cast<std::size_t>(m.getEncodedSize()));
     m.encode(bytes.data(), 0, static_cast<int>(bytes.size()));
-    CHECK(decodeRobotOdometry(bytes.data(), bytes.size(), out) == RobotStateResult::ok);
+    CHECK(rejected(bytes) == RobotStateResult::nonFinite);
+    spl::robot_state_t foot = m;
+    foot.joints[3] = 0.f;
+    foot.support_foot = 5;  // no such support foot
+    std::vector<uint8_t> b2(static_cast<std::size_t>(foot.getEncodedSize()));
+    foot.encode(b2.data(), 0, static_cast<int>(b2.size()));
+    CHECK(rejected(b2) == RobotStateResult::undecodable);
   }
 
   using History = eeball::processes::OdometryHistory;

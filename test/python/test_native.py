@@ -308,3 +308,25 @@ def test_one_ball_specification():
     assert BALL_RADIUS == radius
     found = [float(v) for v in re.findall(r"ballRadius\W+([0-9.]+)", native.CandidateStage().describe())]
     assert len(found) == 2 and found == pytest.approx([radius, radius], rel=1e-6), found  # scan lines, candidates
+
+
+def test_nv12_image_cuts_as_its_yuyv_twin():
+    """An NV12 image (the Booster K1's layout) and a YUYV image of the same luma and one chroma give the
+    same patches; bad planes raise."""
+    rng = np.random.default_rng(8)
+    y = rng.integers(16, 235, (48, 64), dtype=np.uint8)
+    uv = np.empty((24, 32, 2), np.uint8)
+    uv[..., 0], uv[..., 1] = 100, 150
+    yuyv = np.empty((48, 64, 2), np.uint8)
+    yuyv[..., 0] = y
+    yuyv[:, 0::2, 1], yuyv[:, 1::2, 1] = 100, 150
+    nv = native.Image.from_nv12(y, uv)
+    assert nv.layout == "nv12" and (nv.width, nv.height) == (64, 48)
+    np.testing.assert_array_equal(nv.yuyv, yuyv)
+    ex = native.PatchExtractor()
+    boxes = [[-8, -8, 40], [10, 5, 20], [30, 20, 64]]
+    np.testing.assert_array_equal(ex.cut(nv, boxes), ex.cut(native.Image.from_yuyv(yuyv), boxes))
+    with pytest.raises(ValueError, match="even"):
+        native.Image.from_nv12(np.zeros((5, 4), np.uint8), np.zeros((2, 2, 2), np.uint8))
+    with pytest.raises(ValueError, match=r"\(H / 2, W / 2, 2\)"):
+        native.Image.from_nv12(y, np.zeros((24, 32), np.uint8))

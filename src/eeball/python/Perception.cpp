@@ -19,6 +19,7 @@
 #include "Json.h"
 #include "eeball/framework/Config.h"
 #include "eeball/framework/ModuleManager.h"
+#include "eeball/image/Nv12Conversion.h"
 #include "eeball/image/YuyvConversion.h"
 #include "eeball/perception/PatchExtractor.h"
 #include "eeball/perception/tools/SimFrames.h"
@@ -72,6 +73,25 @@ NativeImage fromYuyv(const py::handle& obj)
   NativeImage out;
   cv::Mat(static_cast<int>(yuyv.shape(0)), static_cast<int>(yuyv.shape(1)), CV_8UC2,
           const_cast<std::uint8_t*>(yuyv.data())).copyTo(out.image.yuyv);
+  out.image.valid = true;
+  return out;
+}
+
+NativeImage fromNv12(const py::handle& yObj, const py::handle& uvObj)
+{
+  const auto y = uint8Array(yObj, "y");
+  const auto uv = uint8Array(uvObj, "uv");
+  requireShape(y, {-1, -1}, "y", "(H, W)");
+  if(y.shape(0) % 2 != 0 || y.shape(1) % 2 != 0 || y.shape(0) == 0)
+    throw py::value_error("y: NV12 needs an even width and height, got " + shapeText(y));
+  requireShape(uv, {y.shape(0) / 2, y.shape(1) / 2, 2}, "uv", "(H / 2, W / 2, 2)");
+  cv::Mat yPlane, uvPlane;
+  cv::Mat(static_cast<int>(y.shape(0)), static_cast<int>(y.shape(1)), CV_8UC1, const_cast<std::uint8_t*>(y.data()))
+      .copyTo(yPlane);
+  cv::Mat(static_cast<int>(uv.shape(0)), static_cast<int>(uv.shape(1)), CV_8UC2, const_cast<std::uint8_t*>(uv.data()))
+      .copyTo(uvPlane);
+  NativeImage out;
+  out.image.setNv12(yPlane, uvPlane);
   out.image.valid = true;
   return out;
 }
@@ -250,7 +270,10 @@ public:
     if(repeat < 1)
       throw py::value_error("repeat must be >= 1, got " + std::to_string(repeat));
     const eeball::tools::SimFrame f = eeball::tools::frameFromRecord(toJson(frame), "");  // the tools' reader
-    image_->yuyv = img.image.yuyv;  // shared pixels, read only by the modules
+    if(img.image.isNv12())  // shared pixels, read only by the modules
+      image_->setNv12(img.image.nv12Y, img.image.nv12UV);
+    else
+      image_->setYuyv(img.image.yuyv);
     eeball::tools::fillCamera(f, img.image.width(), img.image.height(), *image_, *info_, *matrix_);
 
     const FrameTiming& timing = manager_->timing();
@@ -319,24 +342,35 @@ private:
 
 void bindPerception(py::module_& m)
 {
-  py::class_<NativeImage>(m, "Image", "A camera image as the perception modules hold it: packed YUYV 4:2:2.")
+  py::class_<NativeImage>(m, "Image", "A camera image as the perception modules hold it: packed YUYV 4:2:2 or NV12 4:2:0.")
       .def_static("from_bgr", &fromBgr, "bgr"_a,
                   "uint8 (H, W, 3) BGR, W even (as cv2.imread gives it) -> YUYV (full-range BT.601, the chroma "
                   "of each pixel pair averaged: image/YuyvConversion)")
       .def_static("from_yuyv", &fromYuyv, "yuyv"_a, "uint8 (H, W, 2) packed YUYV (Y0 U Y1 V per pixel pair)")
+      .def_static("from_nv12", &fromNv12, "y"_a, "uv"_a,
+                  "uint8 planes: y (H, W), uv (H / 2, W / 2, 2) interleaved U V (the Booster K1's layout)")
       .def_static("read", &readImage, "path"_a, "An image file read as the C++ tools read it (cv::imread)")
       .def_static("load", &loadRecordImage, "record"_a,
                   "The image of a frames.jsonl record (its file; a raw NV12 file where \"pixel_format\" is \"nv12\", "
                   "with width and height) as extract_candidates and run_perception load it")
+      .def_property_readonly("layout", [](const NativeImage& i) { return i.image.isNv12() ? "nv12" : "yuyv"; })
       .def_property_readonly("width", [](const NativeImage& i) { return i.image.width(); })
       .def_property_readonly("height", [](const NativeImage& i) { return i.image.height(); })
-      .def_property_readonly("yuyv", [](const NativeImage& i) { return matArray(i.image.yuyv, 2); },
-                             "a copy of the pixels, uint8 (H, W, 2)")
+      .def_property_readonly("yuyv", [](const NativeImage& i) {
+             if(!i.image.isNv12())
+               return matArray(i.image.yuyv, 2);
+             cv::Mat packed;
+             eeball::nv12ToYuyv(eeball::Nv12Planes{i.image.nv12Y, i.image.nv12UV}, packed);
+             return matArray(packed, 2);
+           }, "a copy of the pixels as YUYV, uint8 (H, W, 2) (an NV12 image converted)")
       .def("rgb", [](const NativeImage& i) {
              cv::Mat rgb;
-             eeball::yuyvToRgb(i.image.yuyv, rgb);
+             if(i.image.isNv12())
+               eeball::nv12ToRgb(eeball::Nv12Planes{i.image.nv12Y, i.image.nv12UV}, rgb);
+             else
+               eeball::yuyvToRgb(i.image.yuyv, rgb);
              return matArray(rgb, 3);
-           }, "The RGB the modules see (yuyvToRgb), uint8 (H, W, 3)");
+           }, "The RGB the modules see (yuyvToRgb / nv12ToRgb), uint8 (H, W, 3)");
 
   py::class_<PatchExtractor>(m, "PatchExtractor",
                              "Square boxes around candidates, cut and resampled to 32x32 RGB patches "
