@@ -12,7 +12,6 @@ from pathlib import Path
 import pytest
 
 from eeball import paths
-from eeball.training.build_dataset import locate_extractor
 
 ROOT = paths.root()
 PY = sys.executable
@@ -50,9 +49,7 @@ def write_coco(sim_dir: Path, out: Path) -> tuple[Path, Path, int]:
 
 
 def test_team_frames_end_to_end(tmp_path):
-    if locate_extractor() is None or not (paths.bin_dir() / "run_perception").exists():
-        pytest.fail("build/bin/extract_candidates and run_perception are not built: run ./scripts/setup.sh")
-    exe = str(locate_extractor())
+    paths.binary("run_perception")  # NotBuilt says how to build it
     sim_dir = tmp_path / "sim"
     run(["-m", "eeball.sim.simulate", "--seed", "9311", "--frames", "20", "--out", str(sim_dir), "--quiet"])
     coco, sidecar, boxes = write_coco(sim_dir, tmp_path)
@@ -62,7 +59,7 @@ def test_team_frames_end_to_end(tmp_path):
     team = tmp_path / "team"
     out = json.loads(run(["-m", "eeball.training.build_dataset", "--coco", str(coco), "--images", str(sim_dir),
                           "--poses", str(sidecar), "--split", "auto", "--out", str(team), "--json", "--quiet",
-                          "--workers", "1", "--extractor", exe]))
+                          "--workers", "1"]))
     for split in ("train", "calib", "val"):
         assert out["splits"][split]["total"] > 0, split
         assert out["splits"][split]["images_without_pose"] == 0
@@ -91,7 +88,7 @@ def test_team_frames_end_to_end(tmp_path):
     # fine-tune from the shipped networks on the team's patches mixed with simulator patches
     sim_ds = tmp_path / "sim_ds"
     run(["-m", "eeball.training.build_dataset", "--frames", "40", "--seed", "9313", "--out", str(sim_ds), "--json",
-         "--quiet", "--workers", "1", "--extractor", exe])
+         "--quiet", "--workers", "1"])
     models = tmp_path / "models"
     s = json.loads(run(["-m", "eeball.training.train", "--dataset", str(sim_ds), "--mix", str(team),
                         "--init", str(paths.models_dir() / "ball_ee_cnn.keras"), "--out", str(tmp_path / "run"),
