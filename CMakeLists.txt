@@ -5,12 +5,22 @@ project(eeball VERSION 0.7.0 LANGUAGES C CXX)
 # Options
 # ---------------------------------------------------------------------------
 # No CPU probing at build time: every level up to this one is compiled and BallNetwork picks the
-# best one the running CPU supports (a cross build for the NAO sets sse42, see cmake/nao-v6.cmake).
-set(EEBALL_CNN_MAX_LEVEL "avx2" CACHE STRING
-    "Highest SIMD level compiled into the CNN engine (all lower ones are compiled too): scalar, sse42, avx2")
-set_property(CACHE EEBALL_CNN_MAX_LEVEL PROPERTY STRINGS scalar sse42 avx2)
-if(NOT EEBALL_CNN_MAX_LEVEL MATCHES "^(scalar|sse42|avx2)$")
-  message(FATAL_ERROR "EEBALL_CNN_MAX_LEVEL must be scalar, sse42 or avx2 (got '${EEBALL_CNN_MAX_LEVEL}')")
+# best one the running CPU supports (a cross build for the NAO sets sse42, see cmake/nao-v6.cmake;
+# an AArch64 build has scalar and neon, see cmake/aarch64-linux-gnu.cmake).
+if(CMAKE_SYSTEM_PROCESSOR MATCHES "^(aarch64|arm64|ARM64)$")
+  set(EEBALL_TARGET_AARCH64 ON)
+  set(_eeball_default_level neon)
+else()
+  set(EEBALL_TARGET_AARCH64 OFF)
+  set(_eeball_default_level avx2)
+endif()
+set(EEBALL_CNN_MAX_LEVEL "${_eeball_default_level}" CACHE STRING
+    "Highest SIMD level compiled into the CNN engine (all lower ones are compiled too): scalar, sse42, avx2 (x86-64); scalar, neon (AArch64)")
+set_property(CACHE EEBALL_CNN_MAX_LEVEL PROPERTY STRINGS scalar sse42 avx2 neon)
+if(EEBALL_TARGET_AARCH64 AND NOT EEBALL_CNN_MAX_LEVEL MATCHES "^(scalar|neon)$")
+  message(FATAL_ERROR "EEBALL_CNN_MAX_LEVEL must be scalar or neon on AArch64 (got '${EEBALL_CNN_MAX_LEVEL}')")
+elseif(NOT EEBALL_TARGET_AARCH64 AND NOT EEBALL_CNN_MAX_LEVEL MATCHES "^(scalar|sse42|avx2)$")
+  message(FATAL_ERROR "EEBALL_CNN_MAX_LEVEL must be scalar, sse42 or avx2 on x86-64 (got '${EEBALL_CNN_MAX_LEVEL}'; neon is the AArch64 level)")
 endif()
 option(EEBALL_SANITIZE "Build everything with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(EEBALL_FUZZ "Build the libFuzzer targets (needs clang)" OFF)
@@ -67,6 +77,16 @@ set(EEBALL_INSTALL_CMAKEDIR ${CMAKE_INSTALL_LIBDIR}/cmake/eeball)
 # ---------------------------------------------------------------------------
 find_package(lcm 1.5.3 REQUIRED CONFIG)
 include(${LCM_USE_FILE})
+# A cross build links the target's LCM (e.g. the arm64 wheel) but runs the build machine's lcm-gen (same
+# version: the generated headers are the same text) to generate the message types.
+if(CMAKE_CROSSCOMPILING)
+  find_program(EEBALL_HOST_LCM_GEN lcm-gen DOC "lcm-gen of the build machine (LCM 1.5.3), for cross builds")
+  if(NOT EEBALL_HOST_LCM_GEN)
+    message(FATAL_ERROR "cross build: set EEBALL_HOST_LCM_GEN to the build machine's lcm-gen (e.g. .venv/bin/lcm-gen)")
+  endif()
+  set_target_properties(lcm-gen PROPERTIES IMPORTED_LOCATION "${EEBALL_HOST_LCM_GEN}"
+                                           IMPORTED_LOCATION_RELEASE "${EEBALL_HOST_LCM_GEN}")
+endif()
 # installed programs keep finding liblcm where they were linked against it (the LCM wheel in .venv,
 # which CMake's INSTALL_RPATH_USE_LINK_PATH skips because it lies inside the source tree)
 get_target_property(EEBALL_LCM_LIBRARY lcm LOCATION)

@@ -13,7 +13,20 @@ endforeach()
 
 # A build without the AVX2 level (the NAO's, cmake/nao-v6.cmake) must not contain AVX anywhere.
 find_program(EEBALL_OBJDUMP objdump REQUIRED)
-if(NOT EEBALL_CNN_MAX_LEVEL STREQUAL "avx2")
+if(EEBALL_TARGET_AARCH64)
+  # An AArch64 build (cmake/aarch64-linux-gnu.cmake): every program and library of the project is an
+  # AArch64 ELF; the negative control names a build machine's program (cmake itself) in a folder laid
+  # out like a build.
+  find_program(EEBALL_READELF NAMES readelf ${EEBALL_AARCH64_TRIPLE}-readelf REQUIRED)
+  set(host_dir ${CMAKE_CURRENT_BINARY_DIR}/host_probe)
+  file(MAKE_DIRECTORY ${host_dir}/bin ${host_dir}/src)
+  file(COPY ${CMAKE_COMMAND} DESTINATION ${host_dir}/bin)
+  add_test(NAME build.aarch64_elf COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_elf_machine.sh ${EEBALL_READELF} AArch64
+                                          ${CMAKE_BINARY_DIR})
+  add_test(NAME build.aarch64_elf.detects_other COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_elf_machine.sh
+                                                        ${EEBALL_READELF} AArch64 ${host_dir} 1)
+  set_tests_properties(build.aarch64_elf.detects_other PROPERTIES PASS_REGULAR_EXPRESSION "bin/cmake: not an AArch64 ELF")
+elseif(NOT EEBALL_CNN_MAX_LEVEL STREQUAL "avx2")
   add_test(NAME build.no_avx COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/check_no_avx_binaries.sh ${EEBALL_OBJDUMP}
                                      ${CMAKE_BINARY_DIR})
   # Its negative control, with this build's flags (also the sanitizer ones where set): the same check

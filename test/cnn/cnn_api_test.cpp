@@ -49,7 +49,15 @@ int main(int argc, char** argv)
   CHECK(std::string(eeball::cnn::levelName(eeball::cnn::Level::sse42)) == "sse42");
   eeball::cnn::Level parsed;
   CHECK(eeball::cnn::levelFromName("avx2", parsed) && parsed == eeball::cnn::Level::avx2);
-  CHECK(!eeball::cnn::levelFromName("neon", parsed));
+  CHECK(eeball::cnn::levelFromName("neon", parsed) && parsed == eeball::cnn::Level::neon);
+  CHECK(std::string(eeball::cnn::levelName(eeball::cnn::Level::neon)) == "neon");
+  CHECK(!eeball::cnn::levelFromName("sse2", parsed));
+  // a build has the levels of its target only: x86-64 never neon, AArch64 never sse42 or avx2
+#if defined(__aarch64__)
+  CHECK(!eeball::cnn::levelCompiled(eeball::cnn::Level::sse42) && !eeball::cnn::levelCompiled(eeball::cnn::Level::avx2));
+#else
+  CHECK(!eeball::cnn::levelCompiled(eeball::cnn::Level::neon));
+#endif
   CHECK(net.exitThreshold() > 0.f && net.exitThreshold() < 1.f);
   CHECK(net.acceptThreshold() > 0.f && net.acceptThreshold() < 1.f);
   CHECK(std::fabs(net.leakyAlpha() - 0.1f) < 1e-6f);
@@ -60,7 +68,7 @@ int main(int argc, char** argv)
     v = std::uint8_t(rng());
 
   std::vector<eeball::cnn::Level> levels;
-  for(eeball::cnn::Level l : {eeball::cnn::Level::scalar, eeball::cnn::Level::sse42, eeball::cnn::Level::avx2})
+  for(eeball::cnn::Level l : eeball::cnn::kLevels)
     if(eeball::cnn::levelSupported(l))
       levels.push_back(l);
     else

@@ -12,12 +12,15 @@ int cnnKernelTestSse42(unsigned long long seed);
 #ifdef EEBALL_CNN_HAVE_AVX2
 int cnnKernelTestAvx2(unsigned long long seed);
 #endif
+#ifdef EEBALL_CNN_HAVE_NEON
+int cnnKernelTestNeon(unsigned long long seed);
+#endif
 
 int main(int argc, char** argv)
 {
   if(argc < 2)
   {
-    std::fprintf(stderr, "usage: %s <sse42|avx2> [seed]\n", argv[0]);
+    std::fprintf(stderr, "usage: %s <sse42|avx2|neon> [seed]\n", argv[0]);
     return 2;
   }
   const std::string level = argv[1];
@@ -40,6 +43,10 @@ int main(int argc, char** argv)
 #ifdef EEBALL_CNN_HAVE_AVX2
   if(l == eeball::cnn::Level::avx2)
     return cnnKernelTestAvx2(seed);
+#endif
+#ifdef EEBALL_CNN_HAVE_NEON
+  if(l == eeball::cnn::Level::neon)
+    return cnnKernelTestNeon(seed);
 #endif
   return 77;
 }

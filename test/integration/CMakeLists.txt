@@ -11,6 +11,11 @@ function(eeball_pytest name file)
   endif()
   add_test(NAME ${name} COMMAND ${cmd} WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
   set_tests_properties(${name} PROPERTIES ENVIRONMENT "EEBALL_BUILD_DIR=${CMAKE_BINARY_DIR}")
+  if(CMAKE_CROSSCOMPILING)
+    # the build machine's Python would start the target's programs (no binfmt emulation assumed) and
+    # talk LCM to them in a network namespace: not run in a cross build (scripts/cross-test.sh counts it)
+    set_tests_properties(${name} PROPERTIES DISABLED TRUE LABELS cross_skipped)
+  endif()
 endfunction()
 
 eeball_pytest(messages.cpp_python_java_roundtrip test_messages.py)

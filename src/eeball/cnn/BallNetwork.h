@@ -33,15 +33,19 @@ public:
   using std::runtime_error::runtime_error;
 };
 
-/// Implementation levels. Scalar is the plain reference every SIMD kernel is tested against.
+/// Implementation levels. Scalar is the plain reference every SIMD kernel is tested against; sse42 and
+/// avx2 are the x86 levels, neon the AArch64 one (a build compiles those of its target, EEBALL_CNN_MAX_LEVEL).
 enum class Level
 {
   scalar = 0,
   sse42 = 1,
   avx2 = 2,
+  neon = 3,
 };
+/// every level, in the order of the enum
+inline constexpr Level kLevels[] = {Level::scalar, Level::sse42, Level::avx2, Level::neon};
 
-const char* levelName(Level level);                 ///< "scalar", "sse42", "avx2"
+const char* levelName(Level level);                 ///< "scalar", "sse42", "avx2", "neon"
 bool levelFromName(const std::string& name, Level& level);
 bool levelCompiled(Level level);                    ///< built into this binary (CMake EEBALL_CNN_MAX_LEVEL)
 bool levelSupported(Level level);                   ///< compiled and the CPU can run it

@@ -1,10 +1,13 @@
 # The early-exit CNN inference engine (docs/cnn.md, MODEL_FORMAT.md).
-# Every level up to EEBALL_CNN_MAX_LEVEL is compiled (scalar < sse42 < avx2), each source with its
-# own flags; at run time BallNetwork picks the best level the CPU supports.
+# Every level up to EEBALL_CNN_MAX_LEVEL is compiled (x86-64: scalar < sse42 < avx2; AArch64: scalar <
+# neon), each source with its own flags; at run time BallNetwork picks the best level the CPU supports.
 set(EEBALL_CNN_SSE42_FLAGS -march=silvermont -mtune=silvermont CACHE STRING "Flags of the SSE4.2 level (NAO V6 Atom)")
 # -mtune only schedules (the code runs on any AVX2+FMA CPU); tuned for Sapphire Rapids, where the
 # full pass was 1.4 % faster than with the generic tuning (docs/cnn.md)
 set(EEBALL_CNN_AVX2_FLAGS -mavx2 -mfma -mtune=sapphirerapids CACHE STRING "Flags of the AVX2 level")
+# Advanced SIMD is in every AArch64 CPU (no -march needed); -mtune only schedules, for the Booster robots'
+# Jetson Orin (Cortex-A78AE)
+set(EEBALL_CNN_NEON_FLAGS -mtune=cortex-a78ae CACHE STRING "Flags of the NEON level")
 
 # -O3 for the engine, except in sanitizer builds: there EEBALL_SANITIZE_CODEGEN (-O1) applies, as everywhere
 # else (ASan at -O3 took 2-7 CPU minutes per level source and for BallNetwork.cpp; the kernels are intrinsics)
@@ -28,6 +31,12 @@ if(EEBALL_CNN_MAX_LEVEL STREQUAL "avx2")
   set_source_files_properties(src/Level_avx2.cpp PROPERTIES COMPILE_OPTIONS "${EEBALL_CNN_AVX2_FLAGS};${EEBALL_CNN_OPT}")
   target_compile_definitions(eeball_cnn PRIVATE EEBALL_CNN_HAVE_AVX2)
   list(APPEND EEBALL_CNN_LEVELS avx2)
+endif()
+if(EEBALL_CNN_MAX_LEVEL STREQUAL "neon")
+  target_sources(eeball_cnn PRIVATE src/Level_neon.cpp)
+  set_source_files_properties(src/Level_neon.cpp PROPERTIES COMPILE_OPTIONS "${EEBALL_CNN_NEON_FLAGS};${EEBALL_CNN_OPT}")
+  target_compile_definitions(eeball_cnn PRIVATE EEBALL_CNN_HAVE_NEON)
+  list(APPEND EEBALL_CNN_LEVELS neon)
 endif()
 set(EEBALL_CNN_LEVELS ${EEBALL_CNN_LEVELS} PARENT_SCOPE)
 message(STATUS "CNN engine levels compiled: ${EEBALL_CNN_LEVELS} (chosen at run time)")

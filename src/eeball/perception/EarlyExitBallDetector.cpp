@@ -20,7 +20,7 @@ std::shared_ptr<const eeball::cnn::BallNetwork> EarlyExitBallDetector::sharedNet
   {
     if(!eeball::cnn::levelFromName(levelName, lv))
       throw std::invalid_argument("EarlyExitBallDetector.level: unknown level '" + levelName +
-                                  "' (expected auto, scalar, sse42 or avx2)");
+                                  "' (expected auto, scalar, sse42, avx2 or neon)");
     if(!eeball::cnn::levelSupported(lv))
       throw std::invalid_argument("EarlyExitBallDetector.level: '" + levelName +
                                   "' is not available in this build on this CPU (best: " +

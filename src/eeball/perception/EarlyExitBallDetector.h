@@ -44,7 +44,7 @@ MODULE(EarlyExitBallDetector,
   PROVIDES(BallCandidateDecisions),
   PARAMETER(std::string, stage1Model, "config/models/ball_stage1.eenn"),
   PARAMETER(std::string, stage2Model, "config/models/ball_stage2.eenn"),
-  PARAMETER(std::string, level, "auto"),                // auto | scalar | sse42 | avx2
+  PARAMETER(std::string, level, "auto"),                // auto | scalar | sse42 | avx2 | neon
   PARAMETER(bool, useEarlyExit, true),                  // false: the full CNN on every candidate
   PARAMETER(int, stage1Batch, 8, 1, 64),                // largest stage-1 batch (1: one candidate at a time)
   PARAMETER(double, acceptThreshold, -1.0, -1.0, 1.0),  // < 0: the threshold stored in the model file

@@ -5,6 +5,10 @@
 #include <cstring>
 #include <new>
 #include <string>
+#if defined(__aarch64__) && defined(__linux__)
+#include <asm/hwcap.h>
+#include <sys/auxv.h>
+#endif
 
 #include "Layout.h"
 #include "Levels.h"
@@ -25,13 +29,14 @@ const char* levelName(Level level)
     case Level::scalar: return "scalar";
     case Level::sse42: return "sse42";
     case Level::avx2: return "avx2";
+    case Level::neon: return "neon";
   }
   return "?";
 }
 
 bool levelFromName(const std::string& name, Level& level)
 {
-  for(Level l : {Level::scalar, Level::sse42, Level::avx2})
+  for(Level l : kLevels)
     if(name == levelName(l))
     {
       level = l;
@@ -57,6 +62,12 @@ bool levelCompiled(Level level)
 #else
       return false;
 #endif
+    case Level::neon:
+#ifdef EEBALL_CNN_HAVE_NEON
+      return true;
+#else
+      return false;
+#endif
   }
   return false;
 }
@@ -72,12 +83,23 @@ bool levelSupported(Level level)
   if(level == Level::avx2)
     return __builtin_cpu_supports("avx2") && __builtin_cpu_supports("fma");
 #endif
+#if defined(__aarch64__)
+  if(level == Level::neon)
+  {
+    // Advanced SIMD is part of the AArch64 base architecture; the kernel still says whether it runs
+#if defined(__linux__) && defined(HWCAP_ASIMD)
+    return (getauxval(AT_HWCAP) & HWCAP_ASIMD) != 0;
+#else
+    return true;
+#endif
+  }
+#endif
   return level == Level::scalar;
 }
 
 Level bestAvailableLevel()
 {
-  for(Level l : {Level::avx2, Level::sse42})
+  for(Level l : {Level::avx2, Level::sse42, Level::neon})
     if(levelSupported(l))
       return l;
   return Level::scalar;
@@ -94,6 +116,10 @@ const detail::LevelFns* levelFns(Level level)
 #ifdef EEBALL_CNN_HAVE_SSE42
   if(level == Level::sse42)
     return &detail::kSse42;
+#endif
+#ifdef EEBALL_CNN_HAVE_NEON
+  if(level == Level::neon)
+    return &detail::kNeon;
 #endif
   return nullptr;
 }

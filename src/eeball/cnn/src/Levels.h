@@ -22,4 +22,7 @@ extern const LevelFns kSse42;
 #ifdef EEBALL_CNN_HAVE_AVX2
 extern const LevelFns kAvx2;
 #endif
+#ifdef EEBALL_CNN_HAVE_NEON
+extern const LevelFns kNeon;
+#endif
 } // namespace eeball::cnn::detail

@@ -1,5 +1,5 @@
 // Times the engine, one thread, one patch per call, steady clock per call; prints one JSON object.
-//   cnn_bench [--stage1 F] [--stage2 F] [--vectors F] [--measurements N] [--levels scalar,sse42,avx2]
+//   cnn_bench [--stage1 F] [--stage2 F] [--vectors F] [--measurements N] [--levels scalar,sse42,avx2,neon]
 #include <algorithm>
 #include <chrono>
 #include <cmath>
@@ -103,7 +103,7 @@ int main(int argc, char** argv)
     std::printf("{\"measurements\": %d, \"patches\": %d, \"timer_overhead_us_median\": %.4f, \"best\": \"%s\", \"levels\": {",
                 n, np, stats(ov).median, eeball::cnn::levelName(eeball::cnn::bestAvailableLevel()));
     bool first = true;
-    for(eeball::cnn::Level l : {eeball::cnn::Level::scalar, eeball::cnn::Level::sse42, eeball::cnn::Level::avx2})
+    for(eeball::cnn::Level l : eeball::cnn::kLevels)
     {
       if(!eeball::cnn::levelSupported(l) || (levels != "all" && levels.find(eeball::cnn::levelName(l)) == std::string::npos))
         continue;

@@ -37,7 +37,7 @@ int main(int argc, char** argv)
             eeball::cnn::Level l;
             return eeball::cnn::levelFromName(v, l);
           },
-          "a CNN level (scalar, sse42, avx2)"));
+          "a CNN level (scalar, sse42, avx2, neon)"));
   app.add_option("--repeat", repeat, "timed passes (the median is printed)")->check(eeball::commandline::integerIn(1, 100000));
   if(const auto exit = cl.parse(argc, argv))
     return *exit;

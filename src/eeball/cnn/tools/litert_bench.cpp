@@ -347,7 +347,7 @@ int main(int argc, char** argv)
       if(!s1.empty() && !s2.empty())
       {
         const auto base = eeball::cnn::BallNetwork::load(s1, s2);
-        for(auto l : {eeball::cnn::Level::scalar, eeball::cnn::Level::sse42, eeball::cnn::Level::avx2})
+        for(auto l : eeball::cnn::kLevels)
           if(eeball::cnn::levelSupported(l))
             ours.push_back({l, base.withLevel(l), {}, {}});
       }

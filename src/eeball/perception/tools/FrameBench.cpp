@@ -284,7 +284,7 @@ int main(int argc, char** argv)
   {
     // CNN levels: those asked for, each must be supported
     std::vector<std::string> levels;
-    for(const auto lv : {eeball::cnn::Level::avx2, eeball::cnn::Level::sse42, eeball::cnn::Level::scalar})
+    for(const auto lv : {eeball::cnn::Level::neon, eeball::cnn::Level::avx2, eeball::cnn::Level::sse42, eeball::cnn::Level::scalar})
     {
       const std::string name = eeball::cnn::levelName(lv);
       const bool wanted = levelsArg.empty() ? lv != eeball::cnn::Level::scalar

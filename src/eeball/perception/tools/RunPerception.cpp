@@ -35,6 +35,9 @@
 #include "eeball/image/YuyvConversion.h"
 #include "eeball/kinematics/NaoKinematics.h"
 #include "eeball/representations/BallModel.h"
+#include "eeball/cnn/BallNetwork.h"
+#include "eeball/representations/BallCandidateDecisions.h"
+#include "eeball/representations/BallCandidates.h"
 #include "eeball/representations/BallPercept.h"
 #include "eeball/representations/BallPerceptInput.h"
 #include "eeball/representations/BallPrediction.h"
@@ -69,11 +72,11 @@ int main(int argc, char** argv)
 {
   std::string simDir, outFile, configFile, modelsDir, modelConfigFile;
   long limit = -1;
-  bool quiet = false, track = false, noFeedback = false;
+  bool quiet = false, track = false, noFeedback = false, detail = false;
   namespace cl = eeball::commandline;
   cl::CommandLine cmd("run_perception",
                       "Runs the perception module graph on simulator frames read from files, one percept per frame.",
-                      "--sim DIR [--out FILE] [--config FILE] [--models DIR] [--limit N] [--quiet] [--track [--no-feedback] [--model-config FILE]]");
+                      "--sim DIR [--out FILE] [--config FILE] [--models DIR] [--limit N] [--detail] [--quiet] [--track [--no-feedback] [--model-config FILE]]");
   CLI::App& app = cmd.app();
   app.add_option("--sim", simDir, "simulator output (eeball-simulate --out DIR): DIR/frames.jsonl, images relative to DIR")
       ->required()->type_name("DIR");
@@ -90,6 +93,11 @@ int main(int argc, char** argv)
                  "take DIR/ball_stage1.eenn and DIR/ball_stage2.eenn (default: the data root's config/models)")
       ->type_name("DIR");
   app.add_option("--limit", limit, "only the first N lines of frames.jsonl")->check(cl::integerIn(0, 1000000000))->type_name("N");
+  app.add_flag("--detail", detail,
+               "also every candidate (cands: [x, y, radius]) and the detector's decision and CNN outputs for each "
+               "(decisions: [decision, exit confidence, confidence, ball x, ball y]; decision 0 not run, 1 early exit, "
+               "2 rejected, 3 accepted), and the CNN level in a first line {\"level\": ...} "
+               "(scripts/cross-test.sh compares two builds)");
   app.add_flag("--quiet", quiet, "no progress lines");
   app.add_flag("--track", track,
                "the ball model in the loop (frames in time order, e.g. eeball-simulate --scenario): BallPrediction = "
@@ -143,6 +151,8 @@ int main(int argc, char** argv)
     CameraMatrix& matrix = bb.get<CameraMatrix>("CameraMatrix");
     const BallPrediction& prediction = bb.get<BallPrediction>("BallPrediction");  // without --track: invalid
     const BallPercept& percept = bb.get<BallPercept>("BallPercept");
+    const BallCandidates& candidates = bb.get<BallCandidates>("BallCandidates");
+    const BallCandidateDecisions& decisions = bb.get<BallCandidateDecisions>("BallCandidateDecisions");
     const FrameTiming& timing = graph.timing();
 
     // --track: the ball model in the same process, as the localization process runs it
@@ -175,6 +185,17 @@ int main(int argc, char** argv)
         throw std::runtime_error("cannot write " + outFile);
     }
     std::ostream& out = outFile.empty() ? std::cout : outStream;
+    if(detail)
+    {
+      // the level EarlyExitBallDetector runs: its parameter, "auto" = the best this CPU supports
+      std::string level = "auto";
+      if(const toml::table* d = params["EarlyExitBallDetector"].as_table())
+        level = (*d)["level"].value_or(level);
+      eeball::cnn::Level lv = eeball::cnn::bestAvailableLevel();
+      if(level != "auto" && !eeball::cnn::levelFromName(level, lv))
+        throw std::runtime_error("EarlyExitBallDetector.level: unknown level '" + level + "'");
+      out << json{{"level", eeball::cnn::levelName(lv)}}.dump() << "\n";
+    }
     long index = 0, skipped = 0, seen = 0;
     cv::Mat pixels;  // the frame's file (NV12: the image's planes point into it)
     std::string why;
@@ -240,6 +261,16 @@ int main(int argc, char** argv)
           rec["prediction"] = nullptr;
         rec["model"] = {{"valid", model->valid}, {"x", model->position.x()}, {"y", model->position.y()},
                         {"vx", model->velocity.x()}, {"vy", model->velocity.y()}};
+      }
+      if(detail)
+      {
+        json cands = json::array(), decs = json::array();
+        for(const BallCandidate& c : candidates.candidates)
+          cands.push_back({c.x, c.y, c.radius});
+        for(const BallCandidateDecision& d : decisions.decisions)
+          decs.push_back({static_cast<int>(d.decision), d.exitConfidence, d.confidence, d.ballX, d.ballY});
+        rec["cands"] = std::move(cands);
+        rec["decisions"] = std::move(decs);
       }
       out << rec.dump() << "\n";
     }

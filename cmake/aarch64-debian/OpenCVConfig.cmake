@@ -1,0 +1,37 @@
+# OpenCV from Debian's arm64 packages extracted into EEBALL_AARCH64_DEPS (cmake/aarch64-linux-gnu.cmake).
+# Debian's own OpenCVConfig.cmake (libopencv-dev) insists on the library of every one of its ~55 modules;
+# this one imports just the modules asked for (the project links core, imgproc, imgcodecs, videoio),
+# each as the SHARED IMPORTED target opencv_<module> that Debian's config would define.
+set(OpenCV_VERSION 4.6.0)
+set(OpenCV_VERSION_MAJOR 4)
+set(OpenCV_VERSION_MINOR 6)
+set(OpenCV_VERSION_PATCH 0)
+set(_eeball_cv_root "${EEBALL_AARCH64_DEPS}")
+set(OpenCV_INCLUDE_DIRS "${_eeball_cv_root}/usr/include/aarch64-linux-gnu/opencv4" "${_eeball_cv_root}/usr/include/opencv4")
+if(NOT EXISTS "${_eeball_cv_root}/usr/include/opencv4/opencv2/core.hpp")
+  set(OpenCV_FOUND FALSE)
+  set(OpenCV_NOT_FOUND_MESSAGE "no arm64 OpenCV headers in EEBALL_AARCH64_DEPS='${_eeball_cv_root}'")
+  return()
+endif()
+
+set(_eeball_cv_modules ${OpenCV_FIND_COMPONENTS})
+if(NOT _eeball_cv_modules)
+  set(_eeball_cv_modules core imgproc imgcodecs)
+endif()
+set(OpenCV_LIBS)
+foreach(_m IN LISTS _eeball_cv_modules)
+  string(REGEX REPLACE "^opencv_" "" _m "${_m}")
+  if(NOT TARGET opencv_${_m})
+    set(_lib "${_eeball_cv_root}/usr/lib/aarch64-linux-gnu/libopencv_${_m}.so.${OpenCV_VERSION}")
+    if(NOT EXISTS "${_lib}")
+      set(OpenCV_FOUND FALSE)
+      set(OpenCV_NOT_FOUND_MESSAGE "module ${_m}: ${_lib} not found (its arm64 package not extracted)")
+      return()
+    endif()
+    add_library(opencv_${_m} SHARED IMPORTED)
+    set_target_properties(opencv_${_m} PROPERTIES IMPORTED_LOCATION "${_lib}" IMPORTED_SONAME "libopencv_${_m}.so.406"
+                          INTERFACE_INCLUDE_DIRECTORIES "${OpenCV_INCLUDE_DIRS}")
+  endif()
+  list(APPEND OpenCV_LIBS opencv_${_m})
+endforeach()
+set(OpenCV_FOUND TRUE)
