@@ -42,7 +42,7 @@ if(EEBALL_AARCH64_SYSROOT)
 elseif(EEBALL_AARCH64_DEPS)
   # the arm64 libraries' own dependencies (libgdal, libtiff, ...) are resolved in the tree at link time
   set(_eeball_libs "${EEBALL_AARCH64_DEPS}/usr/lib/aarch64-linux-gnu")
-  set(_eeball_link "-Wl,-rpath-link,${_eeball_libs}:${EEBALL_AARCH64_DEPS}/lib/aarch64-linux-gnu")
+  set(_eeball_link "-Wl,-rpath-link,${_eeball_libs}:${EEBALL_AARCH64_DEPS}/lib/aarch64-linux-gnu:${EEBALL_AARCH64_DEPS}/usr/lib")
   set(CMAKE_EXE_LINKER_FLAGS_INIT "${_eeball_link}")
   set(CMAKE_SHARED_LINKER_FLAGS_INIT "${_eeball_link}")
   set(CMAKE_MODULE_LINKER_FLAGS_INIT "${_eeball_link}")

@@ -18,6 +18,9 @@ add_library(eeball_perception_core STATIC
   CandidatePipeline.cpp)
 target_link_libraries(eeball_perception_core PUBLIC eeball_image eeball_representations ${OpenCV_LIBS} Eigen3::Eigen)
 eeball_export(eeball_perception_core perception_core)
+if(EEBALL_TARGET_AARCH64)
+  target_sources(eeball_perception_core PRIVATE PatchKernelsNeon.cpp)  # the patch kernels' neon set
+endif()
 # PatchExtractor::extractBox gets an AVX2 clone (chosen at load time) only where the build has the AVX2 level
 if(EEBALL_CNN_MAX_LEVEL STREQUAL "avx2")
   target_compile_definitions(eeball_perception_core PRIVATE EEBALL_PATCH_AVX2_CLONE=1)

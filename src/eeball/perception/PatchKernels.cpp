@@ -488,6 +488,9 @@ const std::vector<KernelSet>& available()
       k.push_back({"avx2", sampleContiguousSsse3, sampleGroupsSsse3, horizontalAvx2, convertRowAvx2,
                    sampleContiguousNv12Avx2, sampleGroupsNv12Ssse3});
 #endif
+#if defined(__aarch64__)
+    k.push_back(neonKernelSet());  // Advanced SIMD: in every AArch64 CPU
+#endif
     return k;
   }();
   return list;

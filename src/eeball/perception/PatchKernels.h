@@ -1,8 +1,8 @@
 #pragma once
 // The hand-written parts of PatchExtractor::extractBox, one set per instruction set, chosen at run
 // time: "scalar" (the reference every other set is checked against, frame_bench --check-patches),
-// "ssse3" (every x86-64 machine of the last 15 years and the NAO's Atom) and "avx2" (where the
-// build has the AVX2 level). Each set reproduces OpenCV's integer arithmetic bit for bit.
+// "ssse3" (every x86-64 machine of the last 15 years and the NAO's Atom), "avx2" (where the
+// build has the AVX2 level) and "neon" (AArch64 builds, PatchKernelsNeon.cpp). Each set reproduces OpenCV's integer arithmetic bit for bit.
 // The row samplers read one of the two image layouts (Image.h): YUYV (one packed row) or NV12
 // (a Y row and the UV row of its 2 x 2 blocks); the resampling and conversion rows after them
 // work on planar int16 Y, Cr, Cb and serve both.
@@ -76,6 +76,9 @@ struct KernelSet
   SampleContiguousNv12 sampleContiguousNv12;
   SampleGroupsNv12 sampleGroupsNv12;  ///< none: the caller's scalar loop
 };
+
+/// The NEON set (PatchKernelsNeon.cpp, AArch64 builds only).
+KernelSet neonKernelSet();
 
 /// The sets this machine runs, "scalar" first, the best last.
 const std::vector<KernelSet>& available();
