@@ -68,7 +68,7 @@ PY=$ROOT/.venv/bin/python
 # what the build links (no dev package of its own: cmake/aarch64-debian/OpenCVConfig.cmake finds OpenCV)
 ARM_PACKAGES=(libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev libglib2.0-0)
 LCM_VERSION=$(sed -n 's/^lcm==\([0-9.]*\).*/\1/p' requirements.txt)
-STAMP="${ARM_PACKAGES[*]} lcm $LCM_VERSION $(cat /etc/apt/sources.list.d/*.sources /etc/apt/sources.list 2>/dev/null | sha256sum | cut -c1-16)"
+STAMP="${ARM_PACKAGES[*]} lcm $LCM_VERSION $( (cat /etc/apt/sources.list.d/*.sources /etc/apt/sources.list 2>/dev/null || true) | sha256sum | cut -c1-16)"
 mkdir -p "$DEPS"
 if [ "$(cat "$DEPS/.stamp" 2>/dev/null || true)" != "$STAMP" ]; then
   step "arm64 packages: ${ARM_PACKAGES[*]} and their dependencies (apt, own state in $BUILD/_deps/apt)"

@@ -57,7 +57,7 @@ foreach(program perception localization behaviour cnn_infer cnn_bench extract_ca
                      $<TARGET_FILE:${program}> ${_eeball_usage_args_${program}} --no-such-option)
 endforeach()
 eeball_expect_exit(usage.cnn_infer.missing_argument 2 "cnn_infer: out is required" $<TARGET_FILE:cnn_infer> a b c)
-eeball_expect_exit(usage.cnn_infer.level 2 "cnn_infer: --level must be a CNN level \\(scalar, sse42, avx2\\), got 'mmx'"
+eeball_expect_exit(usage.cnn_infer.level 2 "cnn_infer: --level must be a CNN level \\(scalar, sse42, avx2, neon\\), got 'mmx'"
                    $<TARGET_FILE:cnn_infer> a b c d --level mmx)
 eeball_expect_exit(usage.cnn_bench.range 2 "cnn_bench: --measurements needs an integer in \\[1, 100000000\\], got '0'"
                    $<TARGET_FILE:cnn_bench> --measurements 0)
