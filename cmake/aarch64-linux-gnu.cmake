@@ -60,6 +60,9 @@ else()
 endif()
 
 find_program(EEBALL_QEMU_AARCH64 qemu-aarch64 qemu-aarch64-static)
-if(EEBALL_QEMU_AARCH64)
-  set(CMAKE_CROSSCOMPILING_EMULATOR ${EEBALL_QEMU_AARCH64};-L;${_eeball_qemu_prefix})
+find_program(EEBALL_ENV env)
+if(EEBALL_QEMU_AARCH64 AND EEBALL_ENV)
+  # the prefix through the environment, not qemu's -L: tests that hand the command to `cmake -P`
+  # (test/common/expect_exit.cmake) would have cmake take -L as its own option
+  set(CMAKE_CROSSCOMPILING_EMULATOR ${EEBALL_ENV};QEMU_LD_PREFIX=${_eeball_qemu_prefix};${EEBALL_QEMU_AARCH64})
 endif()

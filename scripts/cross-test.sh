@@ -102,12 +102,11 @@ if [ "$(cat "$DEPS/.stamp" 2>/dev/null || true)" != "$STAMP" ]; then
 fi
 
 # --- 3. the cross build ------------------------------------------------------
-if [ ! -f "$BUILD/build.ninja" ]; then
-  step "configuring $BUILD"
-  cmake -S . -B "$BUILD" -G Ninja --toolchain cmake/aarch64-linux-gnu.cmake -DCMAKE_BUILD_TYPE=Release \
-    -DEEBALL_AARCH64_DEPS="$TREE" -Dlcm_DIR="$DEPS/lcm/lib/lcm/cmake" -DEEBALL_HOST_LCM_GEN="$ROOT/.venv/bin/lcm-gen" \
-    -DCMAKE_DISABLE_FIND_PACKAGE_Java=ON >/dev/null
-fi
+# no Java (the lcm-spy jar is the x86 build's), no ROS 2 bridge (its DDS libraries are not in the tree)
+step "configuring $BUILD"
+cmake -S . -B "$BUILD" -G Ninja --toolchain cmake/aarch64-linux-gnu.cmake -DCMAKE_BUILD_TYPE=Release \
+  -DEEBALL_AARCH64_DEPS="$TREE" -Dlcm_DIR="$DEPS/lcm/lib/lcm/cmake" -DEEBALL_HOST_LCM_GEN="$ROOT/.venv/bin/lcm-gen" \
+  -DCMAKE_DISABLE_FIND_PACKAGE_Java=ON -DEEBALL_ROS2=OFF -DEEBALL_ROS2_FASTDDS=OFF >/dev/null
 step "building $BUILD"
 ninja -C "$BUILD" -j"$(nproc)" | { grep -vE '^\[[0-9]+/[0-9]+\]|^ninja: Entering' || true; }
 
@@ -154,6 +153,9 @@ for tc in ET.parse(junit).getroot().iter("testcase"):
         msg = (sk.get("message") if sk is not None else "") or ""
         if status == "disabled":
             msg = "needs the build machine's Python driving the target's programs over LCM in a network namespace"
+        elif msg.startswith("SKIP_RETURN_CODE"):  # the test's own reason: its last line of output
+            out = [l for l in (tc.findtext("system-out") or "").splitlines() if l.strip()]
+            msg = out[-1] if out else msg
         skipped.append((name, msg.strip().splitlines()[-1] if msg.strip() else status))
 for name, why in skipped:
     print(f"skipped: {name}: {why}")

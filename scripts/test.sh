@@ -5,7 +5,9 @@
 # the installed package with an out-of-tree consumer (test/consumer), the NAO V6
 # build (no AVX anywhere) built with ASan + UBSan and the whole ctest suite on it,
 # the AVX2 CNN and patch kernels' tests under ASan + UBSan in the clang fuzzer
-# build, and a short run of every fuzzer (in that same build). Three builds in all.
+# build, a short run of every fuzzer (in that same build), and the AArch64 (NEON)
+# cross build with its ctest suite under qemu-user and the identity of its
+# perception graph with the x86 build's (scripts/cross-test.sh). Four builds in all.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
@@ -77,3 +79,6 @@ ASAN_OPTIONS=detect_leaks=1:abort_on_error=1 UBSAN_OPTIONS=halt_on_error=1:print
 
 stage "clang ASan + UBSan build with every CNN level (build-fuzz/): the AVX2 kernels' tests, then every fuzzer ${EEBALL_FUZZ_SECONDS:-10} s (./scripts/fuzz.sh for longer runs)"
 ./scripts/fuzz.sh --with-kernel-tests "${EEBALL_FUZZ_SECONDS:-10}"
+
+stage "AArch64 cross build (build-aarch64/: cmake/aarch64-linux-gnu.cmake, CNN levels scalar + neon), its ctest suite under qemu-user, and the perception graph of build/ and build-aarch64/ on the same 240 simulator frames (./scripts/cross-test.sh aarch64)"
+./scripts/cross-test.sh aarch64 --json

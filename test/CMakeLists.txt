@@ -4,8 +4,9 @@
 # CODE (a crash does not) and its output matches REGEX: negative tests (test harness, usage errors).
 set(EEBALL_EXPECT_EXIT_SCRIPT ${CMAKE_CURRENT_SOURCE_DIR}/common/expect_exit.cmake)
 function(eeball_expect_exit name code regex)
+  # the command is one of the project's programs: in a cross build it runs under the emulator (empty otherwise)
   add_test(NAME ${name} COMMAND ${CMAKE_COMMAND} -DEXPECT_EXIT=${code} "-DEXPECT_OUTPUT=${regex}"
-                                -P ${EEBALL_EXPECT_EXIT_SCRIPT} -- ${ARGN})
+                                -P ${EEBALL_EXPECT_EXIT_SCRIPT} -- ${CMAKE_CROSSCOMPILING_EMULATOR} ${ARGN})
 endfunction()
 foreach(d framework infrastructure messages kinematics perception cnn modeling behaviour camera ros2 integration common)
   add_subdirectory(${d})

@@ -5,6 +5,11 @@ target_compile_definitions(kinematics_test PRIVATE TEST_TMP_DIR="${CMAKE_CURRENT
 foreach(c zero_posture head knees_bent torso_tilted buffer calibration_file)
   add_test(NAME kinematics.${c} COMMAND kinematics_test ${c})
 endforeach()
-add_test(NAME kinematics.cli COMMAND kinematics_test cli $<TARGET_FILE:camera_matrix>)
+# the camera_matrix command the test hands to the shell: in a cross build under the emulator
+set(_eeball_camera_matrix_cmd "$<TARGET_FILE:camera_matrix>")
+if(CMAKE_CROSSCOMPILING_EMULATOR)
+  string(JOIN " " _eeball_camera_matrix_cmd ${CMAKE_CROSSCOMPILING_EMULATOR} "$<TARGET_FILE:camera_matrix>")
+endif()
+add_test(NAME kinematics.cli COMMAND kinematics_test cli "${_eeball_camera_matrix_cmd}")
 # two robots with different calibrations from one data root (camera_matrix --robot)
-add_test(NAME kinematics.cli_robots COMMAND kinematics_test cli_robots $<TARGET_FILE:camera_matrix>)
+add_test(NAME kinematics.cli_robots COMMAND kinematics_test cli_robots "${_eeball_camera_matrix_cmd}")
