@@ -15,3 +15,4 @@ foreach(program perception_detector_test perception_geometry_test camera_process
   eeball_expect_exit(harness.unknown_case.${program} 2 "unknown case 'no_such_case'" $<TARGET_FILE:${program}>
                      no_such_case)
 endforeach()
+eeball_expect_exit(harness.unknown_case.ros2_test 2 "unknown case 'no_such_case'" $<TARGET_FILE:ros2_test> no_such_case)

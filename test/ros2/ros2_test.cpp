@@ -431,21 +431,12 @@ void configFiles(const std::string& root)
 
 int main(int argc, char** argv)
 {
-  const std::string which = argc > 1 ? argv[1] : "";
-  if(which == "cdr")
-    cdrRoundtrip();
-  else if(which == "tf_pose")
-    tfPose();
-  else if(which == "encodings")
-    encodings();
-  else if(which == "bad_input")
-    badInput();
-  else if(which == "config" && argc > 2)
-    configFiles(argv[2]);
-  else
-  {
-    std::fprintf(stderr, "unknown case '%s'\n", which.c_str());
-    return 2;
-  }
-  return testing_support::finish(("ros2_test " + which).c_str());
+  // config: the source tree as the argument after the case name
+  const std::string root = argc > 2 ? argv[2] : "";
+  const testing_support::Cases cases = {{"cdr", cdrRoundtrip},
+                                        {"tf_pose", tfPose},
+                                        {"encodings", encodings},
+                                        {"bad_input", badInput},
+                                        {"config", [&] { configFiles(root); }}};
+  return testing_support::runCases(argc, argv, cases, 1);
 }

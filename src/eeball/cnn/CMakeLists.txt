@@ -57,7 +57,7 @@ find_library(EEBALL_LITERT_LIBRARY NAMES LiteRt HINTS ${_eeball_litert_hints} NO
 if(EEBALL_LITERT_LIBRARY)
   message(STATUS "LiteRT C API found: ${EEBALL_LITERT_LIBRARY} (building litert_bench)")
   add_executable(litert_bench tools/litert_bench.cpp)
-  target_link_libraries(litert_bench PRIVATE eeball_cnn eeball_framework ${EEBALL_LITERT_LIBRARY})
+  target_link_libraries(litert_bench PRIVATE eeball_cnn eeball_framework eeball_commandline ${EEBALL_LITERT_LIBRARY})
   get_filename_component(_eeball_litert_dir "${EEBALL_LITERT_LIBRARY}" DIRECTORY)
   set_target_properties(litert_bench PROPERTIES BUILD_RPATH "${_eeball_litert_dir}")
   target_compile_options(litert_bench PRIVATE -O2)

@@ -30,13 +30,9 @@ if(EEBALL_ROS2)
   target_compile_options(eeball_ros2_dds_types PRIVATE -w)  # generated code
 
   eeball_binary(ros2_bridge SOURCES ros2_bridge.cpp
-                LINKS eeball_ros2 eeball_ros2_dds_types eeball_infrastructure lcm Threads::Threads)
-  # LCM's generated decoders write doubles through int64_t pointers: this file needs its own
-  # -fno-strict-aliasing (eeball_messages), which GCC drops when it loads the precompiled header
-  # built without it (ball_percept_t decoded to zeros at -O3 with it)
-  set_source_files_properties(ros2_bridge.cpp PROPERTIES SKIP_PRECOMPILE_HEADERS ON)
+                LINKS eeball_ros2 eeball_ros2_dds_types eeball_infrastructure eeball_commandline lcm Threads::Threads)
 endif()
 
 if(EEBALL_ROS2_FASTDDS)
-  eeball_binary(ros2_cdr_pipe SOURCES fastdds/ros2_cdr_pipe.cpp LINKS fastrtps Threads::Threads)
+  eeball_binary(ros2_cdr_pipe SOURCES fastdds/ros2_cdr_pipe.cpp LINKS eeball_commandline fastrtps Threads::Threads)
 endif()

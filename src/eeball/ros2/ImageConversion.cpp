@@ -32,14 +32,17 @@ uint32_t rowBytesPerPixel(int8_t format)
 
 std::optional<int8_t> sourceFormat(const std::string& encoding)
 {
+  // int8_t{...}: a copy of the value. lcm-gen declares the constants `static const` without a
+  // definition, and std::optional's constructor would bind a reference to them (an ODR use: an
+  // undefined symbol wherever the optimiser does not fold it, e.g. at -O1).
   if(encoding == "yuv422_yuy2" || encoding == "yuyv")
-    return spl::image_t::FORMAT_YUYV;
+    return int8_t{spl::image_t::FORMAT_YUYV};
   if(encoding == "rgb8")
-    return spl::image_t::FORMAT_RGB8;
+    return int8_t{spl::image_t::FORMAT_RGB8};
   if(encoding == "bgr8")
-    return spl::image_t::FORMAT_BGR8;
+    return int8_t{spl::image_t::FORMAT_BGR8};
   if(encoding == "mono8")
-    return spl::image_t::FORMAT_GRAY8;
+    return int8_t{spl::image_t::FORMAT_GRAY8};
   if(encoding == "nv12")
     return formatNv12Source;
   return std::nullopt;

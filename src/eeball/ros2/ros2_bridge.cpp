@@ -22,6 +22,7 @@
 #include <lcm/lcm-cpp.hpp>
 
 #include "diagnostic_msgs.h"
+#include "eeball/commandline/CommandLine.h"
 #include "eeball/framework/Config.h"
 #include "eeball/framework/DataPaths.h"
 #include "eeball/infrastructure/RawSubscription.h"
@@ -38,20 +39,15 @@ namespace
 {
 using namespace eeball::ros2;
 
-const char* kUsage =
-  "usage: ros2_bridge [--config FILE] [--url LCM_URL] [--json] [--quiet]\n"
+const char* kDescription =
   "Between a ROS 2 robot's topics (DDS, no ROS installation needed) and eeball's LCM channels:\n"
   "sensor_msgs/Image + CameraInfo and /tf, /tf_static in -> image_t with the camera pose (CAMERA_TOP,\n"
   "CAMERA_BOTTOM); BALL_PERCEPT, BALL_MODEL, PERCEPTION_TIMING -> eeball_msgs/msg/BallPercept,\n"
-  "BallModel, diagnostic_msgs/msg/DiagnosticArray (docs/ros2.md).\n"
-  "\n"
-  "  --config FILE   the bridge's config (default <data root>/config/ros2/generic.toml)\n"
-  "  --url URL       the LCM URL (overrides [lcm] url)\n"
-  "  --json          print a JSON line of the counters on stdout at the end\n"
-  "  --quiet         no counter lines on stderr (problems are still reported, once each)\n"
+  "BallModel, diagnostic_msgs/msg/DiagnosticArray (docs/ros2.md).";
+const char* kFooter =
   "The DDS domain is ROS_DOMAIN_ID when it is set, else [dds] domain. Cyclone DDS reads its own\n"
   "settings (interfaces, ...) from CYCLONEDDS_URI.\n"
-  "exit codes: 0 stopped by SIGINT/SIGTERM; 1 DDS or LCM cannot be used; 2 usage or config error.\n";
+  "Exit codes: 0 stopped by SIGINT/SIGTERM; 1 DDS or LCM cannot be used; 2 usage or config error.";
 
 std::atomic<bool> stopFlag{false};
 void onSignal(int) { stopFlag = true; }
@@ -463,41 +459,22 @@ private:
   std::vector<Input> inputs_list_;
 };
 
-[[noreturn]] void usageError(const std::string& msg)
-{
-  std::fprintf(stderr, "ros2_bridge: %s\n(ros2_bridge --help lists the options)\n", msg.c_str());
-  std::exit(2);
-}
 }  // namespace
 
 int main(int argc, char** argv)
 {
   std::string configPath, url;
   bool json = false, quiet = false;
-  for(int i = 1; i < argc; ++i)
-  {
-    const std::string a = argv[i];
-    auto value = [&]() -> std::string {
-      if(i + 1 >= argc)
-        usageError(a + " needs a value");
-      return argv[++i];
-    };
-    if(a == "--help" || a == "-h")
-    {
-      std::fputs(kUsage, stdout);
-      return 0;
-    }
-    if(a == "--config")
-      configPath = value();
-    else if(a == "--url")
-      url = value();
-    else if(a == "--json")
-      json = true;
-    else if(a == "--quiet")
-      quiet = true;
-    else
-      usageError("unknown option " + a);
-  }
+  eeball::commandline::CommandLine cl("ros2_bridge", kDescription, "[--config FILE] [--url LCM_URL] [--json] [--quiet]");
+  CLI::App& app = cl.app();
+  app.footer(kFooter);
+  app.add_option("--config", configPath, "the bridge's config (default <data root>/config/ros2/generic.toml)")
+      ->type_name("FILE");
+  app.add_option("--url", url, "the LCM URL (overrides [lcm] url)")->type_name("LCM_URL");
+  app.add_flag("--json", json, "print a JSON line of the counters on stdout at the end");
+  app.add_flag("--quiet", quiet, "no counter lines on stderr (problems are still reported, once each)");
+  if(const auto exit = cl.parse(argc, argv))
+    return *exit;
   BridgeConfig config;
   try
   {
@@ -516,7 +493,7 @@ int main(int argc, char** argv)
     char* end = nullptr;
     const long d = std::strtol(env, &end, 10);
     if(*end != 0 || d < 0 || d > 232)
-      usageError(std::string("ROS_DOMAIN_ID must be 0..232, not '") + env + "'");
+      return cl.usageError(std::string("ROS_DOMAIN_ID must be 0..232, not '") + env + "'");
     domain = static_cast<int>(d);
   }
   std::signal(SIGINT, onSignal);

@@ -30,6 +30,7 @@
 
 #include "eeball/cnn/BallNetwork.h"
 #include "eeball/cnn/TestVectors.h"
+#include "eeball/commandline/CommandLine.h"
 
 extern "C"
 {
@@ -237,51 +238,26 @@ int main(int argc, char** argv)
 {
   std::string full, batch30, trivial, tv = "config/models/test_vectors.bin", s1, s2;
   int n = 3600, threads = 1;
-  for(int i = 1; i < argc; i += 2)
-  {
-    const std::string a = argv[i];
-    if(a == "-h" || a == "--help")
-    {
-      std::printf("usage: litert_bench --full F.tflite [--batch30 F.tflite] [--trivial F.tflite] [--vectors F]\n"
-                  "                    [--stage1 F.eenn --stage2 F.eenn] [--measurements N] [--threads N]\n"
-                  "  LiteRT CompiledModel C API, CPU (XNNPACK), N threads (default 1), per-call steady clock;\n"
-                  "  with --batch30 and --stage1/--stage2 also this engine at batch 30 (its batch call: stage1Batch of 30 and\n"
-                  "  stage2 of each; and 30 consecutive full passes per call), interleaved with LiteRT's batch-30 calls.\n");
-      return 0;
-    }
-    if(i + 1 >= argc)
-    {
-      std::fprintf(stderr, "litert_bench: %s needs a value (--help)\n", a.c_str());
-      return 2;
-    }
-    const std::string v = argv[i + 1];
-    if(a == "--full")
-      full = v;
-    else if(a == "--batch30")
-      batch30 = v;
-    else if(a == "--trivial")
-      trivial = v;
-    else if(a == "--vectors")
-      tv = v;
-    else if(a == "--stage1")
-      s1 = v;
-    else if(a == "--stage2")
-      s2 = v;
-    else if(a == "--measurements")
-      n = std::stoi(v);
-    else if(a == "--threads")
-      threads = std::stoi(v);
-    else
-    {
-      std::fprintf(stderr, "litert_bench: unknown option %s (--help)\n", a.c_str());
-      return 2;
-    }
-  }
-  if(full.empty())
-  {
-    std::fprintf(stderr, "litert_bench: --full is required (--help)\n");
-    return 2;
-  }
+  namespace cli = eeball::commandline;
+  cli::CommandLine cl("litert_bench",
+                      "LiteRT CompiledModel C API, CPU (XNNPACK), N threads, per-call steady clock; with --batch30 and\n"
+                      "--stage1/--stage2 also this engine at batch 30 (its batch call: stage1Batch of 30 and stage2 of\n"
+                      "each; and 30 consecutive full passes per call), interleaved with LiteRT's batch-30 calls.",
+                      "--full F.tflite [--batch30 F.tflite] [--trivial F.tflite] [--vectors F] "
+                      "[--stage1 F.eenn --stage2 F.eenn] [--measurements N] [--threads N]");
+  CLI::App& app = cl.app();
+  app.add_option("--full", full, "the full network (LiteRT)")->required()->type_name("F.tflite");
+  app.add_option("--batch30", batch30, "the network at batch 30 (LiteRT)")->type_name("F.tflite");
+  app.add_option("--trivial", trivial, "a trivial network: LiteRT's per-call overhead")->type_name("F.tflite");
+  app.add_option("--vectors", tv, "the engine's test vectors (default config/models/test_vectors.bin)")->type_name("F");
+  auto* stage1 = app.add_option("--stage1", s1, "this engine's stage 1")->type_name("F.eenn");
+  auto* stage2 = app.add_option("--stage2", s2, "this engine's stage 2")->type_name("F.eenn");
+  stage1->needs(stage2);
+  stage2->needs(stage1);
+  app.add_option("--measurements", n, "calls timed per figure (default 3600)")->check(cli::integerIn(1, 10000000));
+  app.add_option("--threads", threads, "LiteRT's threads (default 1)")->check(cli::integerIn(1, 256));
+  if(const auto exit = cl.parse(argc, argv))
+    return *exit;
   try
   {
     const auto vec = eeball::cnn::TestVectors::read(tv);

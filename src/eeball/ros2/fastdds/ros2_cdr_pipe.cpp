@@ -39,27 +39,20 @@
 #include <fastdds/dds/topic/TypeSupport.hpp>
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
+#include "eeball/commandline/CommandLine.h"
+
 namespace
 {
 namespace fdds = eprosima::fastdds::dds;
 using eprosima::fastrtps::rtps::SerializedPayload_t;
 
-const char* kUsage =
-  "usage: ros2_cdr_pipe [--publish TOPIC=TYPE[@QOS]]... [--subscribe TOPIC=TYPE[@QOS]]... [options]\n"
+const char* kDescription =
   "Publishes serialized ROS 2 messages read from stdin on DDS topics and writes the samples of the\n"
   "subscribed topics to stdout, over Fast DDS (docs/ros2.md). TOPIC is the ROS name (/tf: DDS topic\n"
   "rt/tf), TYPE the ROS 2 DDS type name (tf2_msgs::msg::dds_::TFMessage_), QOS one of sensor (best\n"
   "effort, keep last 5; the default), reliable (keep last 100), latched (reliable, transient local).\n"
   "A record, both ways: uint8 index of the topic's option, uint32 little-endian length, the bytes;\n"
-  "stdout starts with the record 255 of no bytes once the publishers are ready.\n"
-  "\n"
-  "  --domain N           DDS domain (default ROS_DOMAIN_ID or 0)\n"
-  "  --interface ADDR     UDPv4 only, on this interface (e.g. 127.0.0.1); default: Fast DDS's transports\n"
-  "  --wait-match-ms MS   before reading stdin, wait up to MS for every publisher to match a reader\n"
-  "  --settle-ms MS       after the match (or its timeout), wait this long before reading stdin: the\n"
-  "                       other side may discover our writers later than we discover its readers (default 0)\n"
-  "  --linger-ms MS       after stdin ends, keep running this long (reliable data, late samples; default 500)\n"
-  "exit codes: 0 stdin ended or SIGINT/SIGTERM; 1 DDS failure or a bad record; 2 usage error.\n";
+  "stdout starts with the record 255 of no bytes once the publishers are ready.";
 
 std::atomic<bool> stopFlag{false};
 void onSignal(int) { stopFlag = true; }
@@ -204,60 +197,60 @@ public:
   std::atomic<int> matched{0};
 };
 
-[[noreturn]] void usageError(const std::string& msg)
-{
-  std::fprintf(stderr, "ros2_cdr_pipe: %s\n(ros2_cdr_pipe --help lists the options)\n", msg.c_str());
-  std::exit(2);
-}
 }  // namespace
 
 int main(int argc, char** argv)
 {
-  std::vector<TopicSpec> pubs, subs;
+  std::vector<std::string> pubSpecs, subSpecs;
   int domain = 0;
-  if(const char* env = std::getenv("ROS_DOMAIN_ID"); env && *env)
-    domain = std::atoi(env);
   std::string interface;
   int waitMatchMs = 0, lingerMs = 500, settleMs = 0;
+  namespace cli = eeball::commandline;
+  cli::CommandLine cl("ros2_cdr_pipe", kDescription,
+                      "[--publish TOPIC=TYPE[@QOS]]... [--subscribe TOPIC=TYPE[@QOS]]... [options]");
+  CLI::App& app = cl.app();
+  app.footer("Exit codes: 0 stdin ended or SIGINT/SIGTERM; 1 DDS failure or a bad record; 2 usage error.");
+  app.add_option("--publish", pubSpecs, "a topic to publish the records of stdin on (its index: the option's place)")
+      ->type_name("TOPIC=TYPE[@QOS]")->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  app.add_option("--subscribe", subSpecs, "a topic whose samples go to stdout")
+      ->type_name("TOPIC=TYPE[@QOS]")->allow_extra_args(false)->multi_option_policy(CLI::MultiOptionPolicy::TakeAll);
+  auto* domainOption = app.add_option("--domain", domain, "DDS domain (default ROS_DOMAIN_ID or 0)")
+                           ->check(cli::integerIn(0, 232));
+  app.add_option("--interface", interface, "UDPv4 only, on this interface (e.g. 127.0.0.1); default: Fast DDS's transports")
+      ->type_name("ADDR");
+  app.add_option("--wait-match-ms", waitMatchMs, "before reading stdin, wait up to MS for every publisher to match a reader")
+      ->check(cli::integerIn(0, 3600000));
+  app.add_option("--settle-ms", settleMs,
+                 "after the match (or its timeout), wait this long before reading stdin: the other side may "
+                 "discover our writers later than we discover its readers (default 0)")
+      ->check(cli::integerIn(0, 3600000));
+  app.add_option("--linger-ms", lingerMs, "after stdin ends, keep running this long (reliable data, late samples; default 500)")
+      ->check(cli::integerIn(0, 3600000));
+  if(const auto exit = cl.parse(argc, argv))
+    return *exit;
+  if(domainOption->count() == 0)
+    if(const char* env = std::getenv("ROS_DOMAIN_ID"); env && *env)
+    {
+      char* end = nullptr;
+      const long d = std::strtol(env, &end, 10);
+      if(*end != 0 || d < 0 || d > 232)
+        return cl.usageError(std::string("ROS_DOMAIN_ID must be 0..232, not '") + env + "'");
+      domain = static_cast<int>(d);
+    }
+  std::vector<TopicSpec> pubs, subs;
   try
   {
-    for(int i = 1; i < argc; ++i)
-    {
-      const std::string a = argv[i];
-      auto value = [&]() -> std::string {
-        if(i + 1 >= argc)
-          usageError(a + " needs a value");
-        return argv[++i];
-      };
-      if(a == "--help" || a == "-h")
-      {
-        std::fputs(kUsage, stdout);
-        return 0;
-      }
-      if(a == "--publish")
-        pubs.push_back(parseSpec(value()));
-      else if(a == "--subscribe")
-        subs.push_back(parseSpec(value()));
-      else if(a == "--domain")
-        domain = std::stoi(value());
-      else if(a == "--interface")
-        interface = value();
-      else if(a == "--wait-match-ms")
-        waitMatchMs = std::stoi(value());
-      else if(a == "--settle-ms")
-        settleMs = std::stoi(value());
-      else if(a == "--linger-ms")
-        lingerMs = std::stoi(value());
-      else
-        usageError("unknown option " + a);
-    }
+    for(const auto& t : pubSpecs)
+      pubs.push_back(parseSpec(t));
+    for(const auto& t : subSpecs)
+      subs.push_back(parseSpec(t));
   }
   catch(const std::exception& e)
   {
-    usageError(e.what());
+    return cl.usageError(e.what());
   }
-  if(pubs.size() > 255 || subs.size() > 255 || domain < 0 || domain > 232)
-    usageError("at most 255 topics each way, a domain 0..232");
+  if(pubs.size() > 255 || subs.size() > 255)
+    return cl.usageError("at most 255 topics each way");
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   std::signal(SIGPIPE, SIG_IGN);
