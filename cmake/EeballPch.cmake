@@ -11,6 +11,10 @@
 # benchmarks at -O2, the AVX probe), and Config.cpp, which defines TOML_IMPLEMENTATION before it
 # includes toml++. If GCC still finds a precompiled header unusable it says so (-Winvalid-pch)
 # and parses the headers as usual, so a mismatch costs time, never correctness.
+# The donors compile with -fno-strict-aliasing: GCC restores the optimisation settings the header
+# was compiled with when it loads it, so a user's own -fno-strict-aliasing (eeball_messages gives it
+# to everyone who decodes LCM: the generated decoders write doubles through int64_t pointers) would
+# otherwise be dropped without a word (ball_percept_t decoded to zeros at -O3).
 # GCC only: clang treats a precompiled header built with other macros or flags as an error, not
 # a fallback, and its one build here (the fuzzers') compiles a part of the project only.
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
@@ -34,6 +38,7 @@ if(EEBALL_PCH)
   add_executable(eeball_pch_exe ${PROJECT_SOURCE_DIR}/cmake/pch/pch_exe.cpp)
   foreach(donor eeball_pch_lib eeball_pch_exe)
     _eeball_pch_deps(${donor})
+    target_compile_options(${donor} PRIVATE -fno-strict-aliasing)
     target_precompile_headers(${donor} PRIVATE ${EEBALL_PCH_HEADER})
     set_target_properties(${donor} PROPERTIES EXCLUDE_FROM_ALL ON)
   endforeach()
