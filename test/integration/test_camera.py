@@ -1,4 +1,4 @@
-"""The camera process end to end over real udpm (in its own network namespace, issue 16): simulator
+"""The camera process end to end over real udpm (in its own network namespace): simulator
 frames written to a folder, and a video made of them, go through build/bin/camera into the
 perception process, and a BALL_PERCEPT comes back for every frame. Also the pose from ROBOT_STATE
 (--pose-from-robot-state, the same pose camera_matrix computes) and bad input: exit codes and

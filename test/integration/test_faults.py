@@ -1,4 +1,4 @@
-"""Faults (issue 8): SIGTERM during processing, perception restarted in the
+"""Faults: SIGTERM during processing, perception restarted in the
 middle of a stream, and localization/behaviour through a perception outage.
 Runs over udpm inside its own network namespace."""
 import time

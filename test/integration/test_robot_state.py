@@ -1,4 +1,4 @@
-"""The kinematics path over real udpm (in its own network namespace, issue 16): images without a
+"""The kinematics path over real udpm (in its own network namespace): images without a
 pose plus ROBOT_STATE go into perception with its default config (CameraMatrixProvider). Good
 frames give percepts; frames without a usable robot state (missing, stale, NaN) are rejected and
 counted by reason in PERCEPTION_TIMING; garbage on ROBOT_STATE is counted and dropped; the process

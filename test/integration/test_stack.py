@@ -1,4 +1,4 @@
-"""The running stack end to end (issue 7): a short run of eeball-e2e-bench
+"""The running stack end to end: a short run of eeball-e2e-bench
 (every frame accounted for, a percept for every processed frame, in particular
 for the frames with a ball), and a log replay that reproduces the recorded
 percepts exactly. Runs in its own network namespace (ctest wraps it)."""

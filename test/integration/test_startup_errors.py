@@ -1,4 +1,4 @@
-"""Bad files (issue 8): a missing, truncated, corrupt or mismatched model file and
+"""Bad files: a missing, truncated, corrupt or mismatched model file and
 config files with a syntax error, an unknown key, a wrong type or an out-of-range
 value. The process must refuse to start with one clear message naming the file
 and what was expected, exit non-zero, and never get as far as subscribing."""

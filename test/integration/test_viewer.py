@@ -1,4 +1,4 @@
-"""The live view (eeball-view, issue 15) on the running stack, headless: the perception,
+"""The live view (eeball-view) on the running stack, headless: the perception,
 localization and behaviour processes and the simulator run for a few seconds while the
 viewer records everything over LCM into an .rrd file; the file is read back with rerun's
 own reader and must hold images of both cameras, candidate boxes, ball percepts, the ball

@@ -1,4 +1,4 @@
-# Perception tests (issue 4): plain executables, non-zero exit on failure.
+# Perception tests: plain executables, non-zero exit on failure.
 add_executable(perception_geometry_test geometry_test.cpp)
 target_link_libraries(perception_geometry_test PRIVATE eeball_perception_core)
 foreach(c round_trip radius column_radius horizon invalid)
@@ -38,7 +38,7 @@ foreach(c first_accept_ends_frame no_early_exit all_rejected no_candidates inval
   add_test(NAME perception.detector.${c} COMMAND perception_detector_test ${c})
 endforeach()
 
-# CameraMatrixProvider: the pose from the robot state at the capture time, rejections (issue 16)
+# CameraMatrixProvider: the pose from the robot state at the capture time, rejections
 add_executable(perception_camera_matrix_test camera_matrix_provider_test.cpp)
 target_link_libraries(perception_camera_matrix_test PRIVATE eeball_perception eeball_infrastructure eeball_kinematics
                                                             eeball_framework eeball_messages)

@@ -53,8 +53,8 @@ class Percept:
 
 
 def visible_share(gt) -> float:
-    """The exact visible share: ``visible_fraction`` of the simulator's JSON and of ``sim_ground_truth_t``
-    (since session 12), else (a record without it) the quantised ``visibility`` (25 % steps; a visible
+    """The exact visible share: ``visible_fraction`` of the simulator's JSON and of ``sim_ground_truth_t``,
+    else (a record without it) the quantised ``visibility`` (25 % steps; a visible
     ball is at least 0.25 there)."""
     v = getattr(gt, "visible_fraction", None)
     return float(gt.visibility if v is None else v)

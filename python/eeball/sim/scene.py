@@ -191,7 +191,7 @@ HARD_BALL_KINDS = ("border", "far", "behind_robot")
 
 
 def _hard_ball_position(rng, body, robot_pose, kind):
-    """A ball the detector finds hard (issue 18): cut by the image border (either camera), far
+    """A ball the detector finds hard: cut by the image border (either camera), far
     away in the top camera (3.5 m and more), or in view with a robot placed in front of it."""
     for _ in range(40):
         if kind == "border":
@@ -252,7 +252,7 @@ def sample_ball_appearance(rng, ball: Ball) -> None:
 def sample_random_scene(rng: np.random.Generator, hard_balls: float = 0.0) -> Scene:
     """An independent random scene (the ``random`` scenario, the training-data default).
 
-    ``hard_balls``: the share of scenes whose ball is one of HARD_BALL_KINDS (issue 18's data
+    ``hard_balls``: the share of scenes whose ball is one of HARD_BALL_KINDS (the hard-case data
     lever). At 0 no extra random numbers are drawn, so every seed's scenes stay as they were."""
     s = Scene()
     sample_environment(rng, s)

@@ -32,7 +32,7 @@ cnn_bench times the early-exit pipeline over those real candidates with their re
 (every candidate timed in 7 rounds, median per candidate, mean over candidates; its full pass the same
 way, for the ratio); ee_measured_source says which it is.
 
-LiteRT through its native C API (litert_c, issue 17): the C++ tool litert_bench (built where the
+LiteRT through its native C API (litert_c): the C++ tool litert_bench (built where the
 ai-edge-litert wheel's libLiteRt.so is found) runs the CompiledModel API on the CPU (XNNPACK), one
 thread, steady clock per call, on the same test-vector patches: litert_c.full_us_median (batch 1),
 litert_c.batch30_us_per_patch_median (a batch-30 .tflite exported here from the Keras network into a

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""End-to-end benchmark of the running stack (issue 7).
+"""End-to-end benchmark of the running stack.
 
 Starts perception and localization inside a private network namespace, publishes
 simulator frames with ground truth at the given rate (a pre-rendered pool of a

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""Load and soak test of the perception process (issue 8).
+"""Load and soak test of the perception process.
 
 Publishes pre-rendered frames with fresh ids at the highest rate the publisher
 reaches (100,000 by default), optionally interleaved with a flood of malformed
