@@ -1,4 +1,5 @@
 #include "eeball/perception/PatchKernels.h"
+#include "eeball/perception/PatchKernelTables.h"
 
 #include <algorithm>
 #include <atomic>
@@ -22,10 +23,7 @@ void horizontalScalar(const int16_t* line, const PatchExtractor::LinearTable& t,
     hor[dx] = static_cast<int16_t>((line[t.ofs0[dx]] * t.a0[dx] + line[t.ofs1[dx]] * t.a1[dx]) >> 4);
 }
 
-/// OpenCV's YCrCb2RGB_i<uchar> fixed-point coefficients (yuv_shift 14: CR2RI, CR2GI, CB2GI, CB2BI),
-/// shared by every convert row below.
-constexpr int kShift = 14, kHalf = 1 << (kShift - 1);
-constexpr int kCrToR = 22987, kCrToG = -11698, kCbToG = -5636, kCbToB = 29049;
+using tables::kShift, tables::kHalf, tables::kCrToR, tables::kCrToG, tables::kCbToG, tables::kCbToB;
 /// The SIMD rows' pmaddwd word pairs: (v, 1) . (coefficient, kHalf) adds the rounding in the same
 /// multiply-add; (vb, vr) . (kCbToG, kCrToG) is green's sum.
 constexpr int pairWord(int low, int high)
@@ -220,20 +218,7 @@ __attribute__((target("ssse3"))) void sampleContiguousSsse3(const uint8_t* row, 
   sampleContiguousFrom(row, x0, i, n, y, cr, cb);
 }
 
-/// NV12 chroma shuffles for 8 pixels from pixel x, [x & 1][V, U]: pixel k's pair is pair
-/// ((x & 1) + k) >> 1 from x's, its U at twice that, V one after; the high bytes 0 (0x80).
-constexpr auto kNv12ChromaMasks = [] {
-  std::array<std::array<std::array<uint8_t, 16>, 2>, 2> m{};
-  for(int par = 0; par < 2; ++par)
-    for(int k = 0; k < 8; ++k)
-    {
-      const int pair = (par + k) >> 1;
-      m[par][0][2 * k] = static_cast<uint8_t>(2 * pair + 1);
-      m[par][1][2 * k] = static_cast<uint8_t>(2 * pair);
-      m[par][0][2 * k + 1] = m[par][1][2 * k + 1] = 0x80;
-    }
-  return m;
-}();
+using tables::kNv12ChromaMasks;
 
 /// NV12 from sample i on: 16 pixels a step (16 Y bytes widened by unpacking with zero; the chroma
 /// of pixels 0-7 and 8-15 from the 16 UV bytes at their first pairs, by the shuffles above), then

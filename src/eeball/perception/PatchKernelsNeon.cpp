@@ -8,15 +8,14 @@
 #include <array>
 
 #include "eeball/perception/PatchKernels.h"
+#include "eeball/perception/PatchKernelTables.h"
 
 namespace eeball::patch_kernels
 {
 namespace
 {
 constexpr int kSide = BallPatch::side;
-/// OpenCV's YCrCb2RGB_i<uchar> fixed-point coefficients (as PatchKernels.cpp)
-constexpr int kShift = 14, kHalf = 1 << (kShift - 1);
-constexpr int16_t kCrToR = 22987, kCrToG = -11698, kCbToG = -5636, kCbToB = 29049;
+using tables::kShift, tables::kHalf, tables::kCrToR, tables::kCrToG, tables::kCbToG, tables::kCbToB;
 
 /// the scalar kernel's loop for the pixels a vector load would read past the row's end
 void sampleTail(const uint8_t* row, int x0, int from, int n, int16_t* y, int16_t* cr, int16_t* cb)
@@ -158,20 +157,7 @@ void sampleNv12Tail(const uint8_t* yRow, const uint8_t* uvRow, int x0, int from,
   }
 }
 
-/// NV12 chroma look-ups for 8 pixels from pixel x, [x & 1][V, U]: pixel k's pair is pair
-/// ((x & 1) + k) >> 1 from x's, its U at twice that, V one after; the high bytes 0 (0x80)
-constexpr auto kNv12ChromaMasks = [] {
-  std::array<std::array<std::array<uint8_t, 16>, 2>, 2> m{};
-  for(int par = 0; par < 2; ++par)
-    for(int k = 0; k < 8; ++k)
-    {
-      const int pair = (par + k) >> 1;
-      m[par][0][2 * k] = static_cast<uint8_t>(2 * pair + 1);
-      m[par][1][2 * k] = static_cast<uint8_t>(2 * pair);
-      m[par][0][2 * k + 1] = m[par][1][2 * k + 1] = 0x80;
-    }
-  return m;
-}();
+using tables::kNv12ChromaMasks;
 
 /// NV12, the steps of the SSSE3 kernel: 16 pixels (16 Y bytes widened; the chroma of pixels 0-7 and
 /// 8-15 from the 16 UV bytes at their first pairs), then 8, then the rest as the scalar kernel; a step
