@@ -1,6 +1,7 @@
 // The ROS 2 bridge without DDS: CDR decoding, the transform tree, every encoding into image_t,
 // and bad input rejected and counted by BridgeInputs.
 #include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
 #include <numbers>
@@ -429,6 +430,23 @@ void configFiles(const std::string& root)
 }
 }  // namespace
 
+void rosDomain()
+{
+  ::unsetenv("ROS_DOMAIN_ID");
+  CHECK(!rosDomainFromEnvironment());
+  ::setenv("ROS_DOMAIN_ID", "", 1);
+  CHECK(!rosDomainFromEnvironment());  // empty: unset, as ROS 2 reads it
+  ::setenv("ROS_DOMAIN_ID", "42", 1);
+  CHECK(rosDomainFromEnvironment() == 42);
+  for(const char* bad : {"233", "-1", "4x", "x", "99999999999999999999"})
+  {
+    ::setenv("ROS_DOMAIN_ID", bad, 1);
+    const std::string m = testing_support::thrownMessage([] { rosDomainFromEnvironment(); });
+    CHECK(m == std::string("ROS_DOMAIN_ID must be 0..232, not '") + bad + "'");
+  }
+  ::unsetenv("ROS_DOMAIN_ID");
+}
+
 int main(int argc, char** argv)
 {
   // config: the source tree as the argument after the case name
@@ -437,6 +455,7 @@ int main(int argc, char** argv)
                                         {"tf_pose", tfPose},
                                         {"encodings", encodings},
                                         {"bad_input", badInput},
+                                        {"ros_domain", rosDomain},
                                         {"config", [&] { configFiles(root); }}};
   return testing_support::runCases(argc, argv, cases, 1);
 }

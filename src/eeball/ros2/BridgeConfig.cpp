@@ -1,6 +1,9 @@
 #include "eeball/ros2/BridgeConfig.h"
 
+#include <cerrno>
+#include <cstdlib>
 #include <set>
+#include <stdexcept>
 
 #include "eeball/framework/Config.h"
 
@@ -167,5 +170,17 @@ BridgeConfig loadBridgeConfig(const std::string& path)
 std::string ddsTopicName(const std::string& rosTopic)
 {
   return rosTopic.starts_with("/") ? "rt" + rosTopic : "rt/" + rosTopic;
+}
+std::optional<int> rosDomainFromEnvironment()
+{
+  const char* env = std::getenv("ROS_DOMAIN_ID");
+  if(!env || !*env)
+    return std::nullopt;
+  char* end = nullptr;
+  errno = 0;
+  const long d = std::strtol(env, &end, 10);
+  if(*end != 0 || errno != 0 || d < 0 || d > 232)
+    throw std::invalid_argument(std::string("ROS_DOMAIN_ID must be 0..232, not '") + env + "'");
+  return static_cast<int>(d);
 }
 }  // namespace eeball::ros2

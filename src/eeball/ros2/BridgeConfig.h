@@ -56,4 +56,8 @@ BridgeConfig parseBridgeConfig(const std::string& text, const std::string& path)
 
 /// "rt" + the ROS topic name ("/tf" -> "rt/tf"); a name without the leading slash gets one
 std::string ddsTopicName(const std::string& rosTopic);
+
+/// The DDS domain ROS_DOMAIN_ID names (ROS 2's rule): std::nullopt when it is unset or empty;
+/// std::invalid_argument ("ROS_DOMAIN_ID must be 0..232, not 'x'") when it is not an integer in 0..232.
+std::optional<int> rosDomainFromEnvironment();
 }  // namespace eeball::ros2

@@ -34,5 +34,5 @@ if(EEBALL_ROS2)
 endif()
 
 if(EEBALL_ROS2_FASTDDS)
-  eeball_binary(ros2_cdr_pipe SOURCES fastdds/ros2_cdr_pipe.cpp LINKS eeball_commandline fastrtps Threads::Threads)
+  eeball_binary(ros2_cdr_pipe SOURCES fastdds/ros2_cdr_pipe.cpp LINKS eeball_ros2 eeball_commandline fastrtps Threads::Threads)
 endif()

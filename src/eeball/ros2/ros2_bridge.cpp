@@ -13,6 +13,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <map>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -488,13 +489,13 @@ int main(int argc, char** argv)
   if(!url.empty())
     config.lcmUrl = url;
   int domain = config.domain;
-  if(const char* env = std::getenv("ROS_DOMAIN_ID"); env && *env)
+  try
   {
-    char* end = nullptr;
-    const long d = std::strtol(env, &end, 10);
-    if(*end != 0 || d < 0 || d > 232)
-      return cl.usageError(std::string("ROS_DOMAIN_ID must be 0..232, not '") + env + "'");
-    domain = static_cast<int>(d);
+    domain = rosDomainFromEnvironment().value_or(domain);
+  }
+  catch(const std::invalid_argument& e)
+  {
+    return cl.usageError(e.what());
   }
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);

@@ -20,6 +20,7 @@
 #include <cstring>
 #include <memory>
 #include <mutex>
+#include <stdexcept>
 #include <string>
 #include <thread>
 #include <vector>
@@ -40,6 +41,7 @@
 #include <fastdds/rtps/transport/UDPv4TransportDescriptor.h>
 
 #include "eeball/commandline/CommandLine.h"
+#include "eeball/ros2/BridgeConfig.h"
 
 namespace
 {
@@ -229,13 +231,13 @@ int main(int argc, char** argv)
   if(const auto exit = cl.parse(argc, argv))
     return *exit;
   if(domainOption->count() == 0)
-    if(const char* env = std::getenv("ROS_DOMAIN_ID"); env && *env)
+    try
     {
-      char* end = nullptr;
-      const long d = std::strtol(env, &end, 10);
-      if(*end != 0 || d < 0 || d > 232)
-        return cl.usageError(std::string("ROS_DOMAIN_ID must be 0..232, not '") + env + "'");
-      domain = static_cast<int>(d);
+      domain = eeball::ros2::rosDomainFromEnvironment().value_or(0);
+    }
+    catch(const std::invalid_argument& e)
+    {
+      return cl.usageError(e.what());
     }
   std::vector<TopicSpec> pubs, subs;
   try
