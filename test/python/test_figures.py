@@ -79,3 +79,18 @@ def test_figures_read_from_a_step_output():
     # a figure whose key is missing is recorded with an error, not invented
     broken = {r["id"]: r for r in F.figures_of(step, {"recall": 0.5}, {}, "d", "c", "cpu")}
     assert broken["frames.fp_frames"]["value"] is None and "error" in broken["frames.fp_frames"]
+
+
+def test_sequence_figures_with_an_empty_distance_bucket():
+    """A distance bucket without balls has recall null: it counts for nothing, the other buckets still do."""
+    step = F.STEP_BY_NAME["sequences"]
+    part = {"frames": 900, "fp_frames": 0,
+            "balls_by_distance_m": {"0-1": 10, "1-2": 0, "2-3": 10, "3-4.5": 0, "4.5-6": 4, "6+": 2},
+            "recall_by_distance_m": {"0-1": 1.0, "1-2": None, "2-3": 0.5, "3-4.5": None, "4.5-6": 0.75, "6+": 0.0},
+            "track": {"known_share": 0.98, "reacquire_ms_median": 100.0, "false_track_frames": 0}}
+    res = {"with_prediction": part, "without_prediction": {**part, "track": {**part["track"], "known_share": 0.9}}}
+    recs = {r["id"]: r for r in F.figures_of(step, res, {}, "2026-12-22", "abc", "CPU X")}
+    assert recs["sequences.recall_0_3m"]["value"] == pytest.approx(75.0)
+    assert recs["sequences.recall_3_6m"]["value"] == pytest.approx(75.0) and recs["sequences.recall_3_6m"]["met"] is False
+    assert recs["sequences.known_share"]["met"] is True and recs["sequences.known_share_without"]["value"] == pytest.approx(90.0)
+    assert not any("error" in r for r in recs.values())

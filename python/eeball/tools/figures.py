@@ -97,7 +97,7 @@ def _frames_recall(lo: float, hi: float, within: str = "") -> Callable[[dict], f
         balls = hits = 0
         for k, n in r["balls_by_distance_m"].items():
             a = float(k.rstrip("+").split("-")[0])
-            if lo <= a < hi:
+            if lo <= a < hi and n:  # a bucket without balls has no recall (null)
                 balls += n
                 hits += round(n * r["recall_by_distance_m"][k])
         return hits / balls if balls else float("nan")
