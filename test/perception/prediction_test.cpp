@@ -315,6 +315,17 @@ void detectorThreshold()
   // predictionAcceptThreshold < 0 (off): never lowered
   DetectorRun off("");
   CHECK(!off.run(p, p.nearMiss, pred).seen);
+  // predictionGateRadii bounds the gate by the predicted radius (16 px): the candidate 20 px from the
+  // prediction, a 70 px gate (it holds the whole 48 px box: wherever the network puts the ball)
+  pred.x = 304.f;
+  pred.gate = 70.f;
+  CHECK(det.run(p, p.nearMiss, pred).seen);
+  DetectorRun fourRadii(std::string(params) + "predictionGateRadii = 4.0\n");  // 64 px: the whole box
+  CHECK(fourRadii.run(p, p.nearMiss, pred).seen);
+  DetectorRun oneRadius(std::string(params) + "predictionGateRadii = 1.0\n");  // 16 px: not the candidate
+  CHECK(!oneRadius.run(p, p.nearMiss, pred).seen);
+  pred.radius = 0.f;  // no predicted radius: the gate as it is
+  CHECK(oneRadius.run(p, p.nearMiss, pred).seen);
 }
 } // namespace
 

@@ -74,9 +74,12 @@ void EarlyExitBallDetector::update(BallPercept& percept)
   // inside a confirmed prediction: a lower threshold, as far as its weight goes
   const BallPrediction& pred = theBallPrediction;
   const bool lowering = pred.valid && pred.weight > 0.f && predictionAccept_ >= 0.f && std::isfinite(pred.gate);
+  const float gate = predictionGateRadii > 0 && pred.radius > 0.f
+                         ? std::min(pred.gate, static_cast<float>(predictionGateRadii) * pred.radius)
+                         : pred.gate;
   auto insideGate = [&](float x, float y) {
     const float dx = x - pred.x, dy = y - pred.y;
-    return lowering && dx * dx + dy * dy <= pred.gate * pred.gate;
+    return lowering && dx * dx + dy * dy <= gate * gate;
   };
   std::size_t next = 0;
   for(int size = 1; next < n; size = std::min(2 * size, maxBatch))

@@ -16,7 +16,9 @@
 // With a BallPrediction of weight w > 0, a candidate whose centre and whose network ball centre both lie
 // within the prediction's gate is accepted from the threshold accept - w * (accept - predictionAcceptThreshold)
 // on (the percept is then marked byPrediction when it stayed below the plain threshold), and stage 2 runs on
-// it even where the exit would reject (predictionSkipsExit). docs/tracking.md: how the defaults were chosen.
+// it even where the exit would reject (predictionSkipsExit). predictionGateRadii > 0 bounds that gate by the
+// predicted ball's size: a far ball's prediction is uncertain by more pixels than the ball is wide, and an
+// unbounded gate lowers the threshold for whatever lies beside it. docs/tracking.md: how the defaults were chosen.
 #include <array>
 #include <cstdint>
 #include <memory>
@@ -54,6 +56,7 @@ MODULE(EarlyExitBallDetector,
   PARAMETER(double, mirrorAcceptThreshold, -1.0, -1.0, 1.0),  // on the mean of the two; < 0: acceptThreshold's
   PARAMETER(double, predictionAcceptThreshold, -1.0, -1.0, 1.0),  // inside a confirmed prediction; < 0: no lowering
   PARAMETER(bool, predictionSkipsExit, true),           // inside a confirmed prediction stage 2 always runs
+  PARAMETER(double, predictionGateRadii, 0.0, 0.0, 20.0),  // > 0: that gate at most this many predicted ball radii
   PARAMETER(double, ballRadius, BallSpecification::radius, 0.01, 1.0));  // m (config/ball.toml)
 
 class EarlyExitBallDetector : public EarlyExitBallDetectorBase
