@@ -281,8 +281,13 @@ void detectorThreshold()
   pred.sigma = 10.f;
   pred.gate = 40.f;  // holds the candidate and wherever the network puts the ball in its box
   pred.weight = 1.f;
-  char params[128];
-  std::snprintf(params, sizeof params, "predictionAcceptThreshold = %.6f\n", low);
+  // the lowered threshold with the gate bounded by k predicted radii (0: the prediction's gate as it is)
+  auto lowered = [low](double k) {
+    char params[128];
+    std::snprintf(params, sizeof params, "predictionAcceptThreshold = %.6f\npredictionGateRadii = %.1f\n", low, k);
+    return std::string(params);
+  };
+  const std::string params = lowered(0.0);
   DetectorRun det(params);
 
   const BallPercept& full = det.run(p, p.nearMiss, pred);
@@ -308,21 +313,21 @@ void detectorThreshold()
   const auto& ds = det.mm.blackboard().get<BallCandidateDecisions>("BallCandidateDecisions").decisions;
   CHECK(ds.size() == 1 && ds[0].decision != BallCandidateDecision::Decision::earlyExit && ds[0].confidence >= 0.f);
   // ... and not without the option
-  DetectorRun keepExit(std::string(params) + "predictionSkipsExit = false\n");
+  DetectorRun keepExit(params + "predictionSkipsExit = false\n");
   keepExit.run(p, p.exitReject, pred);
   const auto& ks = keepExit.mm.blackboard().get<BallCandidateDecisions>("BallCandidateDecisions").decisions;
   CHECK(ks.size() == 1 && ks[0].decision == BallCandidateDecision::Decision::earlyExit);
   // predictionAcceptThreshold < 0 (off): never lowered
-  DetectorRun off("");
+  DetectorRun off("predictionAcceptThreshold = -1\n");
   CHECK(!off.run(p, p.nearMiss, pred).seen);
   // predictionGateRadii bounds the gate by the predicted radius (16 px): the candidate 20 px from the
   // prediction, a 70 px gate (it holds the whole 48 px box: wherever the network puts the ball)
   pred.x = 304.f;
   pred.gate = 70.f;
   CHECK(det.run(p, p.nearMiss, pred).seen);
-  DetectorRun fourRadii(std::string(params) + "predictionGateRadii = 4.0\n");  // 64 px: the whole box
+  DetectorRun fourRadii(lowered(4.0));  // 64 px: the whole box
   CHECK(fourRadii.run(p, p.nearMiss, pred).seen);
-  DetectorRun oneRadius(std::string(params) + "predictionGateRadii = 1.0\n");  // 16 px: not the candidate
+  DetectorRun oneRadius(lowered(1.0));  // 16 px: not the candidate
   CHECK(!oneRadius.run(p, p.nearMiss, pred).seen);
   pred.radius = 0.f;  // no predicted radius: the gate as it is
   CHECK(oneRadius.run(p, p.nearMiss, pred).seen);

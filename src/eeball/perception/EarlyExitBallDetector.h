@@ -54,9 +54,9 @@ MODULE(EarlyExitBallDetector,
   PARAMETER(bool, mirrorCheck, false),                  // a second look at the mirrored patch (below)
   PARAMETER(double, mirrorGate, 0.45, 0.0, 1.0),        // confidence from which the mirror image is scored
   PARAMETER(double, mirrorAcceptThreshold, -1.0, -1.0, 1.0),  // on the mean of the two; < 0: acceptThreshold's
-  PARAMETER(double, predictionAcceptThreshold, -1.0, -1.0, 1.0),  // inside a confirmed prediction; < 0: no lowering
+  PARAMETER(double, predictionAcceptThreshold, 0.4, -1.0, 1.0),  // inside a confirmed prediction; < 0: no lowering
   PARAMETER(bool, predictionSkipsExit, true),           // inside a confirmed prediction stage 2 always runs
-  PARAMETER(double, predictionGateRadii, 0.0, 0.0, 20.0),  // > 0: that gate at most this many predicted ball radii
+  PARAMETER(double, predictionGateRadii, 1.0, 0.0, 20.0),  // > 0: that gate at most this many predicted ball radii (0: unbounded)
   PARAMETER(double, ballRadius, BallSpecification::radius, 0.01, 1.0));  // m (config/ball.toml)
 
 class EarlyExitBallDetector : public EarlyExitBallDetectorBase
