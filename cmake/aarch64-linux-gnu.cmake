@@ -46,6 +46,11 @@ elseif(EEBALL_AARCH64_DEPS)
   set(CMAKE_EXE_LINKER_FLAGS_INIT "${_eeball_link}")
   set(CMAKE_SHARED_LINKER_FLAGS_INIT "${_eeball_link}")
   set(CMAKE_MODULE_LINKER_FLAGS_INIT "${_eeball_link}")
+  # the tree's architecture-specific headers (fastrtps/config.h, dds/config.h, openssl/opensslconf.h), which a
+  # native compiler finds in /usr/include/aarch64-linux-gnu: after the cross compiler's own, so that the C
+  # library's headers stay its own
+  set(CMAKE_C_FLAGS_INIT "-idirafter ${EEBALL_AARCH64_DEPS}/usr/include/aarch64-linux-gnu")
+  set(CMAKE_CXX_FLAGS_INIT "-idirafter ${EEBALL_AARCH64_DEPS}/usr/include/aarch64-linux-gnu")
   # the tree first; header-only and architecture-independent packages (Eigen, toml++, nlohmann-json) from
   # the host's /usr, as the cross compiler itself reads /usr/include
   set(CMAKE_FIND_ROOT_PATH ${EEBALL_AARCH64_DEPS} /)

@@ -5,7 +5,8 @@
 #
 #  1. installs what it needs, idempotently: the cross compiler and qemu-user (apt), the default x86 build
 #     and .venv (./scripts/setup.sh: the reference side of step 6, lcm-gen and the simulator);
-#  2. Debian's arm64 packages of what the build links (OpenCV core/imgproc/imgcodecs/videoio, glib) and
+#  2. Debian's arm64 packages of what the build links (OpenCV core/imgproc/imgcodecs/videoio, glib, Cyclone DDS
+#     and Fast DDS for the ROS 2 bridge) and
 #     their dependencies, downloaded by apt with its own state and extracted into build-aarch64/_deps
 #     (nothing is installed on this machine: the arm64 OpenCV cannot sit beside the amd64 one), and
 #     the arm64 LCM wheel from PyPI (liblcm, its CMake package);
@@ -65,8 +66,10 @@ step "the x86 build (./scripts/setup.sh)"
 PY=$ROOT/.venv/bin/python
 
 # --- 2. arm64 libraries into build-aarch64/_deps -------------------------------
-# what the build links (no dev package of its own: cmake/aarch64-debian/OpenCVConfig.cmake finds OpenCV)
-ARM_PACKAGES=(libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev libglib2.0-0)
+# what the build links (no dev package of its own: cmake/aarch64-debian/OpenCVConfig.cmake finds OpenCV), and
+# the two DDS implementations of the ROS 2 bridge (their IDL compiler is the build machine's idlc)
+ARM_PACKAGES=(libopencv-core-dev libopencv-imgproc-dev libopencv-imgcodecs-dev libopencv-videoio-dev libglib2.0-0
+              cyclonedds-dev libfastrtps-dev)
 LCM_VERSION=$(sed -n 's/^lcm==\([0-9.]*\).*/\1/p' requirements.txt)
 STAMP="${ARM_PACKAGES[*]} lcm $LCM_VERSION $( (cat /etc/apt/sources.list.d/*.sources /etc/apt/sources.list 2>/dev/null || true) | sha256sum | cut -c1-16)"
 mkdir -p "$DEPS"
@@ -89,6 +92,9 @@ if [ "$(cat "$DEPS/.stamp" 2>/dev/null || true)" != "$STAMP" ]; then
     dpkg-deb --fsys-tarfile "$d" | tar -x -C "$TREE" --exclude='./usr/share/*' --exclude='./etc/*' --exclude='./var/*' \
       --exclude='./usr/bin/*' --exclude='./usr/sbin/*' --exclude='./sbin/*' --exclude='./bin/*'
   done
+  # some packages' CMake files name their libraries by absolute /usr paths (fastcdr, fastrtps): into the tree
+  find "$TREE/usr/lib/aarch64-linux-gnu/cmake" -name '*.cmake' -exec sed -i -e "s#\"/usr/#\"$TREE/usr/#g" \
+    -e "s#;/usr/#;$TREE/usr/#g" {} +
   # what the packages' maintainer scripts would do: the alternatives of libblas.so.3 / liblapack.so.3
   for alt in "$TREE"/usr/lib/aarch64-linux-gnu/{blas,lapack}/lib*.so.3; do
     [ -e "$alt" ] && ln -sfn "$(basename "$(dirname "$alt")")/$(basename "$alt")" "$TREE/usr/lib/aarch64-linux-gnu/$(basename "$alt")"
@@ -102,11 +108,14 @@ if [ "$(cat "$DEPS/.stamp" 2>/dev/null || true)" != "$STAMP" ]; then
 fi
 
 # --- 3. the cross build ------------------------------------------------------
-# no Java (the lcm-spy jar is the x86 build's), no ROS 2 bridge (its DDS libraries are not in the tree)
+# no Java (the lcm-spy jar is the x86 build's); the ROS 2 bridge and its Fast DDS peer on the tree's DDS libraries
 step "configuring $BUILD"
 cmake -S . -B "$BUILD" -G Ninja --toolchain cmake/aarch64-linux-gnu.cmake -DCMAKE_BUILD_TYPE=Release \
   -DEEBALL_AARCH64_DEPS="$TREE" -Dlcm_DIR="$DEPS/lcm/lib/lcm/cmake" -DEEBALL_HOST_LCM_GEN="$ROOT/.venv/bin/lcm-gen" \
-  -DCMAKE_DISABLE_FIND_PACKAGE_Java=ON -DEEBALL_ROS2=OFF -DEEBALL_ROS2_FASTDDS=OFF >/dev/null
+  -DCMAKE_DISABLE_FIND_PACKAGE_Java=ON -DEEBALL_ROS2=ON -DEEBALL_ROS2_FASTDDS=ON >/dev/null
+for program in ros2_bridge ros2_cdr_pipe; do
+  grep -q "build bin/$program:" "$BUILD/build.ninja" || { echo "cross-test: $program is not configured (DDS not found in the tree)" >&2; exit 1; }
+done
 step "building $BUILD"
 ninja -C "$BUILD" -j"$(nproc)" | { grep -vE '^\[[0-9]+/[0-9]+\]|^ninja: Entering' || true; }
 

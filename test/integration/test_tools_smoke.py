@@ -108,6 +108,11 @@ def test_bench_frame_short_run_times_every_module(tmp_path):
 
 
 def test_candidates_eval_short_run_finds_balls():
+    # the candidate evaluation runs the C++ stage through eeball.native, which sanitizer and cross builds
+    # do not build (their extension could not be imported by this Python): there the build's own
+    # candidate tests (perception.candidates.*) stand for it
+    if not list((paths.build_dir() / "python" / "eeball" / "native").glob("_native*.so")):
+        pytest.skip(f"{paths.build_dir()} has no eeball.native (a sanitizer or cross build)")
     r = run(["eeball.evaluation.candidates_eval", "--seed", "5", "--frames", "6", "--repeat", "1", "--jobs", "1",
              "--json"], timeout=600)
     assert r.returncode == 0, r.stdout + r.stderr
