@@ -93,13 +93,16 @@ def test_listen_decodes_what_is_published():
     assert "OTHER_CHANNEL" not in out
 
 
-def test_bench_frame_short_run_times_every_module(tmp_path):
-    r = run(["eeball.tools.bench_frame", "--frames", "3", "--seed", "5", "--levels", "scalar", "--json"], timeout=600)
+@pytest.mark.parametrize("fmt", ["yuyv", "nv12"])
+def test_bench_frame_short_run_times_every_module(tmp_path, fmt):
+    r = run(["eeball.tools.bench_frame", "--frames", "3", "--seed", "5", "--levels", "scalar", "--format", fmt, "--json"],
+            timeout=600)
     assert r.returncode == 0, r.stdout + r.stderr
     # the simulator's own lines come first (the frames are rendered on the first run), then the JSON object
     lines = r.stdout.splitlines()
     res = json.loads("\n".join(lines[lines.index("{"):]))
     assert res["frames"] == 3 and res["frames_top"] == 3 and res["frames_bottom"] == 3, res
+    assert res["format"] == fmt and res["rejected"] == 0, res  # every image of that format taken by the graph
     assert res["cpu"] and res["reference_us_median"] > 0
     top = res["levels"]["scalar"]["top"]
     assert "EarlyExitBallDetector" in top["module_order"] and "ImageReceiver" in top["module_order"]

@@ -9,7 +9,10 @@ reference: one OpenCV ``cvtColor(COLOR_YUV2RGB_YUYV)`` of a 640x480 frame, timed
 process. See docs/frame-cost.md.
 
   eeball-bench-frame [--frames N] [--seed S] [--json] [--levels avx2,sse42[,scalar]]
-                     [--cache cold|warm]
+                     [--cache cold|warm] [--format yuyv|nv12]
+
+--format nv12: the same frames as NV12 4:2:0 images (the Booster K1's camera layout), read by the
+graph in place as it reads YUYV; the reference stays the YUYV conversion.
 
 --cache: the frame's bytes before each run, outside the timing (and the reference's input alike):
 cold (default) flushed from every cache, as a camera's DMA buffer leaves them; warm read once, as
@@ -89,6 +92,8 @@ def main(argv=None):
     ap.add_argument("--levels", help="CNN levels, comma separated, or 'all' (default: every supported but scalar)")
     ap.add_argument("--cache", choices=["cold", "warm"], default="cold",
                     help="frame bytes flushed from the caches (cold) or read once (warm) before each run")
+    ap.add_argument("--format", choices=["yuyv", "nv12"], default="yuyv",
+                    help="pixel format of the images the graph gets (nv12: the same frames as NV12 4:2:0)")
     ap.add_argument("--config", help="perception modules file (default: the pose-in-image config)")
     ap.add_argument("--bench-exe", help="the frame_bench binary (default: build*/bin/frame_bench)")
     ap.add_argument("--taskset", default="", help="pin to this CPU list (taskset -c), e.g. 0")
@@ -97,7 +102,7 @@ def main(argv=None):
     exe = find_exe(args.bench_exe)
     sim = render(args.seed, args.frames)
     config = args.config or str(paths.pose_in_image_config())
-    cmd = [str(exe), "--sim", str(sim), "--config", config, "--json", "--cache", args.cache]
+    cmd = [str(exe), "--sim", str(sim), "--config", config, "--json", "--cache", args.cache, "--format", args.format]
     if args.levels:
         cmd += ["--levels", args.levels]
     if args.taskset:

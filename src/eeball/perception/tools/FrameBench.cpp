@@ -264,6 +264,11 @@ int main(int argc, char** argv)
                  "timing: cold (default) flushed from every cache, as a camera's DMA buffer or a frame that waited "
                  "leaves them; warm: read once, as LCM's copy of a message it has just received leaves them")
       ->check(cl::oneOf({"cold", "warm"}))->type_name("MODE");
+  std::string format = "yuyv";
+  app.add_option("--format", format,
+                 "pixel format of the image_t messages: yuyv (default) or nv12 (the same frames converted by "
+                 "eeball::yuyvToNv12, as a Booster K1's camera delivers them); the reference stays YUYV's cvtColor")
+      ->check(cl::oneOf({"yuyv", "nv12"}))->type_name("FORMAT");
   app.add_flag("--json", jsonOut, "one JSON object on stdout instead of the table");
   bool onlyCheckPatches = false;
   auto* check = app.add_flag("--check-patches", onlyCheckPatches,
@@ -317,16 +322,27 @@ int main(int argc, char** argv)
       msg.camera = static_cast<int8_t>(camera);
       msg.width = yuyv.cols;
       msg.height = yuyv.rows;
-      msg.row_stride = yuyv.cols * 2;
-      msg.pixel_format = spl::image_t::FORMAT_YUYV;
       msg.fx = f.fx;
       msg.fy = f.fy;
       msg.cx = f.cx;
       msg.cy = f.cy;
       std::copy(f.R, f.R + 9, msg.rotation);
       std::copy(f.t, f.t + 3, msg.translation);
-      msg.size = static_cast<int32_t>(yuyv.total() * 2);
-      msg.data.assign(yuyv.data, yuyv.data + msg.size);
+      if(format == "nv12")
+      {
+        eeball::Nv12Planes planes;
+        eeball::yuyvToNv12(yuyv, planes);
+        eeball::packNv12(planes, msg.data);
+        msg.row_stride = yuyv.cols;
+        msg.pixel_format = spl::image_t::FORMAT_NV12;
+      }
+      else
+      {
+        msg.data.assign(yuyv.data, yuyv.data + yuyv.total() * 2);
+        msg.row_stride = yuyv.cols * 2;
+        msg.pixel_format = spl::image_t::FORMAT_YUYV;
+      }
+      msg.size = static_cast<int32_t>(msg.data.size());
       Message m;
       m.camera = camera;
       m.bytes.resize(static_cast<size_t>(msg.getEncodedSize()));
@@ -441,7 +457,8 @@ int main(int argc, char** argv)
                 {"balls_seen_top", seen[0]},
                 {"balls_seen_bottom", seen[1]},
                 {"rejected", rejected},
-                {"config", configFile}};
+                {"config", configFile},
+                {"format", format}};
     json lv = json::object();
     for(const auto& v : variants)
     {
