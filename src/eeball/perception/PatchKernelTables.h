@@ -1,6 +1,7 @@
 #pragma once
-// The constants every SIMD set of the patch kernels shares (PatchKernels.cpp for x86,
-// PatchKernelsNeon.cpp for AArch64): no intrinsics here, so both compile it.
+// What every SIMD set of the patch kernels shares (PatchKernels.cpp for x86, PatchKernelsNeon.cpp
+// for AArch64): the constants and the scalar samplers the vector steps hand their last pixels to.
+// No intrinsics here, so both compile it.
 #include <array>
 #include <cstdint>
 
@@ -26,4 +27,32 @@ constexpr auto kNv12ChromaMasks = [] {
     }
   return m;
 }();
+
+/// YUYV's reference sampler from sample i = from on (a row's pixels x0 + i): Y, and U V of the pixel's pair.
+inline void sampleContiguousFrom(const uint8_t* row, int x0, int from, int n, int16_t* y, int16_t* cr, int16_t* cb)
+{
+  for(int i = from; i < n; ++i)
+  {
+    const int x = x0 + i;
+    const uint8_t* q = row + 4 * (x >> 1);
+    y[i] = row[2 * x];
+    cb[i] = q[1];
+    cr[i] = q[3];
+  }
+}
+
+/// NV12's reference sampler from sample i = from on: Y from the Y row, U V from the pair of the
+/// pixel's 2 x 2 block.
+inline void sampleContiguousNv12From(const uint8_t* yRow, const uint8_t* uvRow, int x0, int from, int n, int16_t* y,
+                                     int16_t* cr, int16_t* cb)
+{
+  for(int i = from; i < n; ++i)
+  {
+    const int x = x0 + i;
+    const uint8_t* q = uvRow + (x & ~1);
+    y[i] = yRow[x];
+    cb[i] = q[0];
+    cr[i] = q[1];
+  }
+}
 } // namespace eeball::patch_kernels::tables

@@ -24,6 +24,7 @@ void horizontalScalar(const int16_t* line, const PatchExtractor::LinearTable& t,
 }
 
 using tables::kShift, tables::kHalf, tables::kCrToR, tables::kCrToG, tables::kCbToG, tables::kCbToB;
+using tables::sampleContiguousFrom, tables::sampleContiguousNv12From;
 /// The SIMD rows' pmaddwd word pairs: (v, 1) . (coefficient, kHalf) adds the rounding in the same
 /// multiply-add; (vb, vr) . (kCbToG, kCrToG) is green's sum.
 constexpr int pairWord(int low, int high)
@@ -48,35 +49,10 @@ void convertRowScalar(const int16_t* y, const int16_t* cr, const int16_t* cb, ui
   for(int i = 0; i < kSide; ++i, out += 3)
     out[0] = r[i], out[1] = g[i], out[2] = b[i];
 }
-void sampleContiguousFrom(const uint8_t* row, int x0, int from, int n, int16_t* y, int16_t* cr, int16_t* cb)
-{
-  for(int i = from; i < n; ++i)
-  {
-    const int x = x0 + i;
-    const uint8_t* q = row + 4 * (x >> 1);
-    y[i] = row[2 * x];
-    cb[i] = q[1];
-    cr[i] = q[3];
-  }
-}
 
 void sampleContiguousScalar(const uint8_t* row, int, int x0, int n, int16_t* y, int16_t* cr, int16_t* cb)
 {
   sampleContiguousFrom(row, x0, 0, n, y, cr, cb);
-}
-
-/// NV12's reference sampler: Y from the Y row, U V from the pair of the pixel's 2 x 2 block.
-void sampleContiguousNv12From(const uint8_t* yRow, const uint8_t* uvRow, int x0, int from, int n, int16_t* y,
-                              int16_t* cr, int16_t* cb)
-{
-  for(int i = from; i < n; ++i)
-  {
-    const int x = x0 + i;
-    const uint8_t* q = uvRow + (x & ~1);
-    y[i] = yRow[x];
-    cb[i] = q[0];
-    cr[i] = q[1];
-  }
 }
 
 void sampleContiguousNv12Scalar(const uint8_t* yRow, const uint8_t* uvRow, int, int x0, int n, int16_t* y, int16_t* cr,

@@ -16,19 +16,8 @@ namespace
 {
 constexpr int kSide = BallPatch::side;
 using tables::kShift, tables::kHalf, tables::kCrToR, tables::kCrToG, tables::kCbToG, tables::kCbToB;
-
-/// the scalar kernel's loop for the pixels a vector load would read past the row's end
-void sampleTail(const uint8_t* row, int x0, int from, int n, int16_t* y, int16_t* cr, int16_t* cb)
-{
-  for(int i = from; i < n; ++i)
-  {
-    const int x = x0 + i;
-    const uint8_t* q = row + 4 * (x >> 1);
-    y[i] = row[2 * x];
-    cb[i] = q[1];
-    cr[i] = q[3];
-  }
-}
+// the scalar samplers take the pixels a vector load would read past the row's end
+using tables::sampleContiguousFrom, tables::sampleContiguousNv12From;
 
 /// 16 int16 samples (0..255) as bytes
 inline uint8x16_t bytes16(const int16_t* v) { return vcombine_u8(vqmovun_s16(vld1q_s16(v)), vqmovun_s16(vld1q_s16(v + 8))); }
@@ -121,7 +110,7 @@ void sampleContiguousNeon(const uint8_t* row, int rowBytes, int x0, int n, int16
     for(int c = 0; c < 3; ++c)
       vst1q_s16(out[c] + i, vreinterpretq_s16_u8(vqtbl2q_u8(v, vld1q_u8(mk[c].data()))));
   }
-  sampleTail(row, x0, i, n, y, cr, cb);
+  sampleContiguousFrom(row, x0, i, n, y, cr, cb);
 }
 
 void sampleGroupsNeon(const uint8_t* row, const SampleGroup* groups, int count, int16_t* y, int16_t* cr, int16_t* cb)
@@ -140,20 +129,6 @@ void sampleGroupsNeon(const uint8_t* row, const SampleGroup* groups, int count, 
         r = vorrq_u8(r, vqtbl1q_u8(v[b], vld1q_u8(q.mask[c][b].data())));
       vst1q_s16(out[c], vreinterpretq_s16_u8(r));
     }
-  }
-}
-/// NV12's reference sampler (as PatchKernels.cpp): Y from the Y row, U V from the pair of the
-/// pixel's 2 x 2 block
-void sampleNv12Tail(const uint8_t* yRow, const uint8_t* uvRow, int x0, int from, int n, int16_t* y, int16_t* cr,
-                    int16_t* cb)
-{
-  for(int i = from; i < n; ++i)
-  {
-    const int x = x0 + i;
-    const uint8_t* q = uvRow + (x & ~1);
-    y[i] = yRow[x];
-    cb[i] = q[0];
-    cr[i] = q[1];
   }
 }
 
@@ -191,7 +166,7 @@ void sampleContiguousNv12Neon(const uint8_t* yRow, const uint8_t* uvRow, int wid
     vst1q_s16(cr + i, vreinterpretq_s16_u8(vqtbl1q_u8(a, vld1q_u8(kNv12ChromaMasks[x & 1][0].data()))));
     vst1q_s16(cb + i, vreinterpretq_s16_u8(vqtbl1q_u8(a, vld1q_u8(kNv12ChromaMasks[x & 1][1].data()))));
   }
-  sampleNv12Tail(yRow, uvRow, x0, i, n, y, cr, cb);
+  sampleContiguousNv12From(yRow, uvRow, x0, i, n, y, cr, cb);
 }
 
 /// NV12 groups: one 16-byte load of the Y row and one of the UV row, a look-up per plane
