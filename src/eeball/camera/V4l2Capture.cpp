@@ -224,7 +224,9 @@ void V4l2Capture::applyControls()
 {
   for(const auto& [name, value] : s_.controls)
   {
-    auto it = std::find_if(controls_.begin(), controls_.end(), [&](const V4l2ControlInfo& c) { return c.name == name; });
+    // a structured binding cannot be captured by a lambda before C++20: the name through a reference
+    const std::string& wanted = name;
+    auto it = std::find_if(controls_.begin(), controls_.end(), [&](const V4l2ControlInfo& c) { return c.name == wanted; });
     if(it == controls_.end())
     {
       std::string known;
