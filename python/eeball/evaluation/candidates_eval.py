@@ -34,6 +34,7 @@ import time
 from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 
+from eeball.evaluation.matching import percentile
 from eeball.native import frames as NF
 
 DEFAULT_SEED = 7
@@ -81,15 +82,6 @@ def render(seed: int, frames: int, out: Path, jobs: int) -> None:
     with open(out / "frames.jsonl", "w") as f:
         for _, _, line in lines:
             f.write(line + "\n")
-
-
-def pct(values, p):
-    if not values:
-        return 0.0
-    v = sorted(values)
-    k = p * (len(v) - 1)
-    lo, hi = math.floor(k), math.ceil(k)
-    return v[lo] + (v[hi] - v[lo]) * (k - lo)
 
 
 def contains(cand, u, v):
@@ -171,14 +163,14 @@ def evaluate(frames: list[dict]) -> dict:
         "candidates_per_frame_max": max(allc) if allc else 0,
         "candidates_per_frame_mean_top": round(statistics.mean(counts[0]), 2) if counts[0] else 0.0,
         "candidates_per_frame_mean_bottom": round(statistics.mean(counts[1]), 2) if counts[1] else 0.0,
-        "frame_ms_median_top": round(pct(stage[0], 0.5), 4),
-        "frame_ms_p99_top": round(pct(stage[0], 0.99), 4),
-        "frame_ms_median_bottom": round(pct(stage[1], 0.5), 4),
-        "frame_ms_p99_bottom": round(pct(stage[1], 0.99), 4),
-        "with_patches_ms_median_top": round(pct(total[0], 0.5), 4),
-        "with_patches_ms_p99_top": round(pct(total[0], 0.99), 4),
-        "with_patches_ms_median_bottom": round(pct(total[1], 0.5), 4),
-        "with_patches_ms_p99_bottom": round(pct(total[1], 0.99), 4),
+        "frame_ms_median_top": round(percentile(stage[0], 50, empty=0.0), 4),
+        "frame_ms_p99_top": round(percentile(stage[0], 99, empty=0.0), 4),
+        "frame_ms_median_bottom": round(percentile(stage[1], 50, empty=0.0), 4),
+        "frame_ms_p99_bottom": round(percentile(stage[1], 99, empty=0.0), 4),
+        "with_patches_ms_median_top": round(percentile(total[0], 50, empty=0.0), 4),
+        "with_patches_ms_p99_top": round(percentile(total[0], 99, empty=0.0), 4),
+        "with_patches_ms_median_bottom": round(percentile(total[1], 50, empty=0.0), 4),
+        "with_patches_ms_p99_bottom": round(percentile(total[1], 99, empty=0.0), 4),
         "misses": misses[:20],
     }
 

@@ -235,11 +235,7 @@ def run(seed: int, frames: int, models: Path | None, workers: int, sim_dir: Path
     with tempfile.TemporaryDirectory(prefix="evaluate_frames_") as tmp:
         if detector:
             cmd += ["--config", str(detector_config(detector, Path(tmp)))]
-        out = Path(tmp) / "percepts.jsonl"
-        r = subprocess.run(cmd + ["--out", str(out)], capture_output=True, text=True)
-        if r.returncode != 0:
-            raise SystemExit(f"evaluate_frames: run_perception failed ({r.returncode}): {r.stderr.strip()[-800:]}")
-        percepts = [json.loads(line) for line in out.read_text().splitlines() if line.strip()]
+        percepts = run_percepts(cmd, Path(tmp))
     with open(data / "frames.jsonl") as f:
         truth = [json.loads(line) for line in f if line.strip()][:2 * frames]
     if len(truth) != len(percepts):
@@ -258,6 +254,15 @@ def run(seed: int, frames: int, models: Path | None, workers: int, sim_dir: Path
             "cpu": cpu_model(platform.processor() or "unknown"), "render_s": round(t1 - t0, 1), "perception_s": round(time.time() - t1, 1)}
 
 
+def run_percepts(cmd: list[str], tmp: Path) -> list[dict]:
+    """run_perception (cmd without --out) into tmp/percepts.jsonl: one percept dict per frame."""
+    out = tmp / "percepts.jsonl"
+    r = subprocess.run(cmd + ["--out", str(out)], capture_output=True, text=True)
+    if r.returncode != 0:
+        raise SystemExit(f"evaluate_frames: run_perception failed ({r.returncode}): {r.stderr.strip()[-800:]}")
+    return [json.loads(line) for line in out.read_text().splitlines() if line.strip()]
+
+
 def run_coco(coco: Path, images: Path | None, poses: Path | None, models: Path | None,
              detector: dict[str, str] | None = None) -> dict:
     """The same graph and counting on a team's own COCO-labelled images."""
@@ -271,11 +276,7 @@ def run_coco(coco: Path, images: Path | None, poses: Path | None, models: Path |
             cmd += ["--models", str(models)]
         if detector:
             cmd += ["--config", str(detector_config(detector, Path(tmp)))]
-        out = Path(tmp) / "percepts.jsonl"
-        r = subprocess.run(cmd + ["--out", str(out)], capture_output=True, text=True)
-        if r.returncode != 0:
-            raise SystemExit(f"evaluate_frames: run_perception failed ({r.returncode}): {r.stderr.strip()[-800:]}")
-        percepts = [json.loads(line) for line in out.read_text().splitlines() if line.strip()]
+        percepts = run_percepts(cmd, Path(tmp))
     if len(percepts) != len(records_in):
         raise SystemExit(f"evaluate_frames: {len(records_in)} images but {len(percepts)} percepts")
     records = [{"file": t["file"], "camera": t["camera"], "ground_truth": t["ground_truth"], "percept": p}

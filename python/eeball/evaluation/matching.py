@@ -119,9 +119,10 @@ def confusion(pairs) -> dict:
             "positives": tp + fn, "frames": n, "precision": precision, "recall": recall}
 
 
-def percentile(values, q: float) -> float:
+def percentile(values, q: float, empty: float = float("nan")) -> float:
+    """The q-th percentile (0..100) of values, linear between the two nearest; ``empty`` for no values."""
     if not values:
-        return float("nan")
+        return empty
     s = sorted(values)
     k = (len(s) - 1) * q / 100.0
     lo, hi = math.floor(k), math.ceil(k)

@@ -8,7 +8,6 @@ uint8 array (N, 32, 32, 3) that each record's ``patch_offset`` / candidate ``pat
 from __future__ import annotations
 
 import json
-import math
 import statistics
 import sys
 from pathlib import Path
@@ -16,6 +15,7 @@ from pathlib import Path
 import numpy as np
 
 from eeball import native
+from eeball.evaluation.matching import percentile
 
 # the fields of a frame record the candidate stage reads (its camera and pose)
 CAMERA_FIELDS = ("frame_id", "utime", "camera", "fx", "fy", "cx", "cy", "rotation", "translation", "width", "height",
@@ -62,15 +62,6 @@ def read_coco(annotations: Path, images: Path | None = None) -> list[dict]:
     return out
 
 
-def _percentile(v, p):
-    if not v:
-        return 0.0
-    v = sorted(v)
-    k = p * (len(v) - 1)
-    lo, hi = math.floor(k), math.ceil(k)
-    return v[lo] + (v[hi] - v[lo]) * (k - lo)
-
-
 def run_candidates(frames: list[dict], config: str | Path | None = None, repeat: int = 1,
                    quiet: bool = True) -> tuple[list[dict], np.ndarray, dict]:
     """The candidate stage on each frame (its "file" loaded as the C++ tools load it: an image file,
@@ -103,12 +94,12 @@ def run_candidates(frames: list[dict], config: str | Path | None = None, repeat:
                "candidates_per_frame_mean": statistics.fmean(counts) if counts else 0.0,
                "candidates_per_frame_std": statistics.pstdev(counts) if counts else 0.0,
                "candidates_per_frame_max": max(counts, default=0),
-               "frame_ms_median_top": _percentile(by_cam(0, "candidates"), 0.5),
-               "frame_ms_p99_top": _percentile(by_cam(0, "candidates"), 0.99),
-               "frame_ms_median_bottom": _percentile(by_cam(1, "candidates"), 0.5),
-               "frame_ms_p99_bottom": _percentile(by_cam(1, "candidates"), 0.99),
-               "with_patches_ms_median_top": _percentile(by_cam(0, "total"), 0.5),
-               "with_patches_ms_median_bottom": _percentile(by_cam(1, "total"), 0.5),
+               "frame_ms_median_top": percentile(by_cam(0, "candidates"), 50, empty=0.0),
+               "frame_ms_p99_top": percentile(by_cam(0, "candidates"), 99, empty=0.0),
+               "frame_ms_median_bottom": percentile(by_cam(1, "candidates"), 50, empty=0.0),
+               "frame_ms_p99_bottom": percentile(by_cam(1, "candidates"), 99, empty=0.0),
+               "with_patches_ms_median_top": percentile(by_cam(0, "total"), 50, empty=0.0),
+               "with_patches_ms_median_bottom": percentile(by_cam(1, "total"), 50, empty=0.0),
                "repeat": repeat}
     if not quiet:
         print(f"candidates: {len(records)} frames ({skipped} skipped), candidates per frame "
